@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# Runs the micro-benchmarks with repetitions and prints the median real time per call:
+# f(x, t) and one Euler step (bench_rhs), and, when bench_pinocchio was built, Pinocchio's ABA
+# and the flexgait f(x, t) / ABA ratio measured in that one run.
+#
+# Usage: bench/run_benchmarks.sh [build-dir] [repetitions] [extra Google Benchmark flags...]
+#   build-dir defaults to <repo>/build, repetitions to 10.
+set -euo pipefail
+
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${1:-$repo/build}
+reps=${2:-10}
+shift $(($# < 2 ? $# : 2))
+
+bench_rhs=$build/bench/bench_rhs
+bench_pin=$build/bench/bench_pinocchio
+if [[ ! -x $bench_rhs ]]; then
+  echo "error: $bench_rhs not found; build with -DFLEXGAIT_BUILD_BENCH=ON first" >&2
+  exit 1
+fi
+
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+
+# run NAME EXE [flags...]: JSON results in $tmp/NAME.json, console output in $tmp/NAME.log.
+run() {
+  local name=$1 exe=$2
+  shift 2
+  if ! "$exe" --benchmark_repetitions="$reps" --benchmark_out="$tmp/$name.json" \
+      --benchmark_out_format=json "$@" >"$tmp/$name.log" 2>&1; then
+    cat "$tmp/$name.log" >&2
+    echo "error: $exe failed" >&2
+    exit 1
+  fi
+}
+
+# median_ns NAME BENCHMARK: the "median" aggregate (or the median of the runs when there is
+# no aggregate, i.e. one repetition), in ns.
+median_ns() {
+  python3 - "$tmp/$1.json" "$2" <<'EOF'
+import json, statistics, sys
+scale = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}
+runs = [b for b in json.load(open(sys.argv[1]))["benchmarks"] if b["run_name"] == sys.argv[2]]
+med = [b for b in runs if b.get("run_type") == "aggregate" and b.get("aggregate_name") == "median"]
+if med:
+    print("%.1f" % (med[0]["real_time"] * scale[med[0]["time_unit"]]))
+else:
+    t = [b["real_time"] * scale[b["time_unit"]] for b in runs if b.get("run_type") != "aggregate"]
+    print("%.1f" % statistics.median(t) if t else "n/a")
+EOF
+}
+
+run rhs "$bench_rhs" --benchmark_filter='^BM_(rhs_pd_contact|euler_step)$' "$@"
+printf 'repetitions: %s (median real time per call)\n' "$reps"
+printf '  %-40s %10s ns\n' "f(x, t), PD + contact (bench_rhs)" "$(median_ns rhs BM_rhs_pd_contact)"
+printf '  %-40s %10s ns\n' "one Euler step (bench_rhs)" "$(median_ns rhs BM_euler_step)"
+
+if [[ -x $bench_pin ]]; then
+  run pin "$bench_pin" "$@"
+  printf '  %-40s %10s ns\n' "Pinocchio ABA (bench_pinocchio)" "$(median_ns pin BM_pinocchio_aba)"
+  printf '  %-40s %10s ns\n' "f(x, t), same run (bench_pinocchio)" "$(median_ns pin BM_flexgait_rhs_pd_contact)"
+  grep '^cross-check' "$tmp/pin.log" | sed 's/^/  /'
+  grep '^ratio flexgait_rhs / pinocchio_aba' "$tmp/pin.log"
+else
+  echo "  bench_pinocchio not built (Pinocchio not found at configure time); no ratio"
+fi

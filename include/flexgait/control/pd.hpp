@@ -1,0 +1,42 @@
+// Joint impedance: feed-forward plus PD feedback about a target state (paper eq. 2.6-2.7).
+#pragma once
+
+#include "flexgait/model/types.hpp"
+
+namespace flexgait {
+
+// Gains per joint (ankle, knee, hip), the same on both legs as in the paper: P in N m/rad,
+// D in N m s/rad.
+struct JointGains {
+  double ankle = 0.0, knee = 0.0, hip = 0.0;
+};
+
+// Diagonal gain matrix diag(0, 0, 0, a, k, h, a, k, h) of eq. (2.7), as its diagonal.
+inline Vec9 gain_diagonal(const JointGains& g) {
+  Vec9 d;
+  d << 0, 0, 0, g.ankle, g.knee, g.hip, g.ankle, g.knee, g.hip;
+  return d;
+}
+
+// U = u_ff + P (q_ref - q) + D (omega_ref - omega), with constant targets: holds a posture
+// (standing, a drop test). Time-varying references (eq. 2.7 with qbar(t)) are built on the same form.
+struct PDControl {
+  Vec9 q_ref = Vec9::Zero();
+  Vec9 omega_ref = Vec9::Zero();
+  Vec9 u_ff = Vec9::Zero();
+  Vec9 P = Vec9::Zero();  // diagonal; HAT rows are zero in the paper's model
+  Vec9 D = Vec9::Zero();
+
+  PDControl() = default;
+  PDControl(const Vec9& q_target, const JointGains& p, const JointGains& d)
+      : q_ref(q_target), P(gain_diagonal(p)), D(gain_diagonal(d)) {}
+
+  template <class S, class Dx> Vector9<S> torque(const Eigen::MatrixBase<Dx>& x, double /*t*/) const {
+    Vector9<S> U;
+    for (int i = 0; i < kNq; ++i)
+      U(i) = u_ff(i) + P(i) * (q_ref(i) - x(i)) + D(i) * (omega_ref(i) - x(kNq + i));
+    return U;
+  }
+};
+
+}  // namespace flexgait

@@ -1,0 +1,265 @@
+// CVODE (SUNDIALS) integration of the 18-state model: BDF with a dense direct linear solver
+// and the exact Jacobian of the core, root finding for contact events and falls, and exact
+// stops (with re-initialisation) at the torque law's switching times.
+#pragma once
+
+#include "flexgait/integrators/fixed_step.hpp"
+
+#include <cvodes/cvodes.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_dense.h>
+#include <sunmatrix/sunmatrix_dense.h>
+
+#include <cstring>
+#include <memory>
+
+namespace flexgait {
+
+namespace detail {
+
+// Owns the SUNDIALS objects of one run.
+class CvodeSession {
+ public:
+  CvodeSession() {
+    if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
+    y_ = N_VNew_Serial(kNx, ctx_);
+    A_ = SUNDenseMatrix(kNx, kNx, ctx_);
+    ls_ = SUNLinSol_Dense(y_, A_, ctx_);
+    mem_ = CVodeCreate(CV_BDF, ctx_);
+    if (!y_ || !A_ || !ls_ || !mem_) throw std::runtime_error("could not allocate the CVODE solver");
+  }
+  ~CvodeSession() {
+    if (mem_) CVodeFree(&mem_);
+    if (ls_) SUNLinSolFree(ls_);
+    if (A_) SUNMatDestroy(A_);
+    if (y_) N_VDestroy(y_);
+    if (ctx_) SUNContext_Free(&ctx_);
+  }
+  CvodeSession(const CvodeSession&) = delete;
+  CvodeSession& operator=(const CvodeSession&) = delete;
+
+  void* mem() const { return mem_; }
+  N_Vector y() const { return y_; }
+  SUNMatrix A() const { return A_; }
+  SUNLinearSolver ls() const { return ls_; }
+  Eigen::Map<Vec18> state() { return Eigen::Map<Vec18>(N_VGetArrayPointer(y_)); }
+
+ private:
+  SUNContext ctx_ = nullptr;
+  N_Vector y_ = nullptr;
+  SUNMatrix A_ = nullptr;
+  SUNLinearSolver ls_ = nullptr;
+  void* mem_ = nullptr;
+};
+
+inline void check_cv(int flag, const char* what) {
+  if (flag < 0) throw std::runtime_error(std::string(what) + " failed: " + CVodeGetReturnFlagName(flag));
+}
+
+// Root functions: the four contact heights, then the fall margins (HAT height, tilt both ways,
+// hip and knees), as in FallCriteria.
+constexpr int kContactRoots = 4;
+
+template <class Law> struct CvodeData {
+  const Model* model;
+  const Law* law;
+  const SimulationOptions* opt;
+  std::string error;
+};
+
+template <class Law> int cvode_rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
+  auto* d = static_cast<CvodeData<Law>*>(user);
+  const Eigen::Map<const Vec18> x(N_VGetArrayPointer(y));
+  Eigen::Map<Vec18> xd(N_VGetArrayPointer(ydot));
+  if (diverged(x)) return 1;  // recoverable: CVODE retries with a smaller step
+  xd = rhs_monitored(*d->model, *d->law, Vec18(x), t, nullptr);
+  for (int i = 0; i < kNx; ++i)
+    if (!std::isfinite(xd(i))) return 1;
+  return 0;
+}
+
+template <class Law>
+int cvode_jacobian(realtype t, N_Vector y, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vector, N_Vector) {
+  auto* d = static_cast<CvodeData<Law>*>(user);
+  const Eigen::Map<const Vec18> x(N_VGetArrayPointer(y));
+  if (diverged(x)) return 1;
+  const Mat18 A = rhs_jacobian(*d->model, *d->law, Vec18(x), t);
+  std::memcpy(SM_DATA_D(J), A.data(), sizeof(double) * kNx * kNx);  // both column-major
+  return 0;
+}
+
+template <class Law> int cvode_roots(realtype, N_Vector y, realtype* g, void* user) {
+  auto* d = static_cast<CvodeData<Law>*>(user);
+  const Vec18 x = Eigen::Map<const Vec18>(N_VGetArrayPointer(y));
+  const std::array<double, 4> h = contact_heights(*d->model, x);
+  for (int i = 0; i < 4; ++i) g[i] = h[i];
+  const FallCriteria& c = d->opt->fall;
+  if (!c.enabled) return 0;
+  g[4] = x(kY) - c.min_hat_height;
+  g[5] = c.max_tilt - x(kTheta);
+  g[6] = c.max_tilt + x(kTheta);
+  if (c.knee_or_hip_contact) {
+    const BodyPoints<double> b = body_points<double>(*d->model, x.head<kNq>());
+    g[7] = b.hip.y();
+    g[8] = b.knee[0].y();
+    g[9] = b.knee[1].y();
+  }
+  return 0;
+}
+
+inline void cvode_silent_errors(int, const char*, const char*, char* msg, void* user) {
+  *static_cast<std::string*>(user) = msg;
+}
+
+}  // namespace detail
+
+template <class Law>
+SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18& x0, double t0, double t1,
+                                 const SimulationOptions& opt) {
+  detail::validate_simulation(x0, t0, t1, opt);
+  const auto wall0 = std::chrono::steady_clock::now();
+  SimulationResult res;
+  const std::vector<double> samples = detail::sample_times(t0, t1, opt);
+  res.t.reserve(samples.size());
+  res.x.reserve(samples.size());
+  std::vector<double> stops;
+  for (double ts : switching_times(law, t0, t1))
+    if (ts > t0 && ts < t1) stops.push_back(ts);
+  std::sort(stops.begin(), stops.end());
+  stops.push_back(t1);
+
+  detail::CvodeData<Law> data{&model, &law, &opt, {}};
+  detail::CvodeSession cv;
+  cv.state() = x0;
+  void* mem = cv.mem();
+  detail::check_cv(CVodeInit(mem, detail::cvode_rhs<Law>, t0, cv.y()), "CVodeInit");
+  detail::check_cv(CVodeSetErrHandlerFn(mem, detail::cvode_silent_errors, &data.error), "CVodeSetErrHandlerFn");
+  detail::check_cv(CVodeSetUserData(mem, &data), "CVodeSetUserData");
+  detail::check_cv(CVodeSStolerances(mem, opt.rtol, opt.atol), "CVodeSStolerances");
+  detail::check_cv(CVodeSetLinearSolver(mem, cv.ls(), cv.A()), "CVodeSetLinearSolver");
+  detail::check_cv(CVodeSetJacFn(mem, detail::cvode_jacobian<Law>), "CVodeSetJacFn");
+  detail::check_cv(CVodeSetMaxNumSteps(mem, opt.max_steps > 0 ? opt.max_steps : 100000), "CVodeSetMaxNumSteps");
+  if (opt.max_step > 0) detail::check_cv(CVodeSetMaxStep(mem, opt.max_step), "CVodeSetMaxStep");
+  const int n_roots = !opt.fall.enabled ? 4 : (opt.fall.knee_or_hip_contact ? 10 : 7);
+  detail::check_cv(CVodeRootInit(mem, n_roots, detail::cvode_roots<Law>), "CVodeRootInit");
+  detail::check_cv(CVodeSetNoInactiveRootWarn(mem), "CVodeSetNoInactiveRootWarn");
+  detail::check_cv(CVodeSetStopTime(mem, stops[0]), "CVodeSetStopTime");
+
+  auto add_counters = [&]() {
+    long v = 0;
+    CVodeGetNumSteps(mem, &v);
+    res.n_steps += v;
+    CVodeGetNumRhsEvals(mem, &v);
+    res.n_rhs += v;
+    CVodeGetNumJacEvals(mem, &v);
+    res.n_jacobian += v;
+    CVodeGetNumErrTestFails(mem, &v);
+    res.n_error_test_failures += v;
+    CVodeGetNumNonlinSolvIters(mem, &v);
+    res.n_nonlinear_iterations += v;
+  };
+  double t = t0;
+  Vec18 x = x0;
+  auto finish = [&](Status st, std::string msg) {
+    add_counters();
+    res.status = st;
+    res.message = std::move(msg);
+    res.t_final = t;
+    res.x_final = x;
+    res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return res;
+  };
+  auto record_fall = [&](double tf, const char* why) {
+    res.fall_cycle = detail::cycle_index(tf, t0, opt);
+    if (opt.record_events) res.events.push_back({tf, EventKind::kFall, -1, -1, res.fall_cycle, why});
+    std::ostringstream s;
+    s << "fall at t = " << tf << " s (gait cycle " << res.fall_cycle << "): " << why;
+    return s.str();
+  };
+
+  Monitor mon;
+  detail::rhs_monitored(model, law, x0, t0, &mon);
+  if (const char* why = detail::fall_reason(x0, mon, opt.fall)) {
+    const std::string msg = record_fall(t0, why);
+    return finish(Status::kFall, msg);
+  }
+  bool in_contact[4];
+  for (int i = 0; i < 4; ++i) in_contact[i] = mon.force[i].y() > 0.0;
+
+  std::size_t k = 0, stop = 0;
+  while (k < samples.size() && samples[k] <= t0) {
+    res.t.push_back(samples[k++]);
+    res.x.push_back(x0);
+  }
+  int roots[10];
+  while (t < t1) {
+    const double tout = (k < samples.size() && samples[k] < stops[stop]) ? samples[k] : stops[stop];
+    realtype tret = t;
+    const int flag = CVode(mem, tout, cv.y(), &tret, CV_NORMAL);
+    if (flag < 0) {
+      // y holds the last successful state; CVODE's message says why it stopped.
+      CVodeGetCurrentTime(mem, &tret);
+      const bool bad = detail::diverged(Vec18(cv.state()));
+      std::ostringstream s;
+      s << "CVODE stopped at t = " << t << " s: " << CVodeGetReturnFlagName(flag);
+      if (!data.error.empty()) s << " (" << data.error << ")";
+      return finish(flag == CV_RHSFUNC_FAIL || flag == CV_REPTD_RHSFUNC_ERR || flag == CV_UNREC_RHSFUNC_ERR || bad
+                        ? Status::kDiverged
+                        : Status::kSolverFailure,
+                    s.str());
+    }
+    t = tret;
+    x = cv.state();
+    if (flag == CV_ROOT_RETURN) {
+      CVodeGetRootInfo(mem, roots);
+      for (int i = 0; i < 4; ++i) {
+        if (roots[i] == 0) continue;
+        const bool touch = roots[i] < 0;  // height decreasing through zero
+        if (touch == in_contact[i]) continue;
+        const int foot = i / 2, other = 2 * foot + (1 - i % 2);
+        const bool foot_before = in_contact[i] || in_contact[other];
+        in_contact[i] = touch;
+        const bool foot_after = in_contact[i] || in_contact[other];
+        const int cycle = detail::cycle_index(t, t0, opt);
+        if (!opt.record_events) continue;
+        res.events.push_back({t, touch ? EventKind::kTouchdown : EventKind::kLiftoff, i, foot, cycle, {}});
+        if (foot_before != foot_after)
+          res.events.push_back({t, foot_after ? EventKind::kFootStrike : EventKind::kFootOff, i, foot, cycle, {}});
+      }
+      for (int r = detail::kContactRoots; r < n_roots; ++r) {
+        if (roots[r] >= 0) continue;  // a fall margin crossing downward
+        static const char* why[] = {"HAT centre of mass below min_hat_height", "HAT tilt beyond max_tilt",
+                                    "HAT tilt beyond max_tilt", "hip touched the ground", "left knee touched the ground",
+                                    "right knee touched the ground"};
+        const std::string msg = record_fall(t, why[r - detail::kContactRoots]);
+        return finish(Status::kFall, msg);
+      }
+      continue;
+    }
+    if (detail::diverged(x)) return finish(Status::kDiverged, detail::divergence_message(x, t));
+    while (k < samples.size() && samples[k] <= t) {
+      res.t.push_back(samples[k++]);
+      res.x.push_back(x);
+    }
+    if (t >= stops[stop]) {
+      t = stops[stop];
+      if (++stop < stops.size()) {
+        // The torque law is discontinuous here: restart the multistep history from this state.
+        add_counters();
+        detail::check_cv(CVodeReInit(mem, t, cv.y()), "CVodeReInit");
+        detail::check_cv(CVodeSetStopTime(mem, stops[stop]), "CVodeSetStopTime");
+      }
+    }
+  }
+  return finish(Status::kSuccess, "reached t_end");
+}
+
+// One call for every method.
+template <class Law>
+SimulationResult simulate(const Model& model, const Law& law, const Vec18& x0, double t0, double t1,
+                          const SimulationOptions& opt = {}) {
+  if (opt.method == Method::kCVODE) return integrate_cvode(model, law, x0, t0, t1, opt);
+  return integrate_fixed_step(model, law, x0, t0, t1, opt);
+}
+
+}  // namespace flexgait

@@ -1,0 +1,236 @@
+// Fixed-step integration of the 18-state model: forward Euler (the paper's, dt = 1e-5 s) and
+// classical RK4. The loop is templated on the torque law, uses fixed-size types only and
+// allocates nothing per step; samples, events and falls come from what f computes anyway.
+#pragma once
+
+#include "flexgait/integrators/simulation.hpp"
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <sstream>
+
+namespace flexgait {
+
+namespace detail {
+
+template <class Law> Vec18 rhs_monitored(const Model& model, const Law& law, const Vec18& x, double t, Monitor* mon) {
+  const Vec9 U = law.template torque<double>(x, t);
+  return state_derivative_unchecked<double>(model, x, U, mon);
+}
+
+// Cubic Hermite interpolant on [t0, t0 + h] from the states and derivatives at both ends.
+inline Vec18 hermite(const Vec18& x0, const Vec18& f0, const Vec18& x1, const Vec18& f1, double h, double s) {
+  const double s2 = s * s, s3 = s2 * s;
+  return (2 * s3 - 3 * s2 + 1) * x0 + (s3 - 2 * s2 + s) * h * f0 + (-2 * s3 + 3 * s2) * x1 + (s3 - s2) * h * f1;
+}
+
+inline std::array<double, 4> contact_heights(const Model& model, const Vec18& x) {
+  const ChainState<double> cs = chain_state<double>(model, x.head<kNq>(), x.tail<kNq>());
+  const ContactKinematics<double> k = contact_kinematics(model, cs);
+  return {k.position[0].y(), k.position[1].y(), k.position[2].y(), k.position[3].y()};
+}
+
+// Signed distance to the nearest fall criterion (negative once one holds), continuous in x.
+inline double fall_margin(const Model& model, const Vec18& x, const FallCriteria& c) {
+  double m = std::min(x(kY) - c.min_hat_height, c.max_tilt - std::abs(x(kTheta)));
+  if (c.knee_or_hip_contact) {
+    const BodyPoints<double> b = body_points<double>(model, x.head<kNq>());
+    m = std::min({m, b.hip.y(), b.knee[0].y(), b.knee[1].y()});
+  }
+  return m;
+}
+
+// Root of g(interp(s)) with a sign change on [0, 1], by bisection on the Hermite interpolant.
+template <class G> double locate(G&& g, double g0) {
+  double lo = 0.0, hi = 1.0;
+  for (int it = 0; it < 60 && hi - lo > 1e-13; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    const double gm = g(mid);
+    if ((gm < 0.0) == (g0 < 0.0)) lo = mid;
+    else hi = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+// Records touchdown/liftoff of each point and foot strike/off of each foot between two steps.
+struct ContactTracker {
+  bool in_contact[4] = {false, false, false, false};
+
+  void reset(const Monitor& m) {
+    for (int i = 0; i < 4; ++i) in_contact[i] = m.force[i].y() > 0.0;
+  }
+
+  template <class Interp>
+  void update(const Model& model, const Monitor& m, double t, double h, const Interp& interp, double t0,
+              const SimulationOptions& opt, std::vector<Event>& events) {
+    bool now[4];
+    bool any_change = false;
+    for (int i = 0; i < 4; ++i) {
+      now[i] = m.force[i].y() > 0.0;
+      any_change |= now[i] != in_contact[i];
+    }
+    if (!any_change) return;
+    const std::array<double, 4> y0 = contact_heights(model, interp(0.0));
+    struct Hit { double t; int point; };
+    Hit hits[4];
+    int n = 0;
+    for (int i = 0; i < 4; ++i) {
+      if (now[i] == in_contact[i]) continue;
+      const double g0 = y0[i] == 0.0 ? (now[i] ? 1e-300 : -1e-300) : y0[i];
+      const double s = locate([&](double s) { return contact_heights(model, interp(s))[i]; }, g0);
+      hits[n++] = {t + s * h, i};
+    }
+    std::sort(hits, hits + n, [](const Hit& a, const Hit& b) { return a.t < b.t; });
+    for (int k = 0; k < n; ++k) {
+      const int i = hits[k].point, foot = i / 2, other = 2 * foot + (1 - i % 2);
+      const bool foot_before = in_contact[i] || in_contact[other];
+      in_contact[i] = !in_contact[i];
+      const bool foot_after = in_contact[i] || in_contact[other];
+      const int cycle = cycle_index(hits[k].t, t0, opt);
+      if (!opt.record_events) continue;
+      events.push_back({hits[k].t, in_contact[i] ? EventKind::kTouchdown : EventKind::kLiftoff, i, foot, cycle, {}});
+      if (foot_before != foot_after)
+        events.push_back({hits[k].t, foot_after ? EventKind::kFootStrike : EventKind::kFootOff, i, foot, cycle, {}});
+    }
+  }
+};
+
+inline std::string divergence_message(const Vec18& x, double t) {
+  std::ostringstream s;
+  for (int i = 0; i < kNx; ++i) {
+    if (!std::isfinite(x(i)) || (i >= kNq && std::abs(x(i)) > kDivergenceSpeed)) {
+      s << "the simulation diverged at t = " << t << " s: " << state_name(i) << " = " << x(i);
+      return s.str();
+    }
+  }
+  return "the simulation diverged";
+}
+
+}  // namespace detail
+
+template <class Law>
+SimulationResult integrate_fixed_step(const Model& model, const Law& law, const Vec18& x0, double t0, double t1,
+                                      const SimulationOptions& opt) {
+  detail::validate_simulation(x0, t0, t1, opt);
+  const auto wall0 = std::chrono::steady_clock::now();
+  const bool rk4 = opt.method == Method::kRK4;
+  SimulationResult res;
+  const std::vector<double> samples = detail::sample_times(t0, t1, opt);
+  res.t.reserve(samples.size());
+  res.x.reserve(samples.size());
+  std::vector<double> stops;
+  for (double ts : switching_times(law, t0, t1))
+    if (ts > t0 && ts < t1) stops.push_back(ts);
+  std::sort(stops.begin(), stops.end());
+  stops.push_back(t1);
+
+  Monitor mon, mon_new;
+  Vec18 x = x0;
+  double t = t0;
+  Vec18 f = detail::rhs_monitored(model, law, x, t, &mon);
+  ++res.n_rhs;
+  detail::ContactTracker contacts;
+  contacts.reset(mon);
+  std::size_t k = 0;
+  auto finish = [&](Status st, std::string msg) {
+    res.status = st;
+    res.message = std::move(msg);
+    res.t_final = t;
+    res.x_final = x;
+    res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return res;
+  };
+  auto record_fall = [&](double tf, const char* why) {
+    res.fall_cycle = detail::cycle_index(tf, t0, opt);
+    if (opt.record_events) res.events.push_back({tf, EventKind::kFall, -1, -1, res.fall_cycle, why});
+    std::ostringstream s;
+    s << "fall at t = " << tf << " s (gait cycle " << res.fall_cycle << "): " << why;
+    return s.str();
+  };
+  if (const char* why = detail::fall_reason(x, mon, opt.fall)) {
+    const std::string msg = record_fall(t, why);
+    return finish(Status::kFall, msg);
+  }
+  while (k < samples.size() && samples[k] <= t) {
+    res.t.push_back(samples[k++]);
+    res.x.push_back(x);
+  }
+
+  std::size_t stop = 0;
+  double seg_start = t0;
+  long seg_steps = 0;
+  Vec18 x_new, f_new, f_end;
+  const double h_nominal = opt.dt;
+  while (t < t1) {
+    if (opt.max_steps > 0 && res.n_steps >= opt.max_steps) {
+      std::ostringstream s;
+      s << "max_steps (" << opt.max_steps << ") reached at t = " << t << " s";
+      return finish(Status::kSolverFailure, s.str());
+    }
+    const double next_stop = stops[stop];
+    const bool landing = next_stop - t <= h_nominal * (1.0 + 1e-9);
+    const double t_new = landing ? next_stop : seg_start + (seg_steps + 1) * h_nominal;
+    const double h = t_new - t;
+    // A switching time is approached from the left: evaluate the law just before it.
+    const bool at_switch = landing && next_stop < t1;
+    const double t_left = at_switch ? std::nextafter(t_new, -std::numeric_limits<double>::infinity()) : t_new;
+    if (rk4) {
+      const Vec18 k2 = detail::rhs_monitored(model, law, Vec18(x + 0.5 * h * f), t + 0.5 * h, nullptr);
+      const Vec18 k3 = detail::rhs_monitored(model, law, Vec18(x + 0.5 * h * k2), t + 0.5 * h, nullptr);
+      const Vec18 k4 = detail::rhs_monitored(model, law, Vec18(x + h * k3), t_left, nullptr);
+      x_new = x + (h / 6.0) * (f + 2.0 * (k2 + k3) + k4);
+      res.n_rhs += 3;
+    } else {
+      x_new = x + h * f;
+    }
+    ++res.n_steps;
+    if (detail::diverged(x_new)) return finish(Status::kDiverged, detail::divergence_message(x_new, t_new));
+    f_new = detail::rhs_monitored(model, law, x_new, t_new, &mon_new);
+    ++res.n_rhs;
+    f_end = f_new;
+    if (at_switch) {
+      f_end = detail::rhs_monitored(model, law, x_new, t_left, nullptr);
+      ++res.n_rhs;
+    }
+    auto interp = [&](double s) { return detail::hermite(x, f, x_new, f_end, h, s); };
+    const char* why = detail::fall_reason(x_new, mon_new, opt.fall);
+    double s_end = 1.0;  // the part of this step that happened: up to the fall, if one
+    if (why) {
+      const double g0 = detail::fall_margin(model, x, opt.fall);
+      if (g0 > 0.0) s_end = detail::locate([&](double s) { return detail::fall_margin(model, interp(s), opt.fall); }, g0);
+    }
+    const double t_cut = why ? t + s_end * h : t_new;
+    while (k < samples.size() && samples[k] <= t_cut) {
+      res.t.push_back(samples[k]);
+      res.x.push_back(samples[k] == t_new ? x_new : interp((samples[k] - t) / h));
+      ++k;
+    }
+    const std::size_t n_events = res.events.size();
+    contacts.update(model, mon_new, t, h, interp, t0, opt, res.events);
+    if (why) {
+      res.events.erase(std::remove_if(res.events.begin() + static_cast<long>(n_events), res.events.end(),
+                                      [&](const Event& e) { return e.t > t_cut; }),
+                       res.events.end());
+      x = s_end == 1.0 ? x_new : interp(s_end);
+      t = t_cut;
+      const std::string msg = record_fall(t, why);
+      return finish(Status::kFall, msg);
+    }
+    x = x_new;
+    f = f_new;
+    t = t_new;
+    if (landing) {
+      ++stop;
+      seg_start = t;
+      seg_steps = 0;
+    } else {
+      ++seg_steps;
+    }
+  }
+  return finish(Status::kSuccess, "reached t_end");
+}
+
+}  // namespace flexgait

@@ -1,0 +1,260 @@
+// pybind11 bindings: a thin layer over the C++ core. Shapes are checked here so that a wrong
+// array gets an error naming the argument; loops over batches release the GIL.
+#include <flexgait/flexgait.hpp>
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <sstream>
+
+namespace py = pybind11;
+using namespace flexgait;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+std::string shape_of(const Array& a) {
+  std::ostringstream s;
+  s << "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s << (i ? ", " : "") << a.shape(i);
+  s << (a.ndim() == 1 ? ",)" : ")");
+  return s.str();
+}
+
+// Number of rows of a batch of n-vectors: shape (n,) -> 0 (single), (N, n) -> N.
+py::ssize_t batch_rows(const Array& a, py::ssize_t n, const char* name) {
+  if (a.ndim() == 1 && a.shape(0) == n) return 0;
+  if (a.ndim() == 2 && a.shape(1) == n) return a.shape(0);
+  std::ostringstream s;
+  s << name << " must have shape (" << n << ",) or (N, " << n << "), got " << shape_of(a);
+  throw py::value_error(s.str());
+}
+
+template <int N> Eigen::Matrix<double, N, 1> vec(const Array& a, const char* name) {
+  if (!(a.ndim() == 1 && a.shape(0) == N)) {
+    std::ostringstream s;
+    s << name << " must have shape (" << N << ",), got " << shape_of(a);
+    throw py::value_error(s.str());
+  }
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data());
+}
+
+template <int N> Eigen::Map<const Eigen::Matrix<double, N, 1>> row(const Array& a, py::ssize_t i) {
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data() + i * N);
+}
+
+Array new_array(std::vector<py::ssize_t> shape) { return Array(shape); }
+
+Parameters parameters_from_kwargs(const Parameters& base, const py::kwargs& kw) {
+  Parameters p = base;
+  for (auto item : kw) p.set(py::cast<std::string>(item.first), py::cast<double>(item.second));
+  p.validate();
+  return p;
+}
+
+Vec9 gains_arg(const py::object& g, const char* name) {
+  if (py::isinstance<py::float_>(g) || py::isinstance<py::int_>(g)) {
+    const double v = py::cast<double>(g);
+    return gain_diagonal({v, v, v});
+  }
+  Array a = py::cast<Array>(g);
+  if (a.ndim() == 1 && a.shape(0) == 3) return gain_diagonal({a.at(0), a.at(1), a.at(2)});
+  if (a.ndim() == 1 && a.shape(0) == 9) return vec<9>(a, name);
+  throw py::value_error(std::string(name) + " must be a number, (ankle, knee, hip) or a 9-vector diagonal, got shape " + shape_of(a));
+}
+
+py::dict body_points_dict(const Model& m, const Array& q_in) {
+  const py::ssize_t n = batch_rows(q_in, 9, "q");
+  const py::ssize_t rows = n == 0 ? 1 : n;
+  const char* names[] = {"hat_com", "hip",        "hat_top",    "knee_left",       "knee_right",      "ankle_left",
+                         "ankle_right", "heel_left", "heel_right", "toe_left",   "toe_right",       "thigh_com_left",
+                         "thigh_com_right", "shank_com_left", "shank_com_right", "foot_com_left", "foot_com_right"};
+  constexpr int kPoints = 17;
+  std::vector<Array> out;
+  std::vector<double*> ptr;
+  for (int k = 0; k < kPoints; ++k) {
+    out.push_back(n == 0 ? new_array({2}) : new_array({n, 2}));
+    ptr.push_back(out.back().mutable_data());
+  }
+  for (py::ssize_t i = 0; i < rows; ++i) detail::require_finite(row<9>(q_in, i), "q", coordinate_name);
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < rows; ++i) {
+      const BodyPoints<double> b = body_points<double>(m, row<9>(q_in, i));
+      const Vec2 pts[kPoints] = {b.hat_com,      b.hip,           b.hat_top,      b.knee[0],     b.knee[1],
+                                 b.ankle[0],     b.ankle[1],      b.heel[0],      b.heel[1],     b.toe[0],
+                                 b.toe[1],       b.thigh_com[0],  b.thigh_com[1], b.shank_com[0], b.shank_com[1],
+                                 b.foot_com[0],  b.foot_com[1]};
+      for (int k = 0; k < kPoints; ++k) {
+        ptr[k][2 * i] = pts[k].x();
+        ptr[k][2 * i + 1] = pts[k].y();
+      }
+    }
+  }
+  py::dict d;
+  for (int k = 0; k < kPoints; ++k) d[names[k]] = out[k];
+  return d;
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, mod) {
+  mod.doc() = "flexgait C++ core (see the flexgait package for documentation)";
+  mod.attr("__version__") = kVersion;
+  mod.def("sundials_version", &sundials_version, "Version of the linked SUNDIALS (CVODE/CVODES).");
+
+  py::class_<Parameters> params(mod, "Parameters");
+  params.def(py::init([](const py::kwargs& kw) { return parameters_from_kwargs(Parameters{}, kw); }))
+      .def("validate", &Parameters::validate)
+      .def("get", &Parameters::get, py::arg("name"))
+      .def("set", &Parameters::set, py::arg("name"), py::arg("value"))
+      .def("replace", [](const Parameters& p, const py::kwargs& kw) { return parameters_from_kwargs(p, kw); })
+      .def("to_json", &parameters_to_json)
+      .def_static("from_json_text", &parameters_from_json, py::arg("text"), py::arg("origin") = "<string>")
+      .def_static("load_json", &load_parameters, py::arg("path"))
+      .def("__eq__", [](const Parameters& a, const Parameters& b) {
+        for (const auto& i : parameter_info())
+          if (a.get(i.name) != b.get(i.name)) return false;
+        return true;
+      })
+      .def(py::pickle([](const Parameters& p) { return parameters_to_json(p); },
+                      [](const std::string& s) { return parameters_from_json(s); }));
+#define FLEXGAIT_BIND_FIELD(name, def, unit, sym, rule, doc) \
+  params.def_readwrite(#name, &Parameters::name, doc " [" unit "]");
+  FLEXGAIT_PARAMETER_LIST(FLEXGAIT_BIND_FIELD)
+#undef FLEXGAIT_BIND_FIELD
+
+  mod.def("parameter_info", []() {
+    py::list out;
+    for (const auto& i : parameter_info()) {
+      py::dict d;
+      d["name"] = i.name;
+      d["default"] = i.default_value;
+      d["unit"] = i.unit;
+      d["paper_symbol"] = i.paper_symbol;
+      d["rule"] = i.rule;
+      d["description"] = i.description;
+      out.append(d);
+    }
+    return out;
+  });
+
+  py::class_<Model>(mod, "Model")
+      .def(py::init([](const Parameters& p) { return Model(p); }), py::arg("parameters"))
+      .def_property_readonly("parameters", &Model::parameters)
+      .def_property_readonly("total_mass", &Model::total_mass)
+      .def_property_readonly("body_weight", &Model::body_weight)
+      .def_property_readonly("toe_forward", [](const Model& m) { return m.toe_forward_; })
+      .def(py::pickle([](const Model& m) { return parameters_to_json(m.parameters()); },
+                      [](const std::string& s) { return Model(parameters_from_json(s)); }));
+
+  mod.def("mass_matrix", [](const Model& m, const Array& q) { return mass_matrix<double>(m, vec<9>(q, "q")); },
+          py::arg("model"), py::arg("q"));
+  mod.def("coriolis", [](const Model& m, const Array& q, const Array& w) {
+    return coriolis<double>(m, vec<9>(q, "q"), vec<9>(w, "omega"));
+  }, py::arg("model"), py::arg("q"), py::arg("omega"));
+  mod.def("gravity", [](const Model& m, const Array& q) { return gravity<double>(m, vec<9>(q, "q")); },
+          py::arg("model"), py::arg("q"));
+  mod.def("ground_reaction", [](const Model& m, const Array& q, const Array& w) {
+    return ground_reaction<double>(m, vec<9>(q, "q"), vec<9>(w, "omega"));
+  }, py::arg("model"), py::arg("q"), py::arg("omega"));
+  mod.def("forward_dynamics", [](const Model& m, const Array& q, const Array& w, const Array& U) {
+    return forward_dynamics<double>(m, vec<9>(q, "q"), vec<9>(w, "omega"), vec<9>(U, "U"));
+  }, py::arg("model"), py::arg("q"), py::arg("omega"), py::arg("U"));
+  mod.def("inverse_dynamics", [](const Model& m, const Array& q, const Array& w, const Array& qdd) {
+    return inverse_dynamics<double>(m, vec<9>(q, "q"), vec<9>(w, "omega"), vec<9>(qdd, "qdd"));
+  }, py::arg("model"), py::arg("q"), py::arg("omega"), py::arg("qdd"));
+  mod.def("center_of_mass", [](const Model& m, const Array& q) { return center_of_mass<double>(m, vec<9>(q, "q")); },
+          py::arg("model"), py::arg("q"));
+  mod.def("standing_state", [](const Model& m, const py::object& q) {
+    return standing_state(m, q.is_none() ? Vec9(Vec9::Zero()) : vec<9>(py::cast<Array>(q), "q"));
+  }, py::arg("model"), py::arg("q") = py::none());
+  mod.def("body_points", &body_points_dict, py::arg("model"), py::arg("q"));
+
+  mod.def("contact_points", [](const Model& m, const Array& q, const Array& w) {
+    Eigen::Matrix<double, 4, 2> pos, vel;
+    const Vec9 qv = vec<9>(q, "q"), wv = vec<9>(w, "omega");
+    detail::require_finite(qv, "q", coordinate_name);
+    detail::require_finite(wv, "omega", coordinate_name);
+    contact_points<double>(m, qv, wv, pos, vel);
+    return py::make_tuple(pos, vel);
+  }, py::arg("model"), py::arg("q"), py::arg("omega"));
+
+  mod.def("contact_forces", [](const Model& m, const Array& q, const Array& w) {
+    const py::ssize_t n = batch_rows(q, 9, "q");
+    if (batch_rows(w, 9, "omega") != n) throw py::value_error("q and omega must have the same shape");
+    const py::ssize_t rows = n == 0 ? 1 : n;
+    Array out = n == 0 ? new_array({4, 2}) : new_array({n, 4, 2});
+    double* o = out.mutable_data();
+    {
+      py::gil_scoped_release release;
+      for (py::ssize_t i = 0; i < rows; ++i) {
+        const ContactForces F = contact_forces<double>(m, row<9>(q, i), row<9>(w, i));
+        for (int c = 0; c < 4; ++c) {
+          o[8 * i + 2 * c] = F(c, 0);
+          o[8 * i + 2 * c + 1] = F(c, 1);
+        }
+      }
+    }
+    return out;
+  }, py::arg("model"), py::arg("q"), py::arg("omega"));
+
+  mod.def("state_derivative", [](const Model& m, const Array& x, const Array& U) {
+    const py::ssize_t n = batch_rows(x, 18, "x");
+    if (batch_rows(U, 9, "U") != n) throw py::value_error("x and U must both be single or both batches of the same length");
+    const py::ssize_t rows = n == 0 ? 1 : n;
+    Array out = n == 0 ? new_array({18}) : new_array({n, 18});
+    double* o = out.mutable_data();
+    {
+      py::gil_scoped_release release;
+      for (py::ssize_t i = 0; i < rows; ++i)
+        Eigen::Map<Vec18>(o + 18 * i) = state_derivative<double>(m, row<18>(x, i), row<9>(U, i));
+    }
+    return out;
+  }, py::arg("model"), py::arg("x"), py::arg("U"));
+
+  mod.def("state_jacobian", [](const Model& m, const Array& x, const Array& U, const py::object& dU) {
+    Mat9x18 dUdx = Mat9x18::Zero();
+    if (!dU.is_none()) {
+      Array a = py::cast<Array>(dU);
+      if (!(a.ndim() == 2 && a.shape(0) == 9 && a.shape(1) == 18))
+        throw py::value_error("dU_dx must have shape (9, 18), got " + shape_of(a));
+      dUdx = Eigen::Map<const Eigen::Matrix<double, 9, 18, Eigen::RowMajor>>(a.data());
+    }
+    return state_jacobian(m, vec<18>(x, "x"), vec<9>(U, "U"), dUdx);
+  }, py::arg("model"), py::arg("x"), py::arg("U"), py::arg("dU_dx") = py::none());
+
+  py::class_<PDControl>(mod, "PDControl")
+      .def(py::init([](const Array& q_ref, const py::object& P, const py::object& D, const py::object& u_ff,
+                       const py::object& omega_ref) {
+             PDControl law;
+             law.q_ref = vec<9>(q_ref, "q_ref");
+             law.P = gains_arg(P, "P");
+             law.D = gains_arg(D, "D");
+             if (!u_ff.is_none()) law.u_ff = vec<9>(py::cast<Array>(u_ff), "u_ff");
+             if (!omega_ref.is_none()) law.omega_ref = vec<9>(py::cast<Array>(omega_ref), "omega_ref");
+             for (const Vec9* v : {&law.q_ref, &law.P, &law.D, &law.u_ff, &law.omega_ref})
+               detail::require_finite(*v, "PDControl argument", coordinate_name);
+             return law;
+           }),
+           py::arg("q_ref"), py::arg("P"), py::arg("D"), py::arg("u_ff") = py::none(), py::arg("omega_ref") = py::none())
+      .def_readonly("q_ref", &PDControl::q_ref)
+      .def_readonly("omega_ref", &PDControl::omega_ref)
+      .def_readonly("u_ff", &PDControl::u_ff)
+      .def_readonly("P", &PDControl::P)
+      .def_readonly("D", &PDControl::D)
+      .def("torque", [](const PDControl& law, const Array& x, double t) {
+        const Vec18 xv = vec<18>(x, "x");
+        return Vec9(law.torque<double>(xv, t));
+      }, py::arg("x"), py::arg("t") = 0.0);
+
+  mod.def("rhs", [](const Model& m, const PDControl& law, const Array& x, double t) {
+    return rhs<double>(m, law, vec<18>(x, "x"), t);
+  }, py::arg("model"), py::arg("law"), py::arg("x"), py::arg("t") = 0.0);
+  mod.def("rhs_jacobian", [](const Model& m, const PDControl& law, const Array& x, double t) {
+    return rhs_jacobian(m, law, vec<18>(x, "x"), t);
+  }, py::arg("model"), py::arg("law"), py::arg("x"), py::arg("t") = 0.0);
+}

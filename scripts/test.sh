@@ -1,0 +1,32 @@
+#!/usr/bin/env bash
+# Every test: C++ (Release and ASan+UBSan), the installed CMake package with the example app,
+# the wheel in a fresh virtual environment, and pytest.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+JOBS=${JOBS:-2}
+bash scripts/setup.sh
+
+echo "== C++: Release build and Catch2 tests"
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLEXGAIT_BENCH_PINOCCHIO=OFF -DCMAKE_INSTALL_PREFIX="$ROOT/build/install" >/dev/null
+cmake --build build/release -j "$JOBS"
+ctest --test-dir build/release --output-on-failure
+
+echo "== C++: AddressSanitizer + UndefinedBehaviorSanitizer"
+cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLEXGAIT_SANITIZE=ON -DFLEXGAIT_BUILD_BENCH=OFF >/dev/null
+cmake --build build/sanitize -j "$JOBS"
+ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+  ctest --test-dir build/sanitize --output-on-failure
+
+echo "== C++ package: install, then build and run examples/standalone against it"
+cmake --install build/release >/dev/null
+cmake -S examples/standalone -B build/example -G Ninja -DCMAKE_PREFIX_PATH="$ROOT/build/install" >/dev/null
+cmake --build build/example
+./build/example/flexgait_example
+
+echo "== Python: wheel into a fresh virtual environment, then pytest"
+rm -rf build/venv
+python3 -m venv build/venv
+build/venv/bin/python -m pip install -q --disable-pip-version-check ".[test]"
+(cd /tmp && "$ROOT/build/venv/bin/python" -c "import flexgait, sys; print('import flexgait', flexgait.__version__, 'from', flexgait.__file__)")
+build/venv/bin/python -m pytest -q -p no:cacheprovider tests/python

@@ -1,0 +1,13 @@
+find_package(Catch2 2 REQUIRED)
+add_executable(flexgait_tests
+  main.cpp
+  test_parameters.cpp
+  test_kinematics.cpp
+  test_dynamics.cpp
+  test_contact.cpp
+  test_jacobian.cpp
+  test_errors.cpp
+)
+target_link_libraries(flexgait_tests PRIVATE flexgait::flexgait Catch2::Catch2)
+target_compile_definitions(flexgait_tests PRIVATE FLEXGAIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")
+add_test(NAME flexgait_tests COMMAND flexgait_tests)
