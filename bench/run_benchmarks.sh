@@ -55,6 +55,12 @@ printf 'repetitions: %s (median real time per call)\n' "$reps"
 printf '  %-40s %10s ns\n' "f(x, t), PD + contact (bench_rhs)" "$(median_ns rhs BM_rhs_pd_contact)"
 printf '  %-40s %10s ns\n' "one Euler step (bench_rhs)" "$(median_ns rhs BM_euler_step)"
 
+if [[ -x $build/bench/bench_simulate ]]; then
+  echo
+  "$build/bench/bench_simulate" 3
+  echo
+fi
+
 if [[ -x $bench_pin ]]; then
   run pin "$bench_pin" "$@"
   printf '  %-40s %10s ns\n' "Pinocchio ABA (bench_pinocchio)" "$(median_ns pin BM_pinocchio_aba)"

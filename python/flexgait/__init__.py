@@ -19,7 +19,7 @@ from typing import Any, Mapping
 import numpy as np
 
 from . import _core
-from ._core import Model, Parameters, PDControl, parameter_info, sundials_version
+from ._core import Event, FallCriteria, Model, Parameters, PDControl, SimulationResult, parameter_info, sundials_version
 
 __version__ = _core.__version__
 
@@ -32,7 +32,7 @@ __all__ = [
     "sundials_version", "load_parameters", "make_model", "mass_matrix", "coriolis", "gravity",
     "ground_reaction", "contact_forces", "contact_points", "forward_dynamics", "inverse_dynamics",
     "state_derivative", "state_jacobian", "rhs", "rhs_jacobian", "body_points", "center_of_mass",
-    "standing_state",
+    "standing_state", "simulate", "FallCriteria", "Event", "SimulationResult",
 ]
 
 
@@ -178,3 +178,50 @@ def standing_state(model: Model, q=None) -> np.ndarray:
     """Quiet standing: the posture of ``q`` (default upright, joints at 0) at the height where
     the vertical contact forces carry the body weight, zero velocity. Shape (18,)."""
     return _core.standing_state(model, q)
+
+
+def simulate(model: Model, x0, t_span, law: PDControl, method: str = "euler", *, t_eval=None, dt: float = 1e-5,
+             rtol: float = 1e-8, atol: float = 1e-10, sample_dt: float = 1e-3, max_steps: int = 0,
+             max_step: float = 0.0, fall: FallCriteria | None = None, cycle_period: float = 1.135,
+             phase0: float = 0.0, record_events: bool = True) -> SimulationResult:
+    """Integrate dx/dt = f(x, t) with the torque law ``law`` from ``x0`` over ``t_span``.
+
+    Parameters
+    ----------
+    method : "euler" (the paper's, fixed ``dt``), "rk4" (fixed ``dt``) or "cvode" (BDF with the
+        exact Jacobian, tolerances ``rtol``/``atol``, largest step ``max_step`` s if > 0).
+    t_eval : sample times (s), sorted, inside ``t_span``. If None, every ``sample_dt`` s
+        (``sample_dt <= 0``: no samples; ``t_final``/``x_final`` are always set).
+        Samples between steps are cubic Hermite interpolants (CVODE: its own interpolant).
+    dt : fixed step (s), default 1e-5 as in the paper.
+    max_steps : fixed step: stop after this many steps (0: no limit); CVODE: internal steps
+        between outputs (0: 100000).
+    fall : FallCriteria (HAT CoM height, HAT tilt, knee or hip at the ground); a fall ends
+        the run with status "fall", its time and gait-cycle index.
+    cycle_period, phase0 : gait period T (s) and the phase (cycles) at t_start, for the
+        cycle index of events: floor(phase0 + (t - t_start) / T).
+
+    Returns a SimulationResult: ``t`` (N,), ``x`` (N, 18), ``y`` (18, N) as in
+    scipy.integrate.solve_ivp, ``events`` (touchdown / liftoff of each point, foot_strike /
+    foot_off of each foot, fall), ``t_final``, ``x_final``, ``status`` ("success", "fall",
+    "diverged", "solver_failure"), ``message``, ``success``, ``fall_cycle`` and counters
+    ``n_steps``, ``n_rhs``, ``n_jacobian``, ``wall_time`` (s). The GIL is released while it runs.
+    """
+    return _core.simulate(model, x0, tuple(t_span), law, method, t_eval, dt, rtol, atol, sample_dt, max_steps,
+                          max_step, fall, cycle_period, phase0, record_events)
+
+
+SimulationResult.y = property(lambda self: self.x.T, doc="sampled states, shape (18, N), as solve_ivp's y")
+SimulationResult.__repr__ = lambda self: (
+    f"SimulationResult(status='{self.status}', t_final={self.t_final:.6g}, samples={len(self.t)}, "
+    f"events={len(self.events)}, n_steps={self.n_steps}, n_rhs={self.n_rhs}, wall_time={self.wall_time:.3g} s, "
+    f"message='{self.message}')")
+
+
+def _event_times(self: SimulationResult, kind: str, point: str | None = None, foot: str | None = None) -> np.ndarray:
+    """Times (s) of the events of one kind, optionally of one contact point or foot."""
+    return np.array([e.t for e in self.events if e.kind == kind and (point is None or e.point == point)
+                     and (foot is None or e.foot == foot)])
+
+
+SimulationResult.event_times = _event_times

@@ -251,6 +251,101 @@ PYBIND11_MODULE(_core, mod) {
         return Vec9(law.torque<double>(xv, t));
       }, py::arg("x"), py::arg("t") = 0.0);
 
+  py::class_<FallCriteria>(mod, "FallCriteria")
+      .def(py::init([](double min_hat_height, double max_tilt, bool knee_or_hip_contact, bool enabled) {
+             return FallCriteria{min_hat_height, max_tilt, knee_or_hip_contact, enabled};
+           }),
+           py::arg("min_hat_height") = FallCriteria{}.min_hat_height, py::arg("max_tilt") = FallCriteria{}.max_tilt,
+           py::arg("knee_or_hip_contact") = true, py::arg("enabled") = true)
+      .def_readwrite("min_hat_height", &FallCriteria::min_hat_height, "HAT CoM height below which the body has fallen [m]")
+      .def_readwrite("max_tilt", &FallCriteria::max_tilt, "|theta| beyond which the body has fallen [rad]")
+      .def_readwrite("knee_or_hip_contact", &FallCriteria::knee_or_hip_contact, "a knee or the hip at the ground is a fall")
+      .def_readwrite("enabled", &FallCriteria::enabled)
+      .def("__repr__", [](const FallCriteria& c) {
+        std::ostringstream s;
+        s << "FallCriteria(min_hat_height=" << c.min_hat_height << ", max_tilt=" << c.max_tilt
+          << ", knee_or_hip_contact=" << (c.knee_or_hip_contact ? "True" : "False") << ", enabled=" << (c.enabled ? "True" : "False") << ")";
+        return s.str();
+      });
+
+  py::class_<Event>(mod, "Event")
+      .def_readonly("t", &Event::t, "time [s]")
+      .def_property_readonly("kind", [](const Event& e) { return std::string(event_kind_name(e.kind)); })
+      .def_property_readonly("point", [](const Event& e) { return e.point < 0 ? py::object(py::none()) : py::object(py::str(contact_name(e.point))); })
+      .def_property_readonly("foot", [](const Event& e) {
+        return e.foot < 0 ? py::object(py::none()) : py::object(py::str(e.foot == kLeft ? "left" : "right"));
+      })
+      .def_readonly("cycle", &Event::cycle, "gait-cycle index")
+      .def_readonly("detail", &Event::detail)
+      .def("__repr__", [](const Event& e) {
+        std::ostringstream s;
+        s << "Event(t=" << e.t << ", kind='" << event_kind_name(e.kind) << "'";
+        if (e.point >= 0) s << ", point='" << contact_name(e.point) << "'";
+        s << ", cycle=" << e.cycle;
+        if (!e.detail.empty()) s << ", detail='" << e.detail << "'";
+        s << ")";
+        return s.str();
+      });
+
+  py::class_<SimulationResult>(mod, "SimulationResult")
+      .def_property_readonly("t", [](const SimulationResult& r) {
+        Array a = new_array({static_cast<py::ssize_t>(r.t.size())});
+        std::copy(r.t.begin(), r.t.end(), a.mutable_data());
+        return a;
+      }, "sample times [s], shape (N,)")
+      .def_property_readonly("x", [](const SimulationResult& r) {
+        Array a = new_array({static_cast<py::ssize_t>(r.x.size()), 18});
+        for (std::size_t i = 0; i < r.x.size(); ++i) Eigen::Map<Vec18>(a.mutable_data() + 18 * i) = r.x[i];
+        return a;
+      }, "sampled states, shape (N, 18)")
+      .def_readonly("events", &SimulationResult::events)
+      .def_readonly("t_final", &SimulationResult::t_final)
+      .def_readonly("x_final", &SimulationResult::x_final)
+      .def_property_readonly("status", [](const SimulationResult& r) { return std::string(status_name(r.status)); })
+      .def_property_readonly("status_code", [](const SimulationResult& r) { return static_cast<int>(r.status); })
+      .def_readonly("message", &SimulationResult::message)
+      .def_readonly("fall_cycle", &SimulationResult::fall_cycle)
+      .def_readonly("n_steps", &SimulationResult::n_steps)
+      .def_readonly("n_rhs", &SimulationResult::n_rhs)
+      .def_readonly("n_jacobian", &SimulationResult::n_jacobian)
+      .def_readonly("n_error_test_failures", &SimulationResult::n_error_test_failures)
+      .def_readonly("n_nonlinear_iterations", &SimulationResult::n_nonlinear_iterations)
+      .def_readonly("wall_time", &SimulationResult::wall_time)
+      .def_property_readonly("success", &SimulationResult::success);
+
+  mod.def("simulate", [](const Model& m, const Array& x0, const py::object& t_span, const PDControl& law, const std::string& method,
+                         const py::object& t_eval, double dt, double rtol, double atol, double sample_dt, long max_steps,
+                         double max_step, const py::object& fall, double cycle_period, double phase0, bool record_events) {
+    SimulationOptions o;
+    if (method == "euler") o.method = Method::kEuler;
+    else if (method == "rk4") o.method = Method::kRK4;
+    else if (method == "cvode") o.method = Method::kCVODE;
+    else throw py::value_error("method must be 'euler', 'rk4' or 'cvode', got '" + method + "'");
+    const auto span = py::cast<std::vector<double>>(t_span);
+    if (span.size() != 2) throw py::value_error("t_span must be (t_start, t_end)");
+    if (!t_eval.is_none()) {
+      Array te = py::cast<Array>(t_eval);
+      if (te.ndim() != 1) throw py::value_error("t_eval must be a 1-D array of times, got shape " + shape_of(te));
+      o.t_eval.assign(te.data(), te.data() + te.shape(0));
+    }
+    o.dt = dt;
+    o.rtol = rtol;
+    o.atol = atol;
+    o.sample_dt = sample_dt;
+    o.max_steps = max_steps;
+    o.max_step = max_step;
+    if (!fall.is_none()) o.fall = py::cast<FallCriteria>(fall);
+    o.cycle_period = cycle_period;
+    o.phase0 = phase0;
+    o.record_events = record_events;
+    const Vec18 x = vec<18>(x0, "x0");
+    py::gil_scoped_release release;
+    return simulate(m, law, x, span[0], span[1], o);
+  }, py::arg("model"), py::arg("x0"), py::arg("t_span"), py::arg("law"), py::arg("method") = "euler",
+     py::arg("t_eval") = py::none(), py::arg("dt") = 1e-5, py::arg("rtol") = 1e-8, py::arg("atol") = 1e-10,
+     py::arg("sample_dt") = 1e-3, py::arg("max_steps") = 0, py::arg("max_step") = 0.0, py::arg("fall") = py::none(),
+     py::arg("cycle_period") = 1.135, py::arg("phase0") = 0.0, py::arg("record_events") = true);
+
   mod.def("rhs", [](const Model& m, const PDControl& law, const Array& x, double t) {
     return rhs<double>(m, law, vec<18>(x, "x"), t);
   }, py::arg("model"), py::arg("law"), py::arg("x"), py::arg("t") = 0.0);

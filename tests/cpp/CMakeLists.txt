@@ -7,6 +7,7 @@ add_executable(flexgait_tests
   test_contact.cpp
   test_jacobian.cpp
   test_errors.cpp
+  test_integrators.cpp
 )
 target_link_libraries(flexgait_tests PRIVATE flexgait::flexgait Catch2::Catch2)
 target_compile_definitions(flexgait_tests PRIVATE FLEXGAIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

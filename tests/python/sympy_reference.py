@@ -57,7 +57,7 @@ PARAMETER_DEFAULTS = {
     "contact_damping": 5.0,
     "contact_smoothing": 0.01,
     "friction_coefficient": 1.0,
-    "friction_velocity": 0.01,
+    "friction_velocity": 0.02,
 }
 
 # Parameters that enter the symbolic (kinematic / inertial / gravity) part.

@@ -54,7 +54,7 @@ PARAMETER_SETS = {
         "contact_damping": 3.0,
         "contact_smoothing": 0.02,
         "friction_coefficient": 0.8,
-        "friction_velocity": 0.02,
+        "friction_velocity": 0.03,
     },
 }
 
@@ -263,7 +263,8 @@ def test_reference_contact_law():
     z = 1 - 5.0 * -0.1
     fy = 1e9 * 0.003 ** 3 * 0.5 * (z + np.sqrt(z * z + 1e-4))
     assert F[1, 1] == pytest.approx(fy, rel=1e-14)
-    assert F[1, 0] == pytest.approx(-fy * 2.0 / np.sqrt(5.0), rel=1e-14)
+    r = 0.02 / p["friction_velocity"]
+    assert F[1, 0] == pytest.approx(-fy * r / np.sqrt(1.0 + r * r), rel=1e-14)
     assert F[2, 0] > 0
 
 

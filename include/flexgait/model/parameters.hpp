@@ -34,7 +34,7 @@ namespace flexgait {
   X(contact_damping, 5.0, "s/m", "-", nonnegative, "Hunt-Crossley damping c of the vertical law") \
   X(contact_smoothing, 0.01, "1", "-", positive, "width of the smooth positive part of (1 - c v)") \
   X(friction_coefficient, 1.0, "1", "-", nonnegative, "Coulomb friction coefficient mu")        \
-  X(friction_velocity, 0.01, "m/s", "-", positive, "slip speed v0 of the smooth friction law")
+  X(friction_velocity, 0.02, "m/s", "-", positive, "slip speed v0 of the smooth friction law")
 
 struct Parameters {
 #define FLEXGAIT_DECLARE_FIELD(name, def, unit, sym, rule, doc) double name = def;
