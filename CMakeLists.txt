@@ -31,8 +31,14 @@ find_package(nlohmann_json 3 REQUIRED)
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/flexgait/version.hpp @ONLY)
 
 add_library(flexgait
+  src/floquet.cpp
+  src/fourier.cpp
+  src/joint_reference.cpp
   src/model.cpp
   src/parameters.cpp
+  src/periodic_orbit.cpp
+  src/provisional.cpp
+  src/reference_cycle.cpp
   src/simulation.cpp
   src/standing.cpp
   src/sundials_info.cpp
@@ -80,7 +86,7 @@ endif()
 if(FLEXGAIT_BUILD_PYTHON)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_core MODULE python/src/bindings.cpp)
+  pybind11_add_module(_core MODULE python/src/bindings.cpp python/src/bind_gait.cpp)
   target_link_libraries(_core PRIVATE flexgait::flexgait)
   install(TARGETS _core LIBRARY DESTINATION flexgait)
 endif()

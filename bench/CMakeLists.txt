@@ -3,6 +3,8 @@ add_executable(bench_rhs bench_rhs.cpp)
 target_link_libraries(bench_rhs PRIVATE flexgait::flexgait benchmark::benchmark)
 add_executable(bench_simulate bench_simulate.cpp)
 target_link_libraries(bench_simulate PRIVATE flexgait::flexgait)
+add_executable(bench_floquet bench_floquet.cpp)
+target_link_libraries(bench_floquet PRIVATE flexgait::flexgait)
 
 option(FLEXGAIT_BENCH_PINOCCHIO "Build bench_pinocchio when Pinocchio is found" ON)
 if(NOT FLEXGAIT_BENCH_PINOCCHIO)

@@ -60,6 +60,10 @@ if [[ -x $build/bench/bench_simulate ]]; then
   "$build/bench/bench_simulate" 3
   echo
 fi
+if [[ -x $build/bench/bench_floquet ]]; then
+  "$build/bench/bench_floquet"
+  echo
+fi
 
 if [[ -x $bench_pin ]]; then
   run pin "$bench_pin" "$@"

@@ -1,8 +1,12 @@
 #!/usr/bin/env bash
-# The main job: set up, install the Python package, run the demo (for now: the default model
-# standing still; later issues turn this into the paper's reproduction).
+# The main job: set up, install the Python package, show the default model standing still, then
+# run the desired-gait machinery (constraint-model orbit, x_r, U_ff, checks, figures in figures/)
+# on the provisional reference. Later issues turn this into the paper's reproduction.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 python3 -m pip install -q --disable-pip-version-check --no-build-isolation .
+out=$PWD/figures
 cd /tmp && python3 -m flexgait.demo "$@"
+echo
+python3 -m flexgait.reference_report --figures "$out/reference"

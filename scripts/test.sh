@@ -13,7 +13,8 @@ cmake --build build/release -j "$JOBS"
 ctest --test-dir build/release --output-on-failure
 
 echo "== C++: AddressSanitizer + UndefinedBehaviorSanitizer"
-cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFLEXGAIT_SANITIZE=ON -DFLEXGAIT_BUILD_BENCH=OFF >/dev/null
+# -O1: the sanitizers need no more, and the AD-heavy tests compile three times faster.
+cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DFLEXGAIT_SANITIZE=ON -DFLEXGAIT_BUILD_BENCH=OFF >/dev/null
 cmake --build build/sanitize -j "$JOBS"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build/sanitize --output-on-failure

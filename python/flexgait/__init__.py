@@ -225,3 +225,6 @@ def _event_times(self: SimulationResult, kind: str, point: str | None = None, fo
 
 
 SimulationResult.event_times = _event_times
+
+
+from . import floquet, gait  # noqa: E402  (flexgait.gait: the desired gait; flexgait.floquet: stability)

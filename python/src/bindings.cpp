@@ -1,52 +1,9 @@
 // pybind11 bindings: a thin layer over the C++ core. Shapes are checked here so that a wrong
 // array gets an error naming the argument; loops over batches release the GIL.
-#include <flexgait/flexgait.hpp>
+#include "common.hpp"
 
-#include <pybind11/eigen.h>
-#include <pybind11/numpy.h>
-#include <pybind11/pybind11.h>
-#include <pybind11/stl.h>
-
-#include <sstream>
-
-namespace py = pybind11;
-using namespace flexgait;
-
+namespace flexgait_py {
 namespace {
-
-using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
-
-std::string shape_of(const Array& a) {
-  std::ostringstream s;
-  s << "(";
-  for (py::ssize_t i = 0; i < a.ndim(); ++i) s << (i ? ", " : "") << a.shape(i);
-  s << (a.ndim() == 1 ? ",)" : ")");
-  return s.str();
-}
-
-// Number of rows of a batch of n-vectors: shape (n,) -> 0 (single), (N, n) -> N.
-py::ssize_t batch_rows(const Array& a, py::ssize_t n, const char* name) {
-  if (a.ndim() == 1 && a.shape(0) == n) return 0;
-  if (a.ndim() == 2 && a.shape(1) == n) return a.shape(0);
-  std::ostringstream s;
-  s << name << " must have shape (" << n << ",) or (N, " << n << "), got " << shape_of(a);
-  throw py::value_error(s.str());
-}
-
-template <int N> Eigen::Matrix<double, N, 1> vec(const Array& a, const char* name) {
-  if (!(a.ndim() == 1 && a.shape(0) == N)) {
-    std::ostringstream s;
-    s << name << " must have shape (" << N << ",), got " << shape_of(a);
-    throw py::value_error(s.str());
-  }
-  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data());
-}
-
-template <int N> Eigen::Map<const Eigen::Matrix<double, N, 1>> row(const Array& a, py::ssize_t i) {
-  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data() + i * N);
-}
-
-Array new_array(std::vector<py::ssize_t> shape) { return Array(shape); }
 
 Parameters parameters_from_kwargs(const Parameters& base, const py::kwargs& kw) {
   Parameters p = base;
@@ -55,16 +12,6 @@ Parameters parameters_from_kwargs(const Parameters& base, const py::kwargs& kw) 
   return p;
 }
 
-Vec9 gains_arg(const py::object& g, const char* name) {
-  if (py::isinstance<py::float_>(g) || py::isinstance<py::int_>(g)) {
-    const double v = py::cast<double>(g);
-    return gain_diagonal({v, v, v});
-  }
-  Array a = py::cast<Array>(g);
-  if (a.ndim() == 1 && a.shape(0) == 3) return gain_diagonal({a.at(0), a.at(1), a.at(2)});
-  if (a.ndim() == 1 && a.shape(0) == 9) return vec<9>(a, name);
-  throw py::value_error(std::string(name) + " must be a number, (ankle, knee, hip) or a 9-vector diagonal, got shape " + shape_of(a));
-}
 
 py::dict body_points_dict(const Model& m, const Array& q_in) {
   const py::ssize_t n = batch_rows(q_in, 9, "q");
@@ -99,7 +46,11 @@ py::dict body_points_dict(const Model& m, const Array& q_in) {
   return d;
 }
 
+
 }  // namespace
+}  // namespace flexgait_py
+
+using namespace flexgait_py;
 
 PYBIND11_MODULE(_core, mod) {
   mod.doc() = "flexgait C++ core (see the flexgait package for documentation)";
@@ -313,43 +264,24 @@ PYBIND11_MODULE(_core, mod) {
       .def_readonly("wall_time", &SimulationResult::wall_time)
       .def_property_readonly("success", &SimulationResult::success);
 
-  mod.def("simulate", [](const Model& m, const Array& x0, const py::object& t_span, const PDControl& law, const std::string& method,
-                         const py::object& t_eval, double dt, double rtol, double atol, double sample_dt, long max_steps,
-                         double max_step, const py::object& fall, double cycle_period, double phase0, bool record_events) {
-    SimulationOptions o;
-    if (method == "euler") o.method = Method::kEuler;
-    else if (method == "rk4") o.method = Method::kRK4;
-    else if (method == "cvode") o.method = Method::kCVODE;
-    else throw py::value_error("method must be 'euler', 'rk4' or 'cvode', got '" + method + "'");
-    const auto span = py::cast<std::vector<double>>(t_span);
-    if (span.size() != 2) throw py::value_error("t_span must be (t_start, t_end)");
-    if (!t_eval.is_none()) {
-      Array te = py::cast<Array>(t_eval);
-      if (te.ndim() != 1) throw py::value_error("t_eval must be a 1-D array of times, got shape " + shape_of(te));
-      o.t_eval.assign(te.data(), te.data() + te.shape(0));
-    }
-    o.dt = dt;
-    o.rtol = rtol;
-    o.atol = atol;
-    o.sample_dt = sample_dt;
-    o.max_steps = max_steps;
-    o.max_step = max_step;
-    if (!fall.is_none()) o.fall = py::cast<FallCriteria>(fall);
-    o.cycle_period = cycle_period;
-    o.phase0 = phase0;
-    o.record_events = record_events;
-    const Vec18 x = vec<18>(x0, "x0");
-    py::gil_scoped_release release;
-    return simulate(m, law, x, span[0], span[1], o);
-  }, py::arg("model"), py::arg("x0"), py::arg("t_span"), py::arg("law"), py::arg("method") = "euler",
-     py::arg("t_eval") = py::none(), py::arg("dt") = 1e-5, py::arg("rtol") = 1e-8, py::arg("atol") = 1e-10,
-     py::arg("sample_dt") = 1e-3, py::arg("max_steps") = 0, py::arg("max_step") = 0.0, py::arg("fall") = py::none(),
-     py::arg("cycle_period") = 1.135, py::arg("phase0") = 0.0, py::arg("record_events") = true);
-
-  mod.def("rhs", [](const Model& m, const PDControl& law, const Array& x, double t) {
-    return rhs<double>(m, law, vec<18>(x, "x"), t);
-  }, py::arg("model"), py::arg("law"), py::arg("x"), py::arg("t") = 0.0);
-  mod.def("rhs_jacobian", [](const Model& m, const PDControl& law, const Array& x, double t) {
-    return rhs_jacobian(m, law, vec<18>(x, "x"), t);
-  }, py::arg("model"), py::arg("law"), py::arg("x"), py::arg("t") = 0.0);
+  py::class_<FloquetAnalysis>(mod, "FloquetAnalysis")
+      .def_readonly("multipliers", &FloquetAnalysis::multipliers)
+      .def_readonly("vectors", &FloquetAnalysis::vectors)
+      .def_readonly("left_vectors", &FloquetAnalysis::left_vectors)
+      .def_readonly("unit_index", &FloquetAnalysis::unit_index)
+      .def_readonly("max_multiplier", &FloquetAnalysis::max_multiplier)
+      .def_readonly("n_unstable", &FloquetAnalysis::n_unstable)
+      .def_readonly("basis", &FloquetAnalysis::basis)
+      .def_readonly("block", &FloquetAnalysis::block)
+      .def_property_readonly("stable", &FloquetAnalysis::stable)
+      .def("coefficients", [](const FloquetAnalysis& a, const Array& x) { return floquet_coefficients(a, vec<18>(x, "x_err")); },
+           py::arg("x_err"));
+  mod.def("analyze_monodromy", [](const Eigen::Matrix<double, 18, 18>& Phi) { return analyze_monodromy(Phi); }, py::arg("monodromy"));
+  mod.def("impedance_split", [](const Eigen::Matrix<double, 18, 18>& D, const Eigen::Matrix<double, 9, 9>& J) {
+    Mat9 K, B;
+    impedance_split(D, J, K, B);
+    return py::make_tuple(K, B);
+  }, py::arg("jacobian"), py::arg("mass_matrix"));
+  bind_law<PDControl>(mod);
+  bind_gait(mod);
 }

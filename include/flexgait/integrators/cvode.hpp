@@ -65,6 +65,7 @@ template <class Law> struct CvodeData {
   const Law* law;
   const SimulationOptions* opt;
   std::string error;
+  long n_jacobian = 0;  // sensitivity right-hand sides (floquet/monodromy.hpp)
 };
 
 template <class Law> int cvode_rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {

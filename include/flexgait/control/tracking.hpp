@@ -1,0 +1,31 @@
+// Impedance control about the reference limit cycle: feed-forward inverse dynamics of the
+// desired gait plus PD feedback on the joints (paper eq. 2.6-2.7).
+#pragma once
+
+#include "flexgait/control/pd.hpp"
+#include "flexgait/gait/reference_cycle.hpp"
+
+namespace flexgait {
+
+// Eq. (2.6)-(2.7): U = U_ff(t + T phi0) + P (qbar - q) + D (qbar' - omega), with P, D diagonal
+// and zero on the HAT rows; x_r(t; phi0) solves the full model for any gains (eq. 2.8).
+struct TrackingLaw {
+  const Model* model;
+  const ReferenceCycle* cycle;
+  double phi0 = 0.0;
+  Vec9 P = Vec9::Zero(), D = Vec9::Zero();
+
+  TrackingLaw(const Model& m, const ReferenceCycle& c, const JointGains& p, const JointGains& d, double phase0 = 0.0)
+      : model(&m), cycle(&c), phi0(phase0), P(gain_diagonal(p)), D(gain_diagonal(d)) {}
+
+  template <class S, class Dx> Vector9<S> torque(const Eigen::MatrixBase<Dx>& x, double t) const {
+    Vec9 q, qd, qdd;
+    cycle->evaluate(t + cycle->period * phi0, q, qd, qdd);
+    const Vec9 uff = inverse_dynamics<double>(*model, q, qd, qdd);
+    Vector9<S> U;
+    for (int i = 0; i < kNq; ++i) U(i) = uff(i) + P(i) * (q(i) - x(i)) + D(i) * (qd(i) - x(kNq + i));
+    return U;
+  }
+};
+
+}  // namespace flexgait

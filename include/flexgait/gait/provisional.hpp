@@ -1,0 +1,16 @@
+// A provisional reference for exercising the gait machinery before flexgait has its default
+// walking gait (the default-gait issue): rhythmic knee bends with both feet planted.
+#pragma once
+
+#include "flexgait/gait/joint_reference.hpp"
+#include "flexgait/model/model.hpp"
+
+namespace flexgait {
+
+// Both limbs in phase: knee flexion k(t) = mean_knee - amplitude cos(2 pi t / period), the
+// ankle kept straight below the hip and the sole flat (for an upright HAT), so the hip and
+// ankle angles follow from k by the leg's geometry; each fitted by a series of `order`.
+JointReference knee_bend_reference(const Model& model, double period = 1.135, double mean_knee = 0.35,
+                                   double amplitude = 0.15, int order = 8);
+
+}  // namespace flexgait

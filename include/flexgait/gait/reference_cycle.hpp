@@ -1,0 +1,51 @@
+// The reference limit cycle x_r(t; phi0) of eq. (2.12) and the feed-forward torque U_ff of
+// eq. (2.6): the joints from the reference series, the HAT from a Fourier fit of the constraint
+// model's periodic motion, all with exact derivatives.
+#pragma once
+
+#include "flexgait/gait/periodic_orbit.hpp"
+
+namespace flexgait {
+
+struct ReferenceCycle {
+  JointReference joints;
+  double period = 1.135;
+  double speed = 0.0;    // mean forward speed (m/s): x advances by one stride per period
+  double x_start = 0.0;  // x at t = 0
+  // HAT: theta(t), y(t), and x(t) = x_start + speed t + x_wave(t).
+  FourierSeries theta, y, x_wave;
+  double fit_residual[3] = {0, 0, 0};  // max |fit - samples| of theta (rad), x, y (m)
+
+  // qbar, qbar', qbar'' at time t (eq. 2.3); x_r(t; phi0) uses t + T phi0.
+  void evaluate(double t, Vec9& q, Vec9& qd, Vec9& qdd) const {
+    joints.evaluate(t, q, qd, qdd);
+    theta.evaluate(t, q(kTheta), qd(kTheta), qdd(kTheta));
+    y.evaluate(t, q(kY), qd(kY), qdd(kY));
+    x_wave.evaluate(t, q(kX), qd(kX), qdd(kX));
+    q(kX) += x_start + speed * t;
+    qd(kX) += speed;
+  }
+
+  // x_r(t; phi0) = (qbar(t + T phi0), qbar'(t + T phi0)), eq. (2.12).
+  Vec18 state(double t, double phi0 = 0.0) const {
+    Vec9 q, qd, qdd;
+    evaluate(t + period * phi0, q, qd, qdd);
+    Vec18 x;
+    x << q, qd;
+    return x;
+  }
+};
+
+// Samples the orbit over one period (CVODE at the orbit's tolerances) and fits the HAT motion
+// with series of order hat_order; fit_residual reports how well they represent it.
+ReferenceCycle make_reference_cycle(const Model& model, const JointReference& ref, const PeriodicOrbit& orbit,
+                                    int hat_order = 32, int samples = 2048, const OrbitOptions& opt = {});
+
+// U_ff(t) = J(qbar) qbar'' + H(qbar, qbar'), eq. (2.6), at t (no phase shift).
+inline Vec9 feedforward(const Model& model, const ReferenceCycle& cycle, double t) {
+  Vec9 q, qd, qdd;
+  cycle.evaluate(t, q, qd, qdd);
+  return inverse_dynamics<double>(model, q, qd, qdd);
+}
+
+}  // namespace flexgait

@@ -1,0 +1,219 @@
+"""The desired gait: joint-angle references, gait files, the constraint model's periodic orbit,
+the reference limit cycle x_r (eq. 2.12) and the feed-forward torque U_ff (eq. 2.6).
+
+Joint names and order follow q[3:9]: ankle_left, knee_left, hip_left, ankle_right, knee_right,
+hip_right (rad; ankle dorsiflexion, knee flexion, hip flexion positive).
+"""
+
+from __future__ import annotations
+
+import csv
+import os
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _core
+from ._core import (ConstraintModelLaw, FourierSeries, JointReference, OrbitOptions, PeriodicOrbit, ReferenceCycle,
+                    TrackingLaw, find_periodic_orbit, fit_fourier, knee_bend_reference, make_reference_cycle)
+
+JOINTS = ("ankle_left", "knee_left", "hip_left", "ankle_right", "knee_right", "hip_right")
+
+__all__ = [
+    "JOINTS", "FourierSeries", "JointReference", "ConstraintModelLaw", "OrbitOptions", "PeriodicOrbit",
+    "ReferenceCycle", "TrackingLaw", "fit_fourier", "knee_bend_reference", "fit_reference", "read_gait_csv",
+    "read_normative_csv", "load_gait", "constraint_orbit", "reference_cycle", "GaitChecks", "check_reference",
+]
+
+
+def load_gait(path: str | os.PathLike) -> JointReference:
+    """Read a gait file (JSON, docs/gait.md). A missing file raises FileNotFoundError; a
+    malformed one (unknown key, missing joint, bad period, non-finite coefficient) ValueError."""
+    path = os.fspath(path)
+    if not os.path.isfile(path):
+        raise FileNotFoundError(f"gait file not found: {path!r}")
+    return JointReference.load(path)
+
+
+def fit_reference(phase: np.ndarray, angles: dict[str, np.ndarray], period: float = 1.135, order: int = 8,
+                  name: str = "", source: str = "") -> JointReference:
+    """Fit periodic series of ``order`` to joint angles (rad) sampled at ``phase`` (cycle
+    fractions in [0, 1), phase 0 = left heel contact). ``angles`` has the three left joints
+    (the right limb is then the left one half a period later) or all six."""
+    phase = np.asarray(phase, float)
+    t = phase * period
+    given = [j for j in JOINTS if j in angles]
+    unknown = set(angles) - set(JOINTS)
+    if unknown:
+        raise ValueError(f"unknown joint(s) {sorted(unknown)}; joints are {JOINTS}")
+    for j in JOINTS[:3]:
+        if j not in angles:
+            raise ValueError(f"missing joint '{j}'")
+    if len(given) not in (3, 6):
+        raise ValueError("give the three left-limb joints, or all six")
+    series = [fit_fourier(t, np.asarray(angles[j], float), period, order) for j in given]
+    return JointReference(period, series, name, source)
+
+
+def read_gait_csv(path: str | os.PathLike) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """Samples of a gait cycle from a CSV: a ``phase`` (0-1), ``percent_cycle`` (0-100) or
+    ``time_s`` column (then the file's last row need not be the period: pass the period to
+    fit_reference), and joint columns named ``<joint>_deg`` or ``<joint>_rad``."""
+    rows = _read_rows(path)
+    cols = rows[0].keys()
+    if "phase" in cols:
+        phase = np.array([float(r["phase"]) for r in rows])
+    elif "percent_cycle" in cols:
+        phase = np.array([float(r["percent_cycle"]) for r in rows]) / 100.0
+    else:
+        raise ValueError(f"{path}: needs a 'phase' or 'percent_cycle' column")
+    angles = {}
+    for c in cols:
+        for unit, scale in (("_deg", np.pi / 180.0), ("_rad", 1.0)):
+            if c.endswith(unit):
+                joint = c[: -len(unit)]
+                if joint not in JOINTS:
+                    raise ValueError(f"{path}: column '{c}' is not a joint; joints are {JOINTS}")
+                angles[joint] = scale * np.array([_number(r[c], path, c) for r in rows])
+    return _one_cycle(phase, angles)
+
+
+def read_normative_csv(path: str | os.PathLike) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+    """The normative curves of ``shared/data/normative-sagittal-gait.csv`` as left-limb samples
+    in flexgait's convention: hip relative to the HAT = hip flexion − anterior pelvic tilt
+    (its README), knee flexion and ankle dorsiflexion as they are, in radians."""
+    rows = _read_rows(path)
+    need = ("percent_cycle", "hip_flexion_mean_deg", "knee_flexion_mean_deg", "ankle_dorsiflexion_mean_deg",
+            "pelvic_tilt_anterior_mean_deg")
+    for c in need:
+        if c not in rows[0]:
+            raise ValueError(f"{path}: missing column '{c}'")
+    get = {c: np.array([_number(r[c], path, c) for r in rows]) for c in need}
+    d = np.pi / 180.0
+    angles = {
+        "ankle_left": d * get["ankle_dorsiflexion_mean_deg"],
+        "knee_left": d * get["knee_flexion_mean_deg"],
+        "hip_left": d * (get["hip_flexion_mean_deg"] - get["pelvic_tilt_anterior_mean_deg"]),
+    }
+    return _one_cycle(get["percent_cycle"] / 100.0, angles)
+
+
+def _read_rows(path):
+    path = os.fspath(path)
+    if not os.path.isfile(path):
+        raise FileNotFoundError(f"gait samples not found: {path!r}")
+    with open(path, newline="") as fh:
+        rows = list(csv.DictReader(fh))
+    if not rows:
+        raise ValueError(f"{path}: no samples")
+    return rows
+
+
+def _number(text, path, column):
+    try:
+        v = float(text)
+    except ValueError:
+        raise ValueError(f"{path}: column '{column}' has a non-number {text!r}") from None
+    if not np.isfinite(v):
+        raise ValueError(f"{path}: column '{column}' has a non-finite value")
+    return v
+
+
+def _one_cycle(phase, angles):
+    # A closing sample at 100 % repeats 0 %: keep one of them.
+    keep = phase < 1.0 - 1e-12
+    if np.any(phase < 0) or np.any(phase > 1.0 + 1e-12):
+        raise ValueError("phase must lie in [0, 1] (percent_cycle in [0, 100])")
+    return phase[keep], {k: v[keep] for k, v in angles.items()}
+
+
+def constraint_orbit(model, reference: JointReference, hat_guess=None, options: OrbitOptions | None = None) -> PeriodicOrbit:
+    """The constraint model's periodic gait (eq. 2.3) by simulation and Newton shooting.
+
+    hat_guess: (theta, x, y, dtheta, dx, dy) at phase 0; default upright at the height where
+    the reference posture of phase 0 stands, at rest."""
+    if hat_guess is None:
+        q, _, _ = reference.evaluate(np.array(0.0))
+        stand = _core.standing_state(model, np.r_[0.0, 0.0, 0.0, q])
+        hat_guess = np.array([0.0, 0.0, stand[2], 0.0, 0.0, 0.0])
+    return find_periodic_orbit(model, reference, np.asarray(hat_guess, float), options or OrbitOptions())
+
+
+def reference_cycle(model, reference: JointReference, orbit: PeriodicOrbit | None = None, hat_order: int = 32,
+                    samples: int = 2048, options: OrbitOptions | None = None) -> ReferenceCycle:
+    """x_r (eq. 2.12) of a reference: its constraint-model orbit, HAT fitted by series of
+    ``hat_order`` (see ``fit_residual``)."""
+    options = options or OrbitOptions()
+    orbit = orbit or constraint_orbit(model, reference, options=options)
+    if not orbit.converged:
+        raise RuntimeError(f"no periodic orbit: {orbit.message}")
+    return make_reference_cycle(model, reference, orbit, hat_order, samples, options)
+
+
+@dataclass
+class GaitChecks:
+    """The checks of the reference machinery (eq. 2.8 and the bridge to the full model)."""
+
+    orbit: PeriodicOrbit
+    cycle: ReferenceCycle
+    max_hat_feedforward_rel: float  # max |U_ff[0:3]| / body weight over the cycle (eq. 2.8)
+    max_residual_rel: float  # max ||f(x_r, t) - dx_r/dt|| / max ||dx_r/dt||
+    on_cycle_deviation: dict = field(default_factory=dict)  # P -> max |x - x_r| over 10 cycles, CVODE
+    perturbed: dict = field(default_factory=dict)  # (P, method) -> summary of the theta + 0.001 rad run
+
+    def lines(self) -> list[str]:
+        o, c = self.orbit, self.cycle
+        mult = ", ".join(f"{abs(m):.4g}" for m in sorted(o.multipliers, key=lambda z: -abs(z)))
+        out = [
+            f"constraint-model orbit: {o.message}",
+            f"  speed {o.speed:.4g} m/s, |Floquet multipliers| {mult}",
+            "  HAT fit residual: " + ", ".join(f"{k} {v:.2e}" for k, v in c.fit_residual.items()),
+            f"eq. (2.8): max |U_ff HAT rows| / body weight = {self.max_hat_feedforward_rel:.3e} (target <= 1e-6)",
+            f"x_r solves the full model: max ||f(x_r, t) - x_r'|| / max ||x_r'|| = {self.max_residual_rel:.3e}",
+        ]
+        for P, dev in self.on_cycle_deviation.items():
+            out.append(f"started on x_r, P = {P:g}, D = 10, 10 cycles (CVODE rtol 1e-10): max |x - x_r| = {dev:.3e}")
+        for (P, method), s in self.perturbed.items():
+            out.append(f"theta + 0.001 rad, P = {P:g}, {method}: {s}")
+        return out
+
+
+def check_reference(model, cycle: ReferenceCycle, orbit: PeriodicOrbit, gains=(1500.0, 700.0), cycles: int = 10,
+                    methods=("cvode", "euler")) -> GaitChecks:
+    """Runs the machinery's checks on a reference cycle (docs/gait.md)."""
+    from . import simulate
+
+    T = cycle.period
+    t = np.linspace(0.0, T, 2000, endpoint=False)
+    uff = cycle.feedforward(model, t)
+    max_hat = np.abs(uff[:, :3]).max() / model.body_weight
+    x = cycle.state(t)
+    law = TrackingLaw(model, cycle, 1500.0, 10.0)
+    q, qd, qdd = cycle.evaluate(t)
+    xdot = np.hstack([qd, qdd])
+    f = np.array([_core.rhs(model, law, xi, ti) for xi, ti in zip(x, t)])
+    resid = np.linalg.norm(f - xdot, axis=1).max() / np.linalg.norm(xdot, axis=1).max()
+    checks = GaitChecks(orbit, cycle, float(max_hat), float(resid))
+    x0 = cycle.state(np.array(0.0))
+    t_eval = np.linspace(0.0, cycles * T, cycles * 100 + 1)
+    for P in gains:
+        law = TrackingLaw(model, cycle, P, 10.0)
+        r = simulate(model, x0, (0.0, cycles * T), law, "cvode", rtol=1e-10, atol=1e-12, t_eval=t_eval)
+        n = len(r.t)
+        checks.on_cycle_deviation[P] = float(np.abs(r.x - cycle.state(r.t)).max()) if n else float("nan")
+        x1 = x0.copy()
+        x1[0] += 0.001  # the paper's §4 initial condition
+        for method in methods:
+            r = simulate(model, x1, (0.0, cycles * T), law, method, t_eval=t_eval)
+            d = np.abs(r.x - cycle.state(r.t))
+            d[:, 1] = 0.0  # x may settle shifted: the unit multiplier
+            per = int(round(T / (t_eval[1] - t_eval[0])))
+            if r.status == "fall":
+                s = f"falls at t = {r.t_final:.3f} s (cycle {r.fall_cycle})"
+            else:
+                first, last = d[:per].max(), d[-per:].max()
+                verdict = "returns to x_r" if last < 0.5 * first else "does not return"
+                s = (f"{r.status}, {verdict}: max |x - x_r| (x excluded) {first:.2e} in the first cycle, "
+                     f"{last:.2e} in the last; {r.wall_time:.2f} s wall")
+            checks.perturbed[(P, method)] = s
+    return checks

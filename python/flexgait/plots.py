@@ -1,0 +1,151 @@
+"""Figures like the paper's: stick pictures of a cycle (figure 2), joint angles, ground
+reaction forces with the double-support phases shaded, and the HAT motion. Each function
+returns its matplotlib Figure; ``save_reference_figures`` writes them all to a folder."""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+from . import _core
+
+_LIMB = {"left": ("ankle_left", "knee_left", "hip_left", "heel_left", "toe_left"),
+         "right": ("ankle_right", "knee_right", "hip_right", "heel_right", "toe_right")}
+
+
+def _plt():
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def double_support_intervals(model, t, x):
+    """(start, end) times where both feet carry load, from sampled states."""
+    F = _core.contact_forces(model, x[:, :9], x[:, 9:])
+    left = F[:, 0, 1] + F[:, 1, 1] > 0
+    right = F[:, 2, 1] + F[:, 3, 1] > 0
+    both = left & right
+    out, start = [], None
+    for ti, b in zip(t, both):
+        if b and start is None:
+            start = ti
+        if not b and start is not None:
+            out.append((start, ti))
+            start = None
+    if start is not None:
+        out.append((start, t[-1]))
+    return out
+
+
+def stick_figure(model, t, x, every: int = 1, ax=None, title: str = ""):
+    """Stick pictures of the body at the sampled states (figure 2 of the paper)."""
+    plt = _plt()
+    if ax is None:
+        fig, ax = plt.subplots(figsize=(10, 3.2))
+    else:
+        fig = ax.figure
+    pts = _core.body_points(model, x[::every, :9])
+    for i in range(len(pts["hip"])):
+        p = {k: v[i] for k, v in pts.items()}
+        ax.plot(*np.array([p["hat_top"], p["hip"]]).T, color="0.2", lw=1.2)
+        for side, color in (("left", "tab:blue"), ("right", "tab:red")):
+            chain = [p["hip"], p["knee_" + side], p["ankle_" + side], p["heel_" + side], p["toe_" + side], p["ankle_" + side]]
+            ax.plot(*np.array(chain).T, color=color, lw=0.8)
+    ax.axhline(0.0, color="k", lw=0.8)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_title(title or "stick pictures (blue: left limb, red: right)")
+    fig.tight_layout()
+    return fig
+
+
+def _shade(ax, intervals):
+    for a, b in intervals:
+        ax.axvspan(a, b, color="0.85", lw=0)
+
+
+def joint_angles(t, q, normative=None, intervals=(), title="joint angles"):
+    """Ankle, knee and hip angles of both limbs (deg); ``normative`` = (phase, {joint: rad})
+    overlays samples (e.g. the shared normative curves) at phase * T."""
+    plt = _plt()
+    fig, axes = plt.subplots(3, 1, figsize=(7, 7), sharex=True)
+    names = ("ankle dorsiflexion", "knee flexion", "hip flexion (re HAT)")
+    T = t[-1] - t[0] if len(t) > 1 else 1.0
+    for k, ax in enumerate(axes):
+        _shade(ax, intervals)
+        ax.plot(t, np.degrees(q[:, 3 + k]), color="tab:blue", label="left")
+        ax.plot(t, np.degrees(q[:, 6 + k]), color="tab:red", label="right")
+        if normative is not None:
+            phase, ang = normative
+            j = ("ankle_left", "knee_left", "hip_left")[k]
+            if j in ang:
+                ax.plot(t[0] + phase * T, np.degrees(ang[j]), "k:", label="normative (left)")
+        ax.set_ylabel(names[k] + " (deg)")
+    axes[0].legend(loc="best", fontsize=8)
+    axes[-1].set_xlabel("t (s)")
+    axes[0].set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+def ground_reaction(model, t, x, title="ground reaction forces"):
+    """Vertical and horizontal GRF of each foot (N), double-support phases shaded."""
+    plt = _plt()
+    F = _core.contact_forces(model, x[:, :9], x[:, 9:])
+    iv = double_support_intervals(model, t, x)
+    fig, axes = plt.subplots(2, 1, figsize=(7, 5), sharex=True)
+    for ax, comp, label in ((axes[0], 1, "vertical"), (axes[1], 0, "horizontal")):
+        _shade(ax, iv)
+        ax.plot(t, F[:, 0, comp] + F[:, 1, comp], color="tab:blue", label="left foot")
+        ax.plot(t, F[:, 2, comp] + F[:, 3, comp], color="tab:red", label="right foot")
+        ax.set_ylabel(f"{label} GRF (N)")
+    axes[0].axhline(model.body_weight, color="k", lw=0.6, ls="--")
+    axes[0].legend(loc="best", fontsize=8)
+    axes[-1].set_xlabel("t (s)")
+    axes[0].set_title(title + " (grey: double support; dashed: body weight)")
+    fig.tight_layout()
+    return fig
+
+
+def hat_motion(t, q, title="HAT motion"):
+    """HAT tilt theta (deg), x and y of its centre of mass (m)."""
+    plt = _plt()
+    fig, axes = plt.subplots(3, 1, figsize=(7, 6), sharex=True)
+    axes[0].plot(t, np.degrees(q[:, 0]))
+    axes[0].set_ylabel("theta (deg)")
+    axes[1].plot(t, q[:, 1])
+    axes[1].set_ylabel("x (m)")
+    axes[2].plot(t, q[:, 2])
+    axes[2].set_ylabel("y (m)")
+    axes[-1].set_xlabel("t (s)")
+    axes[0].set_title(title)
+    fig.tight_layout()
+    return fig
+
+
+def save_reference_figures(model, cycle, folder, normative=None, samples: int = 400) -> list[str]:
+    """Writes the four figures of one cycle of x_r to ``folder``; returns the file paths."""
+    plt = _plt()
+    os.makedirs(folder, exist_ok=True)
+    t = np.linspace(0.0, cycle.period, samples)
+    x = cycle.state(t)
+    q = x[:, :9]
+    iv = double_support_intervals(model, t, x)
+    figs = {
+        "stick_pictures.png": stick_figure(model, t, x, every=max(1, samples // 20)),
+        "joint_angles.png": joint_angles(t, q, normative, iv),
+        "ground_reaction_forces.png": ground_reaction(model, t, x),
+        "hat_motion.png": hat_motion(t, q),
+    }
+    paths = []
+    for name, fig in figs.items():
+        path = os.path.join(folder, name)
+        fig.savefig(path, dpi=110)
+        plt.close(fig)
+        paths.append(path)
+    return paths

@@ -1,0 +1,50 @@
+"""The desired-gait machinery on a reference: constraint-model orbit, x_r, U_ff and the checks
+of eq. (2.8) and of the full model started on and near x_r; figures to a folder.
+
+    python -m flexgait.reference_report [--gait FILE.json | --provisional] [--figures DIR]
+
+With no gait file it uses the provisional reference (rhythmic knee bends with both feet
+planted, flexgait.gait.knee_bend_reference) until flexgait has its default walking gait.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+
+from . import gait, make_model, plots, standing_state
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m flexgait.reference_report")
+    ap.add_argument("--gait", help="gait file (JSON); default: the provisional knee-bend reference")
+    ap.add_argument("--parameters", help="body/contact parameter file (JSON or TOML)")
+    ap.add_argument("--figures", default="figures/reference", help="folder for the figures")
+    ap.add_argument("--hat-order", type=int, default=32)
+    ap.add_argument("--speed", type=float, default=0.0, help="initial forward speed of the HAT guess (m/s)")
+    ap.add_argument("--no-euler", action="store_true", help="skip the forward-Euler runs (CVODE only)")
+    args = ap.parse_args(argv)
+    try:
+        model = make_model(args.parameters)
+        ref = gait.load_gait(args.gait) if args.gait else gait.knee_bend_reference(model)
+    except (ValueError, FileNotFoundError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    print(f"reference: {ref.name or args.gait} (T = {ref.period} s)")
+    q, _, _ = ref.evaluate(0.0)
+    stand = standing_state(model, [0.0, 0.0, 0.0, *q])
+    orbit = gait.constraint_orbit(model, ref, [0.0, 0.0, stand[2], 0.0, args.speed, 0.0])
+    if not orbit.converged:
+        print(f"no periodic orbit of the constraint model: {orbit.message}")
+        return 1
+    cycle = gait.reference_cycle(model, ref, orbit, hat_order=args.hat_order)
+    checks = gait.check_reference(model, cycle, orbit, methods=("cvode",) if args.no_euler else ("cvode", "euler"))
+    for line in checks.lines():
+        print(line)
+    for path in plots.save_reference_figures(model, cycle, args.figures):
+        print(f"figure: {path}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

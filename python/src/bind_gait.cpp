@@ -1,0 +1,189 @@
+// Bindings of the desired-gait machinery: Fourier series, joint references and gait files, the
+// constraint model, its periodic orbit, the reference cycle x_r and the tracking law.
+#include "common.hpp"
+
+namespace flexgait_py {
+
+namespace {
+
+std::vector<double> times_of(const Array& t) {
+  if (t.ndim() > 1) throw py::value_error("t must be a number or a 1-D array, got shape " + shape_of(t));
+  return std::vector<double>(t.data(), t.data() + t.size());
+}
+
+// Evaluates f(t, q, qd, qdd) at each time into three (N, n) arrays (or (n,) for a scalar t).
+template <class F> py::tuple eval_many(const Array& t, int n, F&& f, int first = 0) {
+  const std::vector<double> ts = times_of(t);
+  const bool scalar = t.ndim() == 0;
+  const auto N = static_cast<py::ssize_t>(ts.size());
+  Array q = scalar ? new_array({n}) : new_array({N, n}), qd = scalar ? new_array({n}) : new_array({N, n}),
+        qdd = scalar ? new_array({n}) : new_array({N, n});
+  double *pq = q.mutable_data(), *pqd = qd.mutable_data(), *pqdd = qdd.mutable_data();
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < N; ++i) {
+      Vec9 a = Vec9::Zero(), b = Vec9::Zero(), c = Vec9::Zero();
+      f(ts[i], a, b, c);
+      for (int k = 0; k < n; ++k) {
+        pq[i * n + k] = a(first + k);
+        pqd[i * n + k] = b(first + k);
+        pqdd[i * n + k] = c(first + k);
+      }
+    }
+  }
+  return py::tuple(py::make_tuple(q, qd, qdd));
+}
+
+}  // namespace
+
+void bind_gait(py::module_& mod) {
+  py::class_<FourierSeries>(mod, "FourierSeries")
+      .def(py::init([](double period, double a0, std::vector<double> a, std::vector<double> b) {
+             FourierSeries f{period, a0, std::move(a), std::move(b)};
+             f.validate();
+             return f;
+           }),
+           py::arg("period"), py::arg("a0") = 0.0, py::arg("a") = std::vector<double>{}, py::arg("b") = std::vector<double>{})
+      .def_readonly("period", &FourierSeries::period)
+      .def_readonly("a0", &FourierSeries::a0)
+      .def_readonly("a", &FourierSeries::a)
+      .def_readonly("b", &FourierSeries::b)
+      .def_property_readonly("order", &FourierSeries::order)
+      .def("shifted", &FourierSeries::shifted, py::arg("dt"))
+      .def("evaluate", [](const FourierSeries& f, const Array& t) {
+        const std::vector<double> ts = times_of(t);
+        Array y = new_array({static_cast<py::ssize_t>(ts.size())}), dy = new_array({static_cast<py::ssize_t>(ts.size())}),
+              ddy = new_array({static_cast<py::ssize_t>(ts.size())});
+        for (std::size_t i = 0; i < ts.size(); ++i) f.evaluate(ts[i], y.mutable_data()[i], dy.mutable_data()[i], ddy.mutable_data()[i]);
+        if (t.ndim() == 0) return py::tuple(py::make_tuple(y.at(0), dy.at(0), ddy.at(0)));
+        return py::tuple(py::make_tuple(y, dy, ddy));
+      }, py::arg("t"));
+  mod.def("fit_fourier", [](const Array& t, const Array& y, double period, int order) {
+    return fit_fourier(times_of(t), times_of(y), period, order);
+  }, py::arg("t"), py::arg("y"), py::arg("period"), py::arg("order") = 8);
+
+  py::class_<JointReference>(mod, "JointReference")
+      .def(py::init([](double period, std::vector<FourierSeries> joints, std::string name, std::string source) {
+             JointReference r;
+             r.period = period;
+             if (joints.size() == 3) {
+               r = JointReference::symmetric(joints[0], joints[1], joints[2]);
+             } else if (joints.size() == 6) {
+               for (int j = 0; j < 6; ++j) r.joint[j] = joints[j];
+             } else {
+               throw py::value_error("joints must be 3 series (ankle, knee, hip of the left limb) or 6 (left, then right)");
+             }
+             r.name = std::move(name);
+             r.source = std::move(source);
+             r.validate();
+             return r;
+           }),
+           py::arg("period"), py::arg("joints"), py::arg("name") = "", py::arg("source") = "")
+      .def_readonly("period", &JointReference::period)
+      .def_readwrite("name", &JointReference::name)
+      .def_readwrite("source", &JointReference::source)
+      .def_property_readonly("joints", [](const JointReference& r) { return std::vector<FourierSeries>(r.joint, r.joint + 6); })
+      .def("evaluate", [](const JointReference& r, const Array& t) {
+        return eval_many(t, 6, [&](double ti, Vec9& a, Vec9& b, Vec9& c) { r.evaluate(ti, a, b, c); }, 3);
+      }, py::arg("t"))
+      .def("to_json", &gait_to_json)
+      .def("save", [](const JointReference& r, const std::string& path) { save_gait(path, r); }, py::arg("path"))
+      .def_static("from_json_text", &gait_from_json, py::arg("text"), py::arg("origin") = "<string>")
+      .def_static("load", &load_gait, py::arg("path"));
+  mod.def("knee_bend_reference", &knee_bend_reference, py::arg("model"), py::arg("period") = 1.135,
+          py::arg("mean_knee") = 0.35, py::arg("amplitude") = 0.15, py::arg("order") = 8);
+
+  py::class_<ConstraintModelLaw>(mod, "ConstraintModelLaw")
+      .def(py::init([](const Model& m, const JointReference& r, double kp, double kd) {
+             ConstraintModelLaw law(m, r);
+             law.kp = kp;
+             law.kd = kd;
+             return law;
+           }),
+           py::arg("model"), py::arg("reference"), py::arg("kp") = 1e4, py::arg("kd") = 200.0, py::keep_alive<1, 2>(),
+           py::keep_alive<1, 3>());
+  bind_law<ConstraintModelLaw>(mod);
+
+  py::class_<OrbitOptions>(mod, "OrbitOptions")
+      .def(py::init([](int transient_cycles, int max_newton_iterations, double tolerance, double rtol, double atol, double fd_step,
+                       const py::object& fall) {
+             OrbitOptions o;
+             o.transient_cycles = transient_cycles;
+             o.max_newton_iterations = max_newton_iterations;
+             o.tolerance = tolerance;
+             o.rtol = rtol;
+             o.atol = atol;
+             o.fd_step = fd_step;
+             if (!fall.is_none()) o.fall = py::cast<FallCriteria>(fall);
+             return o;
+           }),
+           py::arg("transient_cycles") = 10, py::arg("max_newton_iterations") = 20, py::arg("tolerance") = 1e-10,
+           py::arg("rtol") = 1e-12, py::arg("atol") = 1e-13, py::arg("fd_step") = 1e-6, py::arg("fall") = py::none())
+      .def_readwrite("transient_cycles", &OrbitOptions::transient_cycles)
+      .def_readwrite("tolerance", &OrbitOptions::tolerance)
+      .def_readwrite("rtol", &OrbitOptions::rtol)
+      .def_readwrite("atol", &OrbitOptions::atol);
+
+  py::class_<PeriodicOrbit>(mod, "PeriodicOrbit")
+      .def_readonly("x0", &PeriodicOrbit::x0)
+      .def_readonly("stride", &PeriodicOrbit::stride)
+      .def_readonly("speed", &PeriodicOrbit::speed)
+      .def_readonly("residual", &PeriodicOrbit::residual)
+      .def_readonly("newton_iterations", &PeriodicOrbit::newton_iterations)
+      .def_readonly("converged", &PeriodicOrbit::converged)
+      .def_readonly("message", &PeriodicOrbit::message)
+      .def_readonly("monodromy", &PeriodicOrbit::monodromy)
+      .def_readonly("multipliers", &PeriodicOrbit::multipliers)
+      .def("__repr__", [](const PeriodicOrbit& o) { return "PeriodicOrbit(" + o.message + ")"; });
+  mod.def("find_periodic_orbit", [](const Model& m, const JointReference& r, const Array& hat_guess, const OrbitOptions& o) {
+    const Eigen::Matrix<double, 6, 1> g = vec<6>(hat_guess, "hat_guess");
+    detail::require_finite(g, "hat_guess");
+    py::gil_scoped_release release;
+    return find_periodic_orbit(m, r, g, o);
+  }, py::arg("model"), py::arg("reference"), py::arg("hat_guess"), py::arg("options") = OrbitOptions{});
+
+  py::class_<ReferenceCycle>(mod, "ReferenceCycle")
+      .def_readonly("joints", &ReferenceCycle::joints)
+      .def_readonly("period", &ReferenceCycle::period)
+      .def_readonly("speed", &ReferenceCycle::speed)
+      .def_readonly("x_start", &ReferenceCycle::x_start)
+      .def_readonly("theta", &ReferenceCycle::theta)
+      .def_readonly("y", &ReferenceCycle::y)
+      .def_readonly("x_wave", &ReferenceCycle::x_wave)
+      .def_property_readonly("fit_residual", [](const ReferenceCycle& c) {
+        return py::dict(py::arg("theta") = c.fit_residual[0], py::arg("x") = c.fit_residual[1], py::arg("y") = c.fit_residual[2]);
+      })
+      .def("evaluate", [](const ReferenceCycle& c, const Array& t) {
+        return eval_many(t, 9, [&](double ti, Vec9& a, Vec9& b, Vec9& d) { c.evaluate(ti, a, b, d); });
+      }, py::arg("t"))
+      .def("state", [](const ReferenceCycle& c, const Array& t, double phi0) {
+        const py::tuple r = eval_many(t, 9, [&](double ti, Vec9& a, Vec9& b, Vec9& d) { c.evaluate(ti + c.period * phi0, a, b, d); });
+        return py::object(py::module_::import("numpy").attr("concatenate")(py::make_tuple(r[0], r[1]), -1));
+      }, py::arg("t"), py::arg("phi0") = 0.0)
+      .def("feedforward", [](const ReferenceCycle& c, const Model& m, const Array& t) {
+        const py::tuple r = eval_many(t, 9, [&](double ti, Vec9& a, Vec9&, Vec9&) { a = feedforward(m, c, ti); });
+        return py::object(r[0]);
+      }, py::arg("model"), py::arg("t"));
+  mod.def("make_reference_cycle", [](const Model& m, const JointReference& r, const PeriodicOrbit& o, int hat_order, int samples,
+                                     const OrbitOptions& opt) {
+    py::gil_scoped_release release;
+    return make_reference_cycle(m, r, o, hat_order, samples, opt);
+  }, py::arg("model"), py::arg("reference"), py::arg("orbit"), py::arg("hat_order") = 32, py::arg("samples") = 2048,
+     py::arg("options") = OrbitOptions{});
+
+  py::class_<TrackingLaw>(mod, "TrackingLaw")
+      .def(py::init([](const Model& m, const ReferenceCycle& c, const py::object& P, const py::object& D, double phi0) {
+             TrackingLaw law(m, c, {}, {}, phi0);
+             law.P = gains_arg(P, "P");
+             law.D = gains_arg(D, "D");
+             return law;
+           }),
+           py::arg("model"), py::arg("cycle"), py::arg("P"), py::arg("D"), py::arg("phi0") = 0.0, py::keep_alive<1, 2>(),
+           py::keep_alive<1, 3>())
+      .def_readonly("P", &TrackingLaw::P)
+      .def_readonly("D", &TrackingLaw::D)
+      .def_readonly("phi0", &TrackingLaw::phi0);
+  bind_law<TrackingLaw>(mod);
+}
+
+}  // namespace flexgait_py

@@ -1,0 +1,131 @@
+// Shared by the binding files: argument checking with errors that name the argument, and the
+// functions bound once per torque-law type.
+#pragma once
+
+#include <flexgait/flexgait.hpp>
+
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <sstream>
+
+namespace flexgait_py {
+
+namespace py = pybind11;
+using namespace flexgait;
+
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+inline std::string shape_of(const Array& a) {
+  std::ostringstream s;
+  s << "(";
+  for (py::ssize_t i = 0; i < a.ndim(); ++i) s << (i ? ", " : "") << a.shape(i);
+  s << (a.ndim() == 1 ? ",)" : ")");
+  return s.str();
+}
+
+// Number of rows of a batch of n-vectors: shape (n,) -> 0 (single), (N, n) -> N.
+inline py::ssize_t batch_rows(const Array& a, py::ssize_t n, const char* name) {
+  if (a.ndim() == 1 && a.shape(0) == n) return 0;
+  if (a.ndim() == 2 && a.shape(1) == n) return a.shape(0);
+  std::ostringstream s;
+  s << name << " must have shape (" << n << ",) or (N, " << n << "), got " << shape_of(a);
+  throw py::value_error(s.str());
+}
+
+template <int N> Eigen::Matrix<double, N, 1> vec(const Array& a, const char* name) {
+  if (!(a.ndim() == 1 && a.shape(0) == N)) {
+    std::ostringstream s;
+    s << name << " must have shape (" << N << ",), got " << shape_of(a);
+    throw py::value_error(s.str());
+  }
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data());
+}
+
+template <int N> Eigen::Map<const Eigen::Matrix<double, N, 1>> row(const Array& a, py::ssize_t i) {
+  return Eigen::Map<const Eigen::Matrix<double, N, 1>>(a.data() + i * N);
+}
+
+inline Array new_array(std::vector<py::ssize_t> shape) { return Array(shape); }
+
+inline Vec9 gains_arg(const py::object& g, const char* name) {
+  if (py::isinstance<py::float_>(g) || py::isinstance<py::int_>(g)) {
+    const double v = py::cast<double>(g);
+    return gain_diagonal({v, v, v});
+  }
+  Array a = py::cast<Array>(g);
+  if (a.ndim() == 1 && a.shape(0) == 3) return gain_diagonal({a.at(0), a.at(1), a.at(2)});
+  if (a.ndim() == 1 && a.shape(0) == 9) return vec<9>(a, name);
+  throw py::value_error(std::string(name) + " must be a number, (ankle, knee, hip) or a 9-vector diagonal, got shape " + shape_of(a));
+}
+
+template <class Law> void bind_law(py::module_& mod) {
+  mod.def("simulate", [](const Model& m, const Array& x0, const py::object& t_span, const Law& law, const std::string& method,
+                         const py::object& t_eval, double dt, double rtol, double atol, double sample_dt, long max_steps,
+                         double max_step, const py::object& fall, double cycle_period, double phase0, bool record_events) {
+    SimulationOptions o;
+    if (method == "euler") o.method = Method::kEuler;
+    else if (method == "rk4") o.method = Method::kRK4;
+    else if (method == "cvode") o.method = Method::kCVODE;
+    else throw py::value_error("method must be 'euler', 'rk4' or 'cvode', got '" + method + "'");
+    const auto span = py::cast<std::vector<double>>(t_span);
+    if (span.size() != 2) throw py::value_error("t_span must be (t_start, t_end)");
+    if (!t_eval.is_none()) {
+      Array te = py::cast<Array>(t_eval);
+      if (te.ndim() != 1) throw py::value_error("t_eval must be a 1-D array of times, got shape " + shape_of(te));
+      o.t_eval.assign(te.data(), te.data() + te.shape(0));
+    }
+    o.dt = dt;
+    o.rtol = rtol;
+    o.atol = atol;
+    o.sample_dt = sample_dt;
+    o.max_steps = max_steps;
+    o.max_step = max_step;
+    if (!fall.is_none()) o.fall = py::cast<FallCriteria>(fall);
+    o.cycle_period = cycle_period;
+    o.phase0 = phase0;
+    o.record_events = record_events;
+    const Vec18 x = vec<18>(x0, "x0");
+    py::gil_scoped_release release;
+    return simulate(m, law, x, span[0], span[1], o);
+  }, py::arg("model"), py::arg("x0"), py::arg("t_span"), py::arg("law"), py::arg("method") = "euler",
+     py::arg("t_eval") = py::none(), py::arg("dt") = 1e-5, py::arg("rtol") = 1e-8, py::arg("atol") = 1e-10,
+     py::arg("sample_dt") = 1e-3, py::arg("max_steps") = 0, py::arg("max_step") = 0.0, py::arg("fall") = py::none(),
+     py::arg("cycle_period") = 1.135, py::arg("phase0") = 0.0, py::arg("record_events") = true);
+
+  mod.def("rhs", [](const Model& m, const Law& law, const Array& x, double t) {
+    return rhs<double>(m, law, vec<18>(x, "x"), t);
+  }, py::arg("model"), py::arg("law"), py::arg("x"), py::arg("t") = 0.0);
+  mod.def("rhs_jacobian", [](const Model& m, const Law& law, const Array& x, double t) {
+    return rhs_jacobian(m, law, vec<18>(x, "x"), t);
+  }, py::arg("model"), py::arg("law"), py::arg("x"), py::arg("t") = 0.0);
+  mod.def("monodromy", [](const Model& m, const Law& law, const Array& x0, double t0, double period, const std::string& method,
+                          double rtol, double atol, double fd_step) {
+    MonodromyOptions o;
+    o.rtol = rtol;
+    o.atol = atol;
+    o.fd_step = fd_step;
+    const Vec18 x = vec<18>(x0, "x0");
+    if (method != "variational" && method != "finite_difference")
+      throw py::value_error("method must be 'variational' or 'finite_difference', got '" + method + "'");
+    MonodromyResult r;
+    {
+      py::gil_scoped_release release;
+      r = method == "variational" ? monodromy_variational(m, law, x, t0, period, o) : monodromy_finite_difference(m, law, x, t0, period, o);
+    }
+    if (!r.success) throw std::runtime_error("monodromy: " + r.message);
+    return py::make_tuple(r.monodromy, py::dict(py::arg("n_steps") = r.n_steps, py::arg("n_jacobian") = r.n_jacobian,
+                                                py::arg("wall_time") = r.wall_time, py::arg("x_end") = r.x_end));
+  }, py::arg("model"), py::arg("law"), py::arg("x0"), py::arg("t0"), py::arg("period"), py::arg("method") = "variational",
+     py::arg("rtol") = 1e-10, py::arg("atol") = 1e-12, py::arg("fd_step") = 1e-6);
+  mod.def("torque", [](const Law& law, const Array& x, double t) { return Vec9(law.template torque<double>(vec<18>(x, "x"), t)); },
+          py::arg("law"), py::arg("x"), py::arg("t") = 0.0);
+}
+
+
+void bind_gait(py::module_& mod);
+
+}  // namespace flexgait_py

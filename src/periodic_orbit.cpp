@@ -1,0 +1,114 @@
+#include "flexgait/gait/periodic_orbit.hpp"
+
+#include "flexgait/integrators/cvode.hpp"
+
+#include <Eigen/Eigenvalues>
+#include <Eigen/LU>
+
+#include <sstream>
+
+namespace flexgait {
+
+namespace {
+constexpr int kHat[6] = {kTheta, kX, kY, kNq + kTheta, kNq + kX, kNq + kY};
+// The shooting unknowns: everything of the HAT but x (the model is invariant under a shift of x).
+constexpr int kShoot[5] = {kTheta, kY, kNq + kTheta, kNq + kX, kNq + kY};
+
+Vec18 on_reference(const JointReference& ref, const Eigen::Matrix<double, 6, 1>& hat) {
+  Vec9 q = Vec9::Zero(), qd = Vec9::Zero(), qdd = Vec9::Zero();
+  ref.evaluate(0.0, q, qd, qdd);
+  Vec18 x;
+  x << q, qd;
+  for (int i = 0; i < 6; ++i) x(kHat[i]) = hat(i);
+  return x;
+}
+}  // namespace
+
+SimulationResult constraint_model_period(const Model& model, const JointReference& ref, const Vec18& x0, const OrbitOptions& opt,
+                                         int cycles) {
+  const ConstraintModelLaw law(model, ref);
+  SimulationOptions o;
+  o.method = Method::kCVODE;
+  o.rtol = opt.rtol;
+  o.atol = opt.atol;
+  o.sample_dt = 0.0;
+  o.record_events = false;
+  o.fall = opt.fall;
+  o.cycle_period = ref.period;
+  return integrate_cvode(model, law, x0, 0.0, cycles * ref.period, o);
+}
+
+PeriodicOrbit find_periodic_orbit(const Model& model, const JointReference& ref, const Eigen::Matrix<double, 6, 1>& hat_guess,
+                                  const OrbitOptions& opt) {
+  ref.validate();
+  PeriodicOrbit orbit;
+  Vec18 x = on_reference(ref, hat_guess);
+  auto period_map = [&](const Vec18& xs, Vec18& out) {
+    const SimulationResult r = constraint_model_period(model, ref, xs, opt);
+    if (!r.success()) return std::string(r.message);
+    out = r.x_final;
+    return std::string();
+  };
+  if (opt.transient_cycles > 0) {
+    const SimulationResult r = constraint_model_period(model, ref, x, opt, opt.transient_cycles);
+    if (!r.success()) {
+      orbit.message = "the constraint model did not walk from the guess: " + r.message;
+      orbit.x0 = x;
+      return orbit;
+    }
+    x = r.x_final;
+  }
+  x(kX) = 0.0;
+  Vec18 xT;
+  for (int it = 0; it <= opt.max_newton_iterations; ++it) {
+    const std::string err = period_map(x, xT);
+    if (!err.empty()) {
+      orbit.message = "shooting: the constraint model fell within one period: " + err;
+      orbit.x0 = x;
+      return orbit;
+    }
+    Eigen::Matrix<double, 5, 1> r;
+    for (int i = 0; i < 5; ++i) r(i) = xT(kShoot[i]) - x(kShoot[i]);
+    orbit.residual = r.cwiseAbs().maxCoeff();
+    orbit.stride = xT(kX) - x(kX);
+    orbit.newton_iterations = it;
+    if (orbit.residual <= opt.tolerance) {
+      orbit.converged = true;
+      break;
+    }
+    if (it == opt.max_newton_iterations) break;
+    Eigen::Matrix<double, 5, 5> A;
+    for (int j = 0; j < 5; ++j) {
+      Vec18 xp = x, xm = x, fp, fm;
+      xp(kShoot[j]) += opt.fd_step;
+      xm(kShoot[j]) -= opt.fd_step;
+      const std::string ep = period_map(xp, fp), em = period_map(xm, fm);
+      if (!ep.empty() || !em.empty()) {
+        orbit.message = "shooting: a perturbed period fell: " + ep + em;
+        orbit.x0 = x;
+        return orbit;
+      }
+      for (int i = 0; i < 5; ++i) A(i, j) = (fp(kShoot[i]) - fm(kShoot[i])) / (2 * opt.fd_step) - (i == j ? 1.0 : 0.0);
+    }
+    const Eigen::Matrix<double, 5, 1> du = A.fullPivLu().solve(-r);
+    for (int i = 0; i < 5; ++i) x(kShoot[i]) += du(i);
+  }
+  orbit.x0 = x;
+  orbit.speed = orbit.stride / ref.period;
+  std::ostringstream s;
+  s << (orbit.converged ? "converged" : "did not converge") << ": residual " << orbit.residual << " after "
+    << orbit.newton_iterations << " Newton iterations, stride " << orbit.stride << " m";
+  orbit.message = s.str();
+  // Monodromy of the HAT state by central differences (the joints stay on the reference).
+  for (int j = 0; j < 6; ++j) {
+    Vec18 xp = x, xm = x, fp, fm;
+    xp(kHat[j]) += opt.fd_step;
+    xm(kHat[j]) -= opt.fd_step;
+    if (!period_map(xp, fp).empty() || !period_map(xm, fm).empty()) break;
+    for (int i = 0; i < 6; ++i) orbit.monodromy(i, j) = (fp(kHat[i]) - fm(kHat[i])) / (2 * opt.fd_step);
+  }
+  orbit.multipliers = Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>>(orbit.monodromy).eigenvalues();
+  return orbit;
+}
+
+}  // namespace flexgait

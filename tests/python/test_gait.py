@@ -1,0 +1,124 @@
+"""The desired-gait machinery from Python: fitting, gait files, the fit command, the
+constraint-model orbit, x_r and its checks, figures."""
+
+import json
+import pathlib
+
+import numpy as np
+import pytest
+
+import flexgait as fg
+from flexgait import fit_gait, gait, plots
+
+NORMATIVE = pathlib.Path(__file__).resolve().parents[2].parent / "shared" / "data" / "normative-sagittal-gait.csv"
+
+
+@pytest.fixture(scope="module")
+def knee_bend(model):
+    ref = gait.knee_bend_reference(model)
+    orbit = gait.constraint_orbit(model, ref)
+    return ref, orbit, gait.reference_cycle(model, ref, orbit)
+
+
+def test_fit_reference_recovers_a_series():
+    phase = np.linspace(0, 1, 60, endpoint=False)
+    T = 1.135
+    angles = {"ankle_left": 0.1 * np.sin(2 * np.pi * phase), "knee_left": 0.5 + 0.3 * np.cos(4 * np.pi * phase),
+              "hip_left": 0.2 * np.sin(2 * np.pi * phase + 0.3)}
+    ref = gait.fit_reference(phase, angles, T, order=8)
+    q, qd, qdd = ref.evaluate(phase * T)
+    assert q.shape == (60, 6)
+    np.testing.assert_allclose(q[:, 1], angles["knee_left"], atol=1e-12)
+    # Right limb = left half a period later; exact derivatives.
+    np.testing.assert_allclose(ref.evaluate(np.array(0.3 + T / 2))[0][3:], ref.evaluate(np.array(0.3))[0][:3], atol=1e-12)
+    np.testing.assert_allclose(qd[:, 1], -0.3 * 4 * np.pi / T * np.sin(4 * np.pi * phase), atol=1e-10)
+    with pytest.raises(ValueError, match="missing joint 'hip_left'"):
+        gait.fit_reference(phase, {"ankle_left": angles["ankle_left"], "knee_left": angles["knee_left"]})
+    with pytest.raises(ValueError, match="unknown joint"):
+        gait.fit_reference(phase, dict(angles, elbow=angles["knee_left"]))
+
+
+def test_fit_gait_command_and_files(tmp_path):
+    phase = np.linspace(0, 100, 51)
+    lines = ["percent_cycle,ankle_left_deg,knee_left_deg,hip_left_deg"]
+    for p in phase:
+        lines.append(f"{p},{5 * np.sin(2 * np.pi * p / 100)},{30 + 25 * np.cos(2 * np.pi * p / 100)},{20 * np.cos(2 * np.pi * p / 100)}")
+    src = tmp_path / "lab.csv"
+    src.write_text("\n".join(lines) + "\n")
+    out = tmp_path / "gait.json"
+    assert fit_gait.main([str(src), "-o", str(out), "--order", "4"]) == 0
+    ref = gait.load_gait(out)
+    assert ref.period == 1.135 and ref.joints[1].order == 4
+    assert ref.joints[1].a0 == pytest.approx(np.radians(30), abs=1e-12)
+    assert ref.joints[1].a[0] == pytest.approx(np.radians(25), abs=1e-12)
+    # Round trip through the file keeps every coefficient.
+    again = gait.JointReference.from_json_text(ref.to_json())
+    for a, b in zip(again.joints, ref.joints):
+        assert a.a == b.a and a.b == b.b and a.a0 == b.a0
+    bad = tmp_path / "bad.csv"
+    bad.write_text("percent_cycle,knee_left_deg\n0,abc\n")
+    assert fit_gait.main([str(bad), "-o", str(tmp_path / "x.json")]) == 2
+    with pytest.raises(ValueError, match="non-number 'abc'"):
+        gait.read_gait_csv(bad)
+    with pytest.raises(FileNotFoundError):
+        gait.load_gait(tmp_path / "missing.json")
+    doc = json.loads(ref.to_json())
+    doc["period"] = 0
+    (tmp_path / "p.json").write_text(json.dumps(doc))
+    with pytest.raises(ValueError, match="'period' must be > 0"):
+        gait.load_gait(tmp_path / "p.json")
+    del doc["joints"]["knee_left"]
+    doc["period"] = 1.135
+    (tmp_path / "m.json").write_text(json.dumps(doc))
+    with pytest.raises(ValueError, match="missing joint 'knee_left'"):
+        gait.load_gait(tmp_path / "m.json")
+
+
+@pytest.mark.skipif(not NORMATIVE.exists(), reason="shared/data not beside the repository")
+def test_normative_curves_fit(tmp_path):
+    phase, angles = gait.read_normative_csv(NORMATIVE)
+    assert len(phase) == 50 and phase[0] == 0.0  # the 100 % row repeats 0 %
+    # Hip relative to the HAT: hip flexion minus pelvic tilt (33.5 - 10.9 deg at heel contact).
+    assert np.degrees(angles["hip_left"][0]) == pytest.approx(33.546 - 10.891, abs=1e-9)
+    ref = gait.fit_reference(phase, angles, 1.135, 8)
+    q, _, _ = ref.evaluate(phase * 1.135)
+    for k, j in enumerate(("ankle_left", "knee_left", "hip_left")):
+        assert np.degrees(np.sqrt(np.mean((q[:, k] - angles[j]) ** 2))) < 1.0
+    out = tmp_path / "normative.json"
+    assert fit_gait.main([str(NORMATIVE), "--normative", "-o", str(out)]) == 0
+    assert gait.load_gait(out).joints[0].order == 8
+
+
+def test_knee_bend_orbit_and_reference_checks(model, knee_bend):
+    ref, orbit, cycle = knee_bend
+    assert orbit.converged and orbit.residual <= 1e-10
+    mult = np.abs(orbit.multipliers)
+    assert np.sum(np.abs(orbit.multipliers - 1) < 1e-6) == 1
+    assert np.sort(mult)[-2] < 0.95  # stable apart from the unit multiplier
+    checks = gait.check_reference(model, cycle, orbit, gains=(1500.0,), cycles=3, methods=("cvode",))
+    assert checks.max_hat_feedforward_rel < 1e-6
+    assert checks.max_residual_rel < 1e-10
+    assert checks.on_cycle_deviation[1500.0] < 1e-6
+    assert "returns to x_r" in checks.perturbed[(1500.0, "cvode")]
+    assert any("eq. (2.8)" in line for line in checks.lines())
+
+
+def test_constraint_model_topples_on_the_normative_curves(model):
+    # As the default-gait issue reports: textbook curves are not consistent with this body.
+    if not NORMATIVE.exists():
+        pytest.skip("shared/data not beside the repository")
+    phase, angles = gait.read_normative_csv(NORMATIVE)
+    ref = gait.fit_reference(phase, angles, 1.135, 8)
+    q, qd, _ = ref.evaluate(np.array(0.0))
+    stand = fg.standing_state(model, np.r_[0, 0, 0, q])
+    x0 = np.r_[0.0, 0.0, stand[2], q, 0.0, 1.1, 0.0, qd]
+    r = fg.simulate(model, x0, (0, 5 * 1.135), gait.ConstraintModelLaw(model, ref), "cvode", sample_dt=0)
+    assert r.status == "fall" and r.fall_cycle <= 3
+
+
+def test_figures(model, knee_bend, tmp_path):
+    _, _, cycle = knee_bend
+    paths = plots.save_reference_figures(model, cycle, tmp_path / "figs", samples=80)
+    assert len(paths) == 4
+    for p in paths:
+        assert pathlib.Path(p).stat().st_size > 5000
