@@ -27,13 +27,7 @@ Vec18 on_reference(const JointReference& ref, const Eigen::Matrix<double, 6, 1>&
 SimulationResult constraint_model_period(const Model& model, const JointReference& ref, const Vec18& x0, const OrbitOptions& opt,
                                          int cycles) {
   const ConstraintModelLaw law(model, ref);
-  SimulationOptions o;
-  o.method = Method::kCVODE;
-  o.rtol = opt.rtol;
-  o.atol = opt.atol;
-  o.sample_dt = 0.0;
-  o.record_events = false;
-  o.fall = opt.fall;
+  SimulationOptions o = detail::quiet_cvode(opt.rtol, opt.atol, opt.fall);
   o.cycle_period = ref.period;
   return integrate_cvode(model, law, x0, 0.0, cycles * ref.period, o);
 }

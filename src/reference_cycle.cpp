@@ -12,12 +12,7 @@ ReferenceCycle make_reference_cycle(const Model& model, const JointReference& re
   if (samples < 2 * hat_order + 1) throw std::invalid_argument("make_reference_cycle: samples must be >= 2 hat_order + 1");
   const double T = ref.period;
   const ConstraintModelLaw law(model, ref);
-  SimulationOptions o;
-  o.method = Method::kCVODE;
-  o.rtol = opt.rtol;
-  o.atol = opt.atol;
-  o.record_events = false;
-  o.fall = opt.fall;
+  SimulationOptions o = detail::quiet_cvode(opt.rtol, opt.atol, opt.fall);
   for (int i = 0; i < samples; ++i) o.t_eval.push_back(T * i / samples);
   const SimulationResult r = integrate_cvode(model, law, orbit.x0, 0.0, T, o);
   if (!r.success()) throw std::runtime_error("make_reference_cycle: sampling the orbit failed: " + r.message);

@@ -104,5 +104,46 @@ bool diverged(const Vec18& x) {
   return x.tail<kNq>().cwiseAbs().maxCoeff() > kDivergenceSpeed;
 }
 
+std::vector<double> stop_times(std::vector<double> switches, double t0, double t1) {
+  std::vector<double> stops;
+  for (double ts : switches)
+    if (ts > t0 && ts < t1) stops.push_back(ts);
+  std::sort(stops.begin(), stops.end());
+  stops.push_back(t1);
+  return stops;
+}
+
+std::string record_fall(SimulationResult& res, double t, double t_start, const SimulationOptions& opt, const char* why) {
+  res.fall_cycle = cycle_index(t, t_start, opt);
+  if (opt.record_events) res.events.push_back({t, EventKind::kFall, -1, -1, res.fall_cycle, why});
+  std::ostringstream s;
+  s << "fall at t = " << t << " s (gait cycle " << res.fall_cycle << "): " << why;
+  return s.str();
+}
+
+void record_contact_change(bool* in_contact, int point, double t, double t_start, const SimulationOptions& opt,
+                           std::vector<Event>& events) {
+  const int foot = point / 2, other = 2 * foot + (1 - point % 2);
+  const bool foot_before = in_contact[point] || in_contact[other];
+  in_contact[point] = !in_contact[point];
+  const bool foot_after = in_contact[point] || in_contact[other];
+  if (!opt.record_events) return;
+  const int cycle = cycle_index(t, t_start, opt);
+  events.push_back({t, in_contact[point] ? EventKind::kTouchdown : EventKind::kLiftoff, point, foot, cycle, {}});
+  if (foot_before != foot_after)
+    events.push_back({t, foot_after ? EventKind::kFootStrike : EventKind::kFootOff, point, foot, cycle, {}});
+}
+
+SimulationOptions quiet_cvode(double rtol, double atol, const FallCriteria& fall) {
+  SimulationOptions o;
+  o.method = Method::kCVODE;
+  o.rtol = rtol;
+  o.atol = atol;
+  o.sample_dt = 0.0;
+  o.record_events = false;
+  o.fall = fall;
+  return o;
+}
+
 }  // namespace detail
 }  // namespace flexgait

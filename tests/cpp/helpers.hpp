@@ -35,4 +35,25 @@ inline Vec18 random_contact_state(const Model& model, std::mt19937& rng, double 
   return x;
 }
 
+// The provisional knee-bend reference with its constraint-model orbit and x_r, built once.
+struct KneeBend {
+  Model model;
+  JointReference ref;
+  PeriodicOrbit orbit;
+  ReferenceCycle cycle;
+  KneeBend() : ref(knee_bend_reference(model)) {
+    Vec9 q = Vec9::Zero(), qd = q, qdd = q;
+    ref.evaluate(0.0, q, qd, qdd);
+    Eigen::Matrix<double, 6, 1> guess;
+    guess << 0, 0, standing_state(model, q)(kY), 0, 0, 0;
+    orbit = find_periodic_orbit(model, ref, guess);
+    cycle = make_reference_cycle(model, ref, orbit);
+  }
+};
+
+inline const KneeBend& knee_bend() {
+  static const KneeBend kb;
+  return kb;
+}
+
 }  // namespace flexgait::test

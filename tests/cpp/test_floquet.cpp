@@ -8,25 +8,7 @@ using namespace flexgait;
 
 namespace {
 
-struct Cycle {
-  Model model;
-  JointReference ref;
-  ReferenceCycle cycle;
-  Cycle() : ref(knee_bend_reference(model)) {
-    Vec9 q = Vec9::Zero(), qd = q, qdd = q;
-    ref.evaluate(0.0, q, qd, qdd);
-    Eigen::Matrix<double, 6, 1> guess;
-    guess << 0, 0, standing_state(model, q)(kY), 0, 0, 0;
-    cycle = make_reference_cycle(model, ref, find_periodic_orbit(model, ref, guess));
-  }
-};
-
-const Cycle& knee_bend() {
-  static const Cycle c;
-  return c;
-}
-
-MonodromyResult variational(const Cycle& c, double P, double phi0 = 0.0, double rtol = 1e-10) {
+MonodromyResult variational(const test::KneeBend& c, double P, double phi0 = 0.0, double rtol = 1e-10) {
   const TrackingLaw law(c.model, c.cycle, {P, P, P}, {10, 10, 10}, phi0);
   MonodromyOptions o;
   o.rtol = rtol;
@@ -37,7 +19,7 @@ MonodromyResult variational(const Cycle& c, double P, double phi0 = 0.0, double 
 }  // namespace
 
 TEST_CASE("the two monodromy routes agree", "[floquet]") {
-  const Cycle& c = knee_bend();
+  const test::KneeBend& c = test::knee_bend();
   const TrackingLaw law(c.model, c.cycle, {1500, 1500, 1500}, {10, 10, 10});
   const MonodromyResult a = variational(c, 1500);
   MonodromyOptions fo;
@@ -56,7 +38,7 @@ TEST_CASE("the two monodromy routes agree", "[floquet]") {
 }
 
 TEST_CASE("the unit multiplier is the x translation", "[floquet]") {
-  const Cycle& c = knee_bend();
+  const test::KneeBend& c = test::knee_bend();
   const FloquetAnalysis f = analyze_monodromy(variational(c, 1500).monodromy);
   REQUIRE(f.unit_index >= 0);
   CHECK(std::abs(f.multipliers(f.unit_index) - 1.0) < 1e-8);
@@ -80,7 +62,7 @@ TEST_CASE("the unit multiplier is the x translation", "[floquet]") {
 TEST_CASE("Liouville: det X(t) = exp(int tr D) along the cycle", "[floquet]") {
   // Over a whole period det(Phi) underflows (tr D ~ -1e4 /s: the light feet's damping), so the
   // identity is checked over short spans of the cycle, in and out of the knee-bend's motion.
-  const Cycle& c = knee_bend();
+  const test::KneeBend& c = test::knee_bend();
   const TrackingLaw law(c.model, c.cycle, {1500, 1500, 1500}, {10, 10, 10});
   for (double t0 : {0.0, 0.4}) {
     const double tau = 1e-4;
@@ -105,7 +87,7 @@ TEST_CASE("Liouville: det X(t) = exp(int tr D) along the cycle", "[floquet]") {
 }
 
 TEST_CASE("multipliers do not depend on the phase; stable and unstable gains are told apart", "[floquet]") {
-  const Cycle& c = knee_bend();
+  const test::KneeBend& c = test::knee_bend();
   const FloquetAnalysis f0 = analyze_monodromy(variational(c, 1500, 0.0).monodromy);
   const FloquetAnalysis f1 = analyze_monodromy(variational(c, 1500, 0.37).monodromy);
   for (int i = 0; i < 4; ++i) CHECK(std::abs(f0.multipliers(i) - f1.multipliers(i)) < 1e-6);
@@ -119,7 +101,7 @@ TEST_CASE("multipliers do not depend on the phase; stable and unstable gains are
 }
 
 TEST_CASE("impedance split of eq. (3.8)", "[floquet]") {
-  const Cycle& c = knee_bend();
+  const test::KneeBend& c = test::knee_bend();
   const TrackingLaw stiff(c.model, c.cycle, {1500, 1500, 1500}, {10, 10, 10});
   const TrackingLaw soft(c.model, c.cycle, {700, 700, 700}, {10, 10, 10});
   const double t = 0.3;

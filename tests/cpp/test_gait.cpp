@@ -21,26 +21,6 @@ FourierSeries random_series(std::mt19937& rng, int order, double period) {
   return f;
 }
 
-struct KneeBend {
-  Model model;
-  JointReference ref;
-  PeriodicOrbit orbit;
-  ReferenceCycle cycle;
-  KneeBend() : ref(knee_bend_reference(model)) {
-    Vec9 q = Vec9::Zero(), qd = q, qdd = q;
-    ref.evaluate(0.0, q, qd, qdd);
-    Eigen::Matrix<double, 6, 1> guess;
-    guess << 0, 0, standing_state(model, q)(kY), 0, 0, 0;
-    orbit = find_periodic_orbit(model, ref, guess);
-    cycle = make_reference_cycle(model, ref, orbit);
-  }
-};
-
-const KneeBend& knee_bend() {
-  static const KneeBend kb;
-  return kb;
-}
-
 }  // namespace
 
 TEST_CASE("Fourier series: exact derivatives, shifts", "[gait][fourier]") {
@@ -115,7 +95,7 @@ TEST_CASE("gait files round-trip; malformed ones get clear errors", "[gait][file
 }
 
 TEST_CASE("the constraint model: joints follow the reference, the HAT is unactuated", "[gait][constraint]") {
-  const KneeBend& kb = knee_bend();
+  const test::KneeBend& kb = test::knee_bend();
   const ConstraintModelLaw law(kb.model, kb.ref);
   for (double t : {0.0, 0.3, 0.8}) {
     Vec18 x = kb.cycle.state(t);
@@ -129,7 +109,7 @@ TEST_CASE("the constraint model: joints follow the reference, the HAT is unactua
 }
 
 TEST_CASE("periodic orbit of the constraint model by Newton shooting", "[gait][orbit]") {
-  const KneeBend& kb = knee_bend();
+  const test::KneeBend& kb = test::knee_bend();
   INFO(kb.orbit.message);
   REQUIRE(kb.orbit.converged);
   CHECK(kb.orbit.residual <= 1e-10);
@@ -149,7 +129,7 @@ TEST_CASE("periodic orbit of the constraint model by Newton shooting", "[gait][o
 }
 
 TEST_CASE("x_r: eq. (2.8) holds and the full model stays on it for any gains", "[gait][reference]") {
-  const KneeBend& kb = knee_bend();
+  const test::KneeBend& kb = test::knee_bend();
   const double W = kb.model.body_weight();
   double max_hat = 0.0, max_res = 0.0, max_xd = 0.0;
   const TrackingLaw law(kb.model, kb.cycle, {1500, 1500, 1500}, {10, 10, 10});

@@ -55,13 +55,7 @@ MonodromyResult monodromy_variational(const Model& model, const Law& law, const 
   detail::CvodeSession cv;
   cv.state() = x0;
   void* mem = cv.mem();
-  detail::check_cv(CVodeInit(mem, detail::cvode_rhs<Law>, t0, cv.y()), "CVodeInit");
-  detail::check_cv(CVodeSetErrHandlerFn(mem, detail::cvode_silent_errors, &data.error), "CVodeSetErrHandlerFn");
-  detail::check_cv(CVodeSetUserData(mem, &data), "CVodeSetUserData");
-  detail::check_cv(CVodeSStolerances(mem, opt.rtol, opt.atol), "CVodeSStolerances");
-  detail::check_cv(CVodeSetLinearSolver(mem, cv.ls(), cv.A()), "CVodeSetLinearSolver");
-  detail::check_cv(CVodeSetJacFn(mem, detail::cvode_jacobian<Law>), "CVodeSetJacFn");
-  detail::check_cv(CVodeSetMaxNumSteps(mem, opt.max_steps), "CVodeSetMaxNumSteps");
+  detail::cvode_setup(cv, data, t0, opt.rtol, opt.atol, opt.max_steps);
   N_Vector* yS = N_VCloneVectorArray(kNx, cv.y());
   for (int i = 0; i < kNx; ++i) {
     N_VConst(0.0, yS[i]);
@@ -98,13 +92,9 @@ MonodromyResult monodromy_finite_difference(const Model& model, const Law& law, 
                                             const MonodromyOptions& opt = {}) {
   const auto wall0 = std::chrono::steady_clock::now();
   MonodromyResult res;
-  SimulationOptions o;
-  o.method = Method::kCVODE;
-  o.rtol = opt.rtol;
-  o.atol = opt.atol;
-  o.sample_dt = 0.0;
-  o.record_events = false;
-  o.fall.enabled = false;
+  FallCriteria no_falls;
+  no_falls.enabled = false;
+  SimulationOptions o = detail::quiet_cvode(opt.rtol, opt.atol, no_falls);
   o.max_steps = opt.max_steps;
   for (int j = 0; j < kNx; ++j) {
     Vec18 xp = x0, xm = x0;

@@ -112,6 +112,20 @@ inline void cvode_silent_errors(int, const char*, const char*, char* msg, void* 
   *static_cast<std::string*>(user) = msg;
 }
 
+// The common setup of a run: BDF from (t0, the session's state), errors kept in data.error,
+// the exact Jacobian, tolerances and the step limit.
+template <class Law>
+void cvode_setup(CvodeSession& cv, CvodeData<Law>& data, double t0, double rtol, double atol, long max_steps) {
+  void* mem = cv.mem();
+  check_cv(CVodeInit(mem, cvode_rhs<Law>, t0, cv.y()), "CVodeInit");
+  check_cv(CVodeSetErrHandlerFn(mem, cvode_silent_errors, &data.error), "CVodeSetErrHandlerFn");
+  check_cv(CVodeSetUserData(mem, &data), "CVodeSetUserData");
+  check_cv(CVodeSStolerances(mem, rtol, atol), "CVodeSStolerances");
+  check_cv(CVodeSetLinearSolver(mem, cv.ls(), cv.A()), "CVodeSetLinearSolver");
+  check_cv(CVodeSetJacFn(mem, cvode_jacobian<Law>), "CVodeSetJacFn");
+  check_cv(CVodeSetMaxNumSteps(mem, max_steps), "CVodeSetMaxNumSteps");
+}
+
 }  // namespace detail
 
 template <class Law>
@@ -123,23 +137,13 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
   const std::vector<double> samples = detail::sample_times(t0, t1, opt);
   res.t.reserve(samples.size());
   res.x.reserve(samples.size());
-  std::vector<double> stops;
-  for (double ts : switching_times(law, t0, t1))
-    if (ts > t0 && ts < t1) stops.push_back(ts);
-  std::sort(stops.begin(), stops.end());
-  stops.push_back(t1);
+  const std::vector<double> stops = detail::stop_times(switching_times(law, t0, t1), t0, t1);
 
   detail::CvodeData<Law> data{&model, &law, &opt, {}};
   detail::CvodeSession cv;
   cv.state() = x0;
   void* mem = cv.mem();
-  detail::check_cv(CVodeInit(mem, detail::cvode_rhs<Law>, t0, cv.y()), "CVodeInit");
-  detail::check_cv(CVodeSetErrHandlerFn(mem, detail::cvode_silent_errors, &data.error), "CVodeSetErrHandlerFn");
-  detail::check_cv(CVodeSetUserData(mem, &data), "CVodeSetUserData");
-  detail::check_cv(CVodeSStolerances(mem, opt.rtol, opt.atol), "CVodeSStolerances");
-  detail::check_cv(CVodeSetLinearSolver(mem, cv.ls(), cv.A()), "CVodeSetLinearSolver");
-  detail::check_cv(CVodeSetJacFn(mem, detail::cvode_jacobian<Law>), "CVodeSetJacFn");
-  detail::check_cv(CVodeSetMaxNumSteps(mem, opt.max_steps > 0 ? opt.max_steps : 100000), "CVodeSetMaxNumSteps");
+  detail::cvode_setup(cv, data, t0, opt.rtol, opt.atol, opt.max_steps > 0 ? opt.max_steps : 100000);
   if (opt.max_step > 0) detail::check_cv(CVodeSetMaxStep(mem, opt.max_step), "CVodeSetMaxStep");
   const int n_roots = !opt.fall.enabled ? 4 : (opt.fall.knee_or_hip_contact ? 10 : 7);
   detail::check_cv(CVodeRootInit(mem, n_roots, detail::cvode_roots<Law>), "CVodeRootInit");
@@ -170,13 +174,7 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
     res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return res;
   };
-  auto record_fall = [&](double tf, const char* why) {
-    res.fall_cycle = detail::cycle_index(tf, t0, opt);
-    if (opt.record_events) res.events.push_back({tf, EventKind::kFall, -1, -1, res.fall_cycle, why});
-    std::ostringstream s;
-    s << "fall at t = " << tf << " s (gait cycle " << res.fall_cycle << "): " << why;
-    return s.str();
-  };
+  auto record_fall = [&](double tf, const char* why) { return detail::record_fall(res, tf, t0, opt, why); };
 
   Monitor mon;
   detail::rhs_monitored(model, law, x0, t0, &mon);
@@ -216,16 +214,7 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
       for (int i = 0; i < 4; ++i) {
         if (roots[i] == 0) continue;
         const bool touch = roots[i] < 0;  // height decreasing through zero
-        if (touch == in_contact[i]) continue;
-        const int foot = i / 2, other = 2 * foot + (1 - i % 2);
-        const bool foot_before = in_contact[i] || in_contact[other];
-        in_contact[i] = touch;
-        const bool foot_after = in_contact[i] || in_contact[other];
-        const int cycle = detail::cycle_index(t, t0, opt);
-        if (!opt.record_events) continue;
-        res.events.push_back({t, touch ? EventKind::kTouchdown : EventKind::kLiftoff, i, foot, cycle, {}});
-        if (foot_before != foot_after)
-          res.events.push_back({t, foot_after ? EventKind::kFootStrike : EventKind::kFootOff, i, foot, cycle, {}});
+        if (touch != in_contact[i]) detail::record_contact_change(in_contact, i, t, t0, opt, res.events);
       }
       for (int r = detail::kContactRoots; r < n_roots; ++r) {
         if (roots[r] >= 0) continue;  // a fall margin crossing downward

@@ -84,17 +84,7 @@ struct ContactTracker {
       hits[n++] = {t + s * h, i};
     }
     std::sort(hits, hits + n, [](const Hit& a, const Hit& b) { return a.t < b.t; });
-    for (int k = 0; k < n; ++k) {
-      const int i = hits[k].point, foot = i / 2, other = 2 * foot + (1 - i % 2);
-      const bool foot_before = in_contact[i] || in_contact[other];
-      in_contact[i] = !in_contact[i];
-      const bool foot_after = in_contact[i] || in_contact[other];
-      const int cycle = cycle_index(hits[k].t, t0, opt);
-      if (!opt.record_events) continue;
-      events.push_back({hits[k].t, in_contact[i] ? EventKind::kTouchdown : EventKind::kLiftoff, i, foot, cycle, {}});
-      if (foot_before != foot_after)
-        events.push_back({hits[k].t, foot_after ? EventKind::kFootStrike : EventKind::kFootOff, i, foot, cycle, {}});
-    }
+    for (int k = 0; k < n; ++k) record_contact_change(in_contact, hits[k].point, hits[k].t, t0, opt, events);
   }
 };
 
@@ -121,11 +111,7 @@ SimulationResult integrate_fixed_step(const Model& model, const Law& law, const 
   const std::vector<double> samples = detail::sample_times(t0, t1, opt);
   res.t.reserve(samples.size());
   res.x.reserve(samples.size());
-  std::vector<double> stops;
-  for (double ts : switching_times(law, t0, t1))
-    if (ts > t0 && ts < t1) stops.push_back(ts);
-  std::sort(stops.begin(), stops.end());
-  stops.push_back(t1);
+  const std::vector<double> stops = detail::stop_times(switching_times(law, t0, t1), t0, t1);
 
   Monitor mon, mon_new;
   Vec18 x = x0;
@@ -143,13 +129,7 @@ SimulationResult integrate_fixed_step(const Model& model, const Law& law, const 
     res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return res;
   };
-  auto record_fall = [&](double tf, const char* why) {
-    res.fall_cycle = detail::cycle_index(tf, t0, opt);
-    if (opt.record_events) res.events.push_back({tf, EventKind::kFall, -1, -1, res.fall_cycle, why});
-    std::ostringstream s;
-    s << "fall at t = " << tf << " s (gait cycle " << res.fall_cycle << "): " << why;
-    return s.str();
-  };
+  auto record_fall = [&](double tf, const char* why) { return detail::record_fall(res, tf, t0, opt, why); };
   if (const char* why = detail::fall_reason(x, mon, opt.fall)) {
     const std::string msg = record_fall(t, why);
     return finish(Status::kFall, msg);

@@ -104,6 +104,16 @@ int cycle_index(double t, double t0, const SimulationOptions& opt);
 // Returns the name of the fall criterion met by x (with the monitor's knee/hip heights), or nullptr.
 const char* fall_reason(const Vec18& x, const Monitor& m, const FallCriteria& c);
 bool diverged(const Vec18& x);
+// The switching times inside (t0, t1), sorted, then t1: where an integrator must land.
+std::vector<double> stop_times(std::vector<double> switches, double t0, double t1);
+// Records the fall (event, cycle) in res and returns its message.
+std::string record_fall(SimulationResult& res, double t, double t_start, const SimulationOptions& opt, const char* why);
+// Toggles point's contact state at time t and records touchdown/liftoff and, when the foot's
+// state changes with it, foot strike/off.
+void record_contact_change(bool* in_contact, int point, double t, double t_start, const SimulationOptions& opt,
+                           std::vector<Event>& events);
+// CVODE options of a quiet inner run (no samples, no events, given tolerances).
+SimulationOptions quiet_cvode(double rtol, double atol, const FallCriteria& fall);
 }  // namespace detail
 
 }  // namespace flexgait
