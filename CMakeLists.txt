@@ -27,10 +27,12 @@ include(CMakePackageConfigHelpers)
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(SUNDIALS REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(Threads REQUIRED)
 
 configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/flexgait/version.hpp @ONLY)
 
 add_library(flexgait
+  src/affine.cpp
   src/floquet.cpp
   src/fourier.cpp
   src/joint_reference.cpp
@@ -51,7 +53,7 @@ target_include_directories(flexgait PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(flexgait PUBLIC cxx_std_17)
 target_link_libraries(flexgait
-  PUBLIC Eigen3::Eigen SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+  PUBLIC Eigen3::Eigen Threads::Threads SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_options(flexgait PRIVATE -Wall -Wextra -Wpedantic)
 

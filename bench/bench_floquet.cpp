@@ -3,6 +3,8 @@
 #include <flexgait/flexgait.hpp>
 
 #include <algorithm>
+#include <chrono>
+#include <thread>
 #include <cstdio>
 #include <vector>
 
@@ -31,6 +33,32 @@ int main() {
       fd_wall.push_back(monodromy_finite_difference(m, law, cycle.state(0.0), 0.0, cycle.period, fo).wall_time);
     }
   }
+  // The gain-affine fast path: the grid once, then each gain set.
+  const auto g0 = std::chrono::steady_clock::now();
+  const VariationalGrid grid = variational_grid(m, cycle, 0.0, 2000);
+  const double grid_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - g0).count();
+  std::vector<double> fast;
+  double max_rel = 0.0;
+  for (double P : {1500.0, 1300.0, 1100.0, 900.0, 700.0}) {
+    const auto t1 = std::chrono::steady_clock::now();
+    const Mat18 Phi = monodromy_affine(grid, gain_diagonal({P, P, P}), gain_diagonal({10, 10, 10}));
+    fast.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count());
+    const TrackingLaw law(m, cycle, {P, P, P}, {10, 10, 10});
+    const Mat18 ref_phi = monodromy_variational(m, law, cycle.state(0.0), 0.0, cycle.period).monodromy;
+    max_rel = std::max(max_rel, (Phi - ref_phi).cwiseAbs().maxCoeff() / ref_phi.cwiseAbs().maxCoeff());
+  }
+  std::sort(fast.begin(), fast.end());
+  const double fmed = fast[fast.size() / 2];
+  std::printf("gain-affine fast path (grid of 2000 steps built once in %.0f ms): median %.1f ms per gain set "
+              "(target <= 20 ms: %s); max relative difference to the variational route %.1e\n",
+              1e3 * grid_s, 1e3 * fmed, fmed <= 0.020 ? "met" : "NOT met", max_rel);
+  std::vector<double> axis(16);
+  for (int i = 0; i < 16; ++i) axis[i] = 1500.0 * i / 15.0;
+  const auto s0 = std::chrono::steady_clock::now();
+  const std::vector<double> map = max_multiplier_map(grid, axis, axis, axis, 10.0);
+  const double map_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - s0).count();
+  std::printf("16^3 stability map over [0, 1500]^3, D = 10: %.1f s on %u threads (target <= 60 s: %s)\n", map_s,
+              std::max(1u, std::thread::hardware_concurrency()), map_s <= 60 ? "met" : "NOT met");
   std::sort(wall.begin(), wall.end());
   std::sort(steps.begin(), steps.end());
   const double med = wall[wall.size() / 2];

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job: set up, install the Python package, show the default model standing still, then
-# run the desired-gait machinery (constraint-model orbit, x_r, U_ff, checks, figures in figures/)
-# on the provisional reference. Later issues turn this into the paper's reproduction.
+# run the desired-gait machinery (constraint-model orbit, x_r, U_ff, checks) and the Floquet
+# analysis (multipliers, root locus, stability map) on the provisional reference, figures in figures/. Later issues turn this into the paper's reproduction.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -10,3 +10,5 @@ out=$PWD/figures
 cd /tmp && python3 -m flexgait.demo "$@"
 echo
 python3 -m flexgait.reference_report --figures "$out/reference"
+echo
+python3 -m flexgait.floquet_report --figures "$out/floquet"

@@ -4,6 +4,7 @@
 #include "flexgait/contact/contact.hpp"
 #include "flexgait/control/pd.hpp"
 #include "flexgait/control/tracking.hpp"
+#include "flexgait/floquet/affine.hpp"
 #include "flexgait/floquet/analysis.hpp"
 #include "flexgait/floquet/monodromy.hpp"
 #include "flexgait/gait/constraint_model.hpp"

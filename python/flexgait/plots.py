@@ -149,3 +149,77 @@ def save_reference_figures(model, cycle, folder, normative=None, samples: int = 
         plt.close(fig)
         paths.append(path)
     return paths
+
+
+def stability_map_sections(smap, pk_indices=None, title="maximum Floquet multiplier"):
+    """Pa-Ph cross-sections of a StabilityMap at several Pk (figure 3): colour = max |lambda|
+    inside the stable region, white where unstable."""
+    plt = _plt()
+    ks = list(range(0, len(smap.Pk), max(1, len(smap.Pk) // 4)))[:4] if pk_indices is None else list(pk_indices)
+    fig, axes = plt.subplots(1, len(ks), figsize=(3.2 * len(ks) + 1, 3.4), squeeze=False)
+    vals = np.ma.masked_where(smap.max_multiplier >= 1.0, smap.max_multiplier)
+    im = None
+    for ax, k in zip(axes[0], ks):
+        im = ax.pcolormesh(smap.Pa, smap.Ph, vals[:, k, :].T, vmin=0.5, vmax=1.0, cmap="RdYlBu_r", shading="nearest")
+        ax.set_title(f"Pk = {smap.Pk[k]:g}")
+        ax.set_xlabel("Pa (N m/rad)")
+    axes[0][0].set_ylabel("Ph (N m/rad)")
+    fig.colorbar(im, ax=axes[0].tolist(), label="max |multiplier| (white: unstable)")
+    fig.suptitle(title)
+    return fig
+
+
+def root_locus_plot(locus, title="root locus of the Floquet multipliers"):
+    """Multipliers in the complex plane along the gain path (figure 4): circles at the start,
+    diamonds at the end, the unit circle."""
+    plt = _plt()
+    fig, ax = plt.subplots(figsize=(5.5, 5.5))
+    th = np.linspace(0, 2 * np.pi, 400)
+    ax.plot(np.cos(th), np.sin(th), "k-", lw=0.6)
+    M = locus.multipliers
+    for j in range(M.shape[1]):
+        ax.plot(M[:, j].real, M[:, j].imag, lw=0.8)
+    ax.plot(M[0].real, M[0].imag, "o", mfc="none", mec="k", label=f"P = {tuple(np.round(locus.gains[0]))}")
+    ax.plot(M[-1].real, M[-1].imag, "D", mfc="none", mec="tab:red", label=f"P = {tuple(np.round(locus.gains[-1]))}")
+    lim = min(3.0, max(1.5, np.abs(M[:, [j for j in range(M.shape[1]) if j != locus.unit_column]]).max() * 1.05))
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+    ax.set_aspect("equal")
+    ax.set_xlabel("Re")
+    ax.set_ylabel("Im")
+    ax.legend(fontsize=8)
+    ax.set_title(title)
+    return fig
+
+
+def eigenvector_phase_plot(phases, vectors, title="dominant Floquet vectors against phi0"):
+    """Components of the dominant real-basis vectors against the initial phase (figure 5)."""
+    plt = _plt()
+    from . import STATES
+
+    n = vectors.shape[1]
+    fig, axes = plt.subplots(1, n, figsize=(3.4 * n, 4.2), squeeze=False)
+    for k, ax in enumerate(axes[0]):
+        im = ax.imshow(vectors[:, k, :].T, aspect="auto", origin="lower", cmap="coolwarm", vmin=-1, vmax=1,
+                       extent=(phases[0], phases[-1] + (phases[1] - phases[0] if len(phases) > 1 else 1), -0.5, 17.5))
+        ax.set_yticks(range(18))
+        ax.set_yticklabels(STATES, fontsize=6)
+        ax.set_xlabel("phi0")
+        ax.set_title(f"mode {k + 1}")
+    fig.colorbar(im, ax=axes[0].tolist())
+    fig.suptitle(title)
+    return fig
+
+
+def coefficient_trace_plot(t, c, strobe, n_modes=3, title="error on the Floquet basis"):
+    """c-coefficients of a perturbed run with the stroboscopic samples every T (figure 6)."""
+    plt = _plt()
+    fig, axes = plt.subplots(n_modes, 1, figsize=(7, 2 * n_modes), sharex=True)
+    for k, ax in enumerate(np.atleast_1d(axes)):
+        ax.plot(t, c[:, k], lw=0.8)
+        ax.plot(t[strobe], c[strobe, k], "o", color="tab:red", ms=4)
+        ax.set_ylabel(f"c{k + 1}")
+    np.atleast_1d(axes)[-1].set_xlabel("t (s)")
+    np.atleast_1d(axes)[0].set_title(title)
+    fig.tight_layout()
+    return fig

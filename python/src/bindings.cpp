@@ -282,6 +282,32 @@ PYBIND11_MODULE(_core, mod) {
     impedance_split(D, J, K, B);
     return py::make_tuple(K, B);
   }, py::arg("jacobian"), py::arg("mass_matrix"));
+  py::class_<VariationalGrid>(mod, "VariationalGrid")
+      .def_readonly("period", &VariationalGrid::period)
+      .def_readonly("steps", &VariationalGrid::steps);
+  mod.def("variational_grid", [](const Model& m, const ReferenceCycle& c, double phi0, int steps) {
+    py::gil_scoped_release release;
+    return variational_grid(m, c, phi0, steps);
+  }, py::arg("model"), py::arg("cycle"), py::arg("phi0") = 0.0, py::arg("steps") = 2000);
+  mod.def("monodromy_affine", [](const VariationalGrid& g, const py::object& P, const py::object& D) {
+    const Vec9 p = gains_arg(P, "P"), d = gains_arg(D, "D");
+    py::gil_scoped_release release;
+    return monodromy_affine(g, p, d);
+  }, py::arg("grid"), py::arg("P"), py::arg("D"));
+  mod.def("max_multiplier_map", [](const VariationalGrid& g, std::vector<double> Pa, std::vector<double> Pk, std::vector<double> Ph,
+                                   double D, int threads) {
+    for (const auto* v : {&Pa, &Pk, &Ph})
+      for (double x : *v)
+        if (!std::isfinite(x)) throw py::value_error("gain grids must be finite");
+    std::vector<double> out;
+    {
+      py::gil_scoped_release release;
+      out = max_multiplier_map(g, Pa, Pk, Ph, D, threads);
+    }
+    Array a = new_array({static_cast<py::ssize_t>(Pa.size()), static_cast<py::ssize_t>(Pk.size()), static_cast<py::ssize_t>(Ph.size())});
+    std::copy(out.begin(), out.end(), a.mutable_data());
+    return a;
+  }, py::arg("grid"), py::arg("Pa"), py::arg("Pk"), py::arg("Ph"), py::arg("D") = 10.0, py::arg("threads") = 0);
   bind_law<PDControl>(mod);
   bind_gait(mod);
 }

@@ -116,3 +116,20 @@ TEST_CASE("impedance split of eq. (3.8)", "[floquet]") {
   CHECK((K1 - K2 - dP).cwiseAbs().maxCoeff() < 1e-6 * K1.cwiseAbs().maxCoeff());
   CHECK((B1 - B2).cwiseAbs().maxCoeff() < 1e-6 * B1.cwiseAbs().maxCoeff());
 }
+
+TEST_CASE("the gain-affine fast path agrees with the variational route", "[floquet][affine]") {
+  const test::KneeBend& c = test::knee_bend();
+  const VariationalGrid grid = variational_grid(c.model, c.cycle, 0.25, 1000);
+  for (double P : {1500.0, 600.0}) {
+    const TrackingLaw law(c.model, c.cycle, {P, 0.8 * P, P}, {10, 10, 10}, 0.25);
+    const Mat18 ref = monodromy_variational(c.model, law, c.cycle.state(0.0, 0.25), 0.0, c.cycle.period).monodromy;
+    const Mat18 fast = monodromy_affine(grid, gain_diagonal({P, 0.8 * P, P}), gain_diagonal({10, 10, 10}));
+    INFO("P " << P << " relative difference " << (fast - ref).cwiseAbs().maxCoeff() / ref.cwiseAbs().maxCoeff());
+    CHECK((fast - ref).cwiseAbs().maxCoeff() <= 1e-5 * ref.cwiseAbs().maxCoeff());
+  }
+  const std::vector<double> map = max_multiplier_map(grid, {50.0, 1500.0}, {1500.0}, {1500.0}, 10.0, 2);
+  REQUIRE(map.size() == 2);
+  CHECK(map[0] > 1.0);
+  CHECK(map[1] < 1.0);
+  CHECK_THROWS_WITH(variational_grid(c.model, c.cycle, 0.0, 7), Catch::Contains("even"));
+}

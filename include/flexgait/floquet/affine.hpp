@@ -1,0 +1,32 @@
+// The fast path for many gain sets: along the gain-independent reference x_r the Jacobian is
+// affine in the gains, D(t) = D0(t) - [[0, 0], [J^-1 P, J^-1 D]] (D0: zero gains), so D0 and
+// J^-1 are computed once per gait and phase on a grid, and each gain set costs only the linear
+// integration: the trapezoidal rule (A-stable, for the stiff light-foot modes) on the grid and
+// on every other grid point, combined by Richardson extrapolation (fourth order).
+#pragma once
+
+#include "flexgait/control/tracking.hpp"
+
+#include <vector>
+
+namespace flexgait {
+
+struct VariationalGrid {
+  double t0 = 0.0, period = 0.0;
+  int steps = 0;             // even; the coarse pass uses every other point
+  std::vector<Mat18> D0;     // df/dx at zero gains, at t0 + k period / steps
+  std::vector<Mat9> J_inv;   // inverse mass matrix along x_r
+};
+
+// Grid along x_r(t; phi0) of `cycle`, `steps` intervals over one period.
+VariationalGrid variational_grid(const Model& model, const ReferenceCycle& cycle, double phi0 = 0.0, int steps = 2000);
+
+// Monodromy for gains P, D (9-vector diagonals, zero on the HAT rows).
+Mat18 monodromy_affine(const VariationalGrid& grid, const Vec9& P, const Vec9& D);
+
+// Largest multiplier modulus (unit one excluded) over a grid of (Pa, Pk, Ph), D the same on
+// every joint; values[(ia * nk + ik) * nh + ih]. Runs on `threads` threads (0: all cores).
+std::vector<double> max_multiplier_map(const VariationalGrid& grid, const std::vector<double>& Pa, const std::vector<double>& Pk,
+                                       const std::vector<double>& Ph, double D, int threads = 0);
+
+}  // namespace flexgait

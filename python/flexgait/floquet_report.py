@@ -1,0 +1,79 @@
+"""Floquet analysis of a reference cycle (paper §3-4, figures 3-6): multipliers at the paper's
+gain pair, the root locus along P = 1500 - p(1, 1, 1) with where stability is lost, a stability
+map over (Pa, Pk, Ph) in [0, 1500]^3, eigenvectors against phi0, c-coefficient traces.
+
+    python -m flexgait.floquet_report [--gait FILE.json] [--grid 8] [--figures DIR]
+
+With no gait file it uses the provisional knee-bend reference (docs/gait.md).
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+import time
+
+import numpy as np
+
+from . import floquet, gait, make_model, plots, standing_state
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m flexgait.floquet_report")
+    ap.add_argument("--gait", help="gait file (JSON); default: the provisional knee-bend reference")
+    ap.add_argument("--speed", type=float, default=0.0, help="initial forward speed of the orbit guess (m/s)")
+    ap.add_argument("--grid", type=int, default=8, help="points per gain axis of the stability map (paper-like: 16)")
+    ap.add_argument("--steps", type=int, default=2000, help="grid steps per period of the fast monodromy path")
+    ap.add_argument("--figures", default="figures/floquet")
+    args = ap.parse_args(argv)
+    try:
+        model = make_model()
+        ref = gait.load_gait(args.gait) if args.gait else gait.knee_bend_reference(model)
+    except (ValueError, FileNotFoundError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    q, _, _ = ref.evaluate(0.0)
+    stand = standing_state(model, [0.0, 0.0, 0.0, *q])
+    orbit = gait.constraint_orbit(model, ref, [0.0, 0.0, stand[2], 0.0, args.speed, 0.0])
+    if not orbit.converged:
+        print(f"no periodic orbit of the constraint model: {orbit.message}")
+        return 1
+    cycle = gait.reference_cycle(model, ref, orbit)
+    print(f"reference: {ref.name or args.gait}; D = 10 N m s/rad on every joint")
+    for P in (1500.0, 700.0):
+        fl = floquet.floquet(model, cycle, P)
+        dom = [m for i, m in enumerate(fl.multipliers) if i != fl.analysis.unit_index][:4]
+        print(f"P = {P:g}: {'stable' if fl.stable else 'unstable'}, max |multiplier| {fl.max_multiplier:.4f}, "
+              f"{fl.analysis.n_unstable} unstable; dominant " + ", ".join(f"{m:.4f}" for m in dom))
+    grid = floquet.variational_grid(model, cycle, 0.0, args.steps)
+    t0 = time.time()
+    locus = floquet.root_locus(model, cycle, p=np.linspace(0.0, 1500.0, 151), grid=grid)
+    print(f"root locus along (1500, 1500, 1500) - p (1, 1, 1), 151 gain sets in {time.time() - t0:.1f} s:")
+    for e in locus.events:
+        print(f"  P = {e['gains'][0]:7.1f}: {e['kind']}, {e['detail']}")
+    axis = np.linspace(0.0, 1500.0, args.grid)
+    t0 = time.time()
+    smap = floquet.stability_map(model, cycle, axis, axis, axis, grid=grid)
+    pa, pk, ph, mm = smap.most_stable()
+    print(f"stability map {args.grid}^3 over [0, 1500]^3 in {time.time() - t0:.1f} s: {smap.stable.mean() * 100:.1f} % stable; "
+          f"most stable at (Pa, Pk, Ph) = ({pa:g}, {pk:g}, {ph:g}) with max |multiplier| {mm:.4f}")
+    os.makedirs(args.figures, exist_ok=True)
+    smap.save(os.path.join(args.figures, "stability_map.npz"))
+    phases, vecs, _ = floquet.eigenvector_phase_scan(model, cycle, 700.0, phases=np.linspace(0, 1, 21, endpoint=False),
+                                                     steps=args.steps)
+    t, c, strobe, _ = floquet.coefficient_traces(model, cycle, 1500.0, cycles=6)
+    figs = {"fig3_stability_map.png": plots.stability_map_sections(smap),
+            "fig4_root_locus.png": plots.root_locus_plot(locus),
+            "fig5_eigenvectors_P700.png": plots.eigenvector_phase_plot(phases, vecs),
+            "fig6_coefficients_P1500.png": plots.coefficient_trace_plot(t, c, strobe)}
+    for name, fig in figs.items():
+        path = os.path.join(args.figures, name)
+        fig.savefig(path, dpi=110)
+        print(f"figure: {path}")
+    print(f"map: {os.path.join(args.figures, 'stability_map.npz')}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

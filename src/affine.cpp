@@ -1,0 +1,86 @@
+#include "flexgait/floquet/affine.hpp"
+
+#include "flexgait/floquet/analysis.hpp"
+#include "flexgait/model/state_derivative.hpp"
+
+#include <Eigen/LU>
+
+#include <atomic>
+#include <stdexcept>
+#include <thread>
+
+namespace flexgait {
+
+VariationalGrid variational_grid(const Model& model, const ReferenceCycle& cycle, double phi0, int steps) {
+  if (steps < 2 || steps % 2) throw std::invalid_argument("variational_grid: steps must be even and >= 2");
+  VariationalGrid g;
+  g.t0 = 0.0;
+  g.period = cycle.period;
+  g.steps = steps;
+  g.D0.resize(steps + 1);
+  g.J_inv.resize(steps + 1);
+  const TrackingLaw zero_gains(model, cycle, {}, {}, phi0);
+  for (int k = 0; k <= steps; ++k) {
+    const double t = g.period * k / steps;
+    const Vec18 x = cycle.state(t, phi0);
+    g.D0[k] = rhs_jacobian(model, zero_gains, x, t);
+    g.J_inv[k] = mass_matrix<double>(model, Vec9(x.head<9>())).inverse();
+  }
+  return g;
+}
+
+namespace {
+
+Mat18 jacobian_at(const VariationalGrid& g, int k, const Vec9& P, const Vec9& D) {
+  Mat18 A = g.D0[k];
+  A.bottomLeftCorner<9, 9>() -= g.J_inv[k] * P.asDiagonal();
+  A.bottomRightCorner<9, 9>() -= g.J_inv[k] * D.asDiagonal();
+  return A;
+}
+
+// Trapezoidal rule over the grid points 0, stride, 2 stride, ...
+Mat18 trapezoid(const VariationalGrid& g, const Vec9& P, const Vec9& D, int stride) {
+  const double h = g.period * stride / g.steps;
+  const Mat18 I = Mat18::Identity();
+  Mat18 X = I;
+  Mat18 A0 = jacobian_at(g, 0, P, D);
+  for (int k = stride; k <= g.steps; k += stride) {
+    const Mat18 A1 = jacobian_at(g, k, P, D);
+    const Mat18 rhs = (I + 0.5 * h * A0) * X;
+    X = Eigen::PartialPivLU<Mat18>(I - 0.5 * h * A1).solve(rhs);
+    A0 = A1;
+  }
+  return X;
+}
+
+}  // namespace
+
+Mat18 monodromy_affine(const VariationalGrid& g, const Vec9& P, const Vec9& D) {
+  detail::require_finite(P, "P", coordinate_name);
+  detail::require_finite(D, "D", coordinate_name);
+  if (g.steps == 0) throw std::invalid_argument("monodromy_affine: empty grid");
+  // The trapezoidal error is even in h: (4 X_h - X_2h) / 3 cancels its leading term.
+  return (4.0 * trapezoid(g, P, D, 1) - trapezoid(g, P, D, 2)) / 3.0;
+}
+
+std::vector<double> max_multiplier_map(const VariationalGrid& g, const std::vector<double>& Pa, const std::vector<double>& Pk,
+                                       const std::vector<double>& Ph, double D, int threads) {
+  const std::size_t n = Pa.size() * Pk.size() * Ph.size();
+  std::vector<double> out(n, 0.0);
+  if (threads <= 0) threads = std::max(1u, std::thread::hardware_concurrency());
+  std::atomic<std::size_t> next{0};
+  auto work = [&]() {
+    for (std::size_t i; (i = next++) < n;) {
+      const std::size_t ih = i % Ph.size(), ik = (i / Ph.size()) % Pk.size(), ia = i / (Ph.size() * Pk.size());
+      const Mat18 Phi = monodromy_affine(g, gain_diagonal({Pa[ia], Pk[ik], Ph[ih]}), gain_diagonal({D, D, D}));
+      out[i] = analyze_monodromy(Phi).max_multiplier;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; ++k) pool.emplace_back(work);
+  work();
+  for (auto& th : pool) th.join();
+  return out;
+}
+
+}  // namespace flexgait
