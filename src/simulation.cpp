@@ -134,6 +134,15 @@ void record_contact_change(bool* in_contact, int point, double t, double t_start
     events.push_back({t, foot_after ? EventKind::kFootStrike : EventKind::kFootOff, point, foot, cycle, {}});
 }
 
+SimulationResult finish(SimulationResult& res, Status st, std::string msg, double t, const Vec18& x, double wall_seconds) {
+  res.status = st;
+  res.message = std::move(msg);
+  res.t_final = t;
+  res.x_final = x;
+  res.wall_time = wall_seconds;
+  return res;
+}
+
 SimulationOptions quiet_cvode(double rtol, double atol, const FallCriteria& fall) {
   SimulationOptions o;
   o.method = Method::kCVODE;

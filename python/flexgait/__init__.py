@@ -153,12 +153,12 @@ def state_jacobian(model: Model, x, U, dU_dx=None) -> np.ndarray:
     return _core.state_jacobian(model, x, U, dU_dx)
 
 
-def rhs(model: Model, law: PDControl, x, t: float = 0.0) -> np.ndarray:
+def rhs(model: Model, law, x, t: float = 0.0) -> np.ndarray:
     """f(x, t) = state_derivative(x, law.torque(x, t)), shape (18,)."""
     return _core.rhs(model, law, x, t)
 
 
-def rhs_jacobian(model: Model, law: PDControl, x, t: float = 0.0) -> np.ndarray:
+def rhs_jacobian(model: Model, law, x, t: float = 0.0) -> np.ndarray:
     """Exact df/dx of f(x, t) including the torque law's own dependence on x, (18, 18)."""
     return _core.rhs_jacobian(model, law, x, t)
 
@@ -180,11 +180,14 @@ def standing_state(model: Model, q=None) -> np.ndarray:
     return _core.standing_state(model, q)
 
 
-def simulate(model: Model, x0, t_span, law: PDControl, method: str = "euler", *, t_eval=None, dt: float = 1e-5,
+def simulate(model: Model, x0, t_span, law, method: str = "euler", *, t_eval=None, dt: float = 1e-5,
              rtol: float = 1e-8, atol: float = 1e-10, sample_dt: float = 1e-3, max_steps: int = 0,
              max_step: float = 0.0, fall: FallCriteria | None = None, cycle_period: float = 1.135,
              phase0: float = 0.0, record_events: bool = True) -> SimulationResult:
     """Integrate dx/dt = f(x, t) with the torque law ``law`` from ``x0`` over ``t_span``.
+
+    ``law``: PDControl (a posture), flexgait.gait.TrackingLaw (U_ff + PD about x_r, eq. 2.6-2.7)
+    or flexgait.gait.ConstraintModelLaw (the constraint model).
 
     Parameters
     ----------

@@ -16,26 +16,25 @@ import time
 
 import numpy as np
 
-from . import floquet, gait, make_model, plots, standing_state
+from . import floquet, gait, make_model, plots
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m flexgait.floquet_report")
     ap.add_argument("--gait", help="gait file (JSON); default: the provisional knee-bend reference")
+    ap.add_argument("--parameters", help="body/contact parameter file (JSON or TOML)")
     ap.add_argument("--speed", type=float, default=0.0, help="initial forward speed of the orbit guess (m/s)")
     ap.add_argument("--grid", type=int, default=8, help="points per gain axis of the stability map (paper-like: 16)")
     ap.add_argument("--steps", type=int, default=2000, help="grid steps per period of the fast monodromy path")
     ap.add_argument("--figures", default="figures/floquet")
     args = ap.parse_args(argv)
     try:
-        model = make_model()
-        ref = gait.load_gait(args.gait) if args.gait else gait.knee_bend_reference(model)
+        model = make_model(args.parameters)
+        ref = gait.reference_or_provisional(model, args.gait)
     except (ValueError, FileNotFoundError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
-    q, _, _ = ref.evaluate(0.0)
-    stand = standing_state(model, [0.0, 0.0, 0.0, *q])
-    orbit = gait.constraint_orbit(model, ref, [0.0, 0.0, stand[2], 0.0, args.speed, 0.0])
+    orbit = gait.constraint_orbit(model, ref, speed=args.speed)
     if not orbit.converged:
         print(f"no periodic orbit of the constraint model: {orbit.message}")
         return 1

@@ -26,6 +26,11 @@ __all__ = [
 ]
 
 
+def reference_or_provisional(model, path: str | os.PathLike | None) -> JointReference:
+    """The gait file at ``path``, or the provisional knee-bend reference when None."""
+    return load_gait(path) if path else knee_bend_reference(model)
+
+
 def load_gait(path: str | os.PathLike) -> JointReference:
     """Read a gait file (JSON, docs/gait.md). A missing file raises FileNotFoundError; a
     malformed one (unknown key, missing joint, bad period, non-finite coefficient) ValueError."""
@@ -127,15 +132,16 @@ def _one_cycle(phase, angles):
     return phase[keep], {k: v[keep] for k, v in angles.items()}
 
 
-def constraint_orbit(model, reference: JointReference, hat_guess=None, options: OrbitOptions | None = None) -> PeriodicOrbit:
+def constraint_orbit(model, reference: JointReference, hat_guess=None, options: OrbitOptions | None = None,
+                     speed: float = 0.0) -> PeriodicOrbit:
     """The constraint model's periodic gait (eq. 2.3) by simulation and Newton shooting.
 
     hat_guess: (theta, x, y, dtheta, dx, dy) at phase 0; default upright at the height where
-    the reference posture of phase 0 stands, at rest."""
+    the reference posture of phase 0 stands, moving forward at ``speed`` (m/s)."""
     if hat_guess is None:
         q, _, _ = reference.evaluate(np.array(0.0))
         stand = _core.standing_state(model, np.r_[0.0, 0.0, 0.0, q])
-        hat_guess = np.array([0.0, 0.0, stand[2], 0.0, 0.0, 0.0])
+        hat_guess = np.array([0.0, 0.0, stand[2], 0.0, speed, 0.0])
     return find_periodic_orbit(model, reference, np.asarray(hat_guess, float), options or OrbitOptions())
 
 

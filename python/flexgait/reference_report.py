@@ -12,7 +12,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import gait, make_model, plots, standing_state
+from . import gait, make_model, plots
 
 
 def main(argv=None) -> int:
@@ -26,14 +26,12 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     try:
         model = make_model(args.parameters)
-        ref = gait.load_gait(args.gait) if args.gait else gait.knee_bend_reference(model)
+        ref = gait.reference_or_provisional(model, args.gait)
     except (ValueError, FileNotFoundError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     print(f"reference: {ref.name or args.gait} (T = {ref.period} s)")
-    q, _, _ = ref.evaluate(0.0)
-    stand = standing_state(model, [0.0, 0.0, 0.0, *q])
-    orbit = gait.constraint_orbit(model, ref, [0.0, 0.0, stand[2], 0.0, args.speed, 0.0])
+    orbit = gait.constraint_orbit(model, ref, speed=args.speed)
     if not orbit.converged:
         print(f"no periodic orbit of the constraint model: {orbit.message}")
         return 1

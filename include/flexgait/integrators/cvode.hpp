@@ -167,12 +167,8 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
   Vec18 x = x0;
   auto finish = [&](Status st, std::string msg) {
     add_counters();
-    res.status = st;
-    res.message = std::move(msg);
-    res.t_final = t;
-    res.x_final = x;
-    res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    return res;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return detail::finish(res, st, std::move(msg), t, x, wall);
   };
   auto record_fall = [&](double tf, const char* why) { return detail::record_fall(res, tf, t0, opt, why); };
 

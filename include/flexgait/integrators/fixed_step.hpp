@@ -122,12 +122,8 @@ SimulationResult integrate_fixed_step(const Model& model, const Law& law, const 
   contacts.reset(mon);
   std::size_t k = 0;
   auto finish = [&](Status st, std::string msg) {
-    res.status = st;
-    res.message = std::move(msg);
-    res.t_final = t;
-    res.x_final = x;
-    res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
-    return res;
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
+    return detail::finish(res, st, std::move(msg), t, x, wall);
   };
   auto record_fall = [&](double tf, const char* why) { return detail::record_fall(res, tf, t0, opt, why); };
   if (const char* why = detail::fall_reason(x, mon, opt.fall)) {

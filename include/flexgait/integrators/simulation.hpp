@@ -112,6 +112,8 @@ std::string record_fall(SimulationResult& res, double t, double t_start, const S
 // state changes with it, foot strike/off.
 void record_contact_change(bool* in_contact, int point, double t, double t_start, const SimulationOptions& opt,
                            std::vector<Event>& events);
+// Ends a run: status, message, the last time and state reached, wall time since wall0.
+SimulationResult finish(SimulationResult& res, Status st, std::string msg, double t, const Vec18& x, double wall_seconds);
 // CVODE options of a quiet inner run (no samples, no events, given tolerances).
 SimulationOptions quiet_cvode(double rtol, double atol, const FallCriteria& fall);
 }  // namespace detail
