@@ -31,11 +31,11 @@ TEST_CASE("contact law is C1 at touchdown", "[contact]") {
   // Force and both partial derivatives go to zero as the penetration does, from either side.
   for (double vy : {-1.0, 0.0, 0.5}) {
     for (double vx : {-0.3, 0.0, 0.2}) {
-      const ADScalar y(-1e-5, 3, 0), ax(vx, 3, 1), ay(vy, 3, 2);
+      const ADScalar y(-1e-5, kNx, 0), ax(vx, kNx, 1), ay(vy, kNx, 2);
       const auto f = contact_force<ADScalar>(p, y, ax, ay);
       CHECK(f.y().value() < 1e-4);
       CHECK(f.y().derivatives().cwiseAbs().maxCoeff() < 1e2 * 1e-5 * 1e-5 * p.contact_stiffness * 3);
-      const ADScalar y_up(1e-9, 3, 0);
+      const ADScalar y_up(1e-9, kNx, 0);
       const auto g = contact_force<ADScalar>(p, y_up, ax, ay);
       CHECK(g.y().derivatives().cwiseAbs().maxCoeff() == 0.0);
     }
