@@ -16,30 +16,23 @@ import time
 
 import numpy as np
 
-from . import floquet, gait, make_model, plots
+from . import floquet, gait, plots
+from ._cli import add_reference_arguments, reference_orbit
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m flexgait.floquet_report")
-    ap.add_argument("--gait", help="gait file (JSON); default: the provisional knee-bend reference")
-    ap.add_argument("--parameters", help="body/contact parameter file (JSON or TOML)")
-    ap.add_argument("--speed", type=float, default=0.0, help="initial forward speed of the orbit guess (m/s)")
+    add_reference_arguments(ap)
     ap.add_argument("--grid", type=int, default=8, help="points per gain axis of the stability map (paper-like: 16)")
     ap.add_argument("--steps", type=int, default=2000, help="grid steps per period of the fast monodromy path")
     ap.add_argument("--figures", default="figures/floquet")
     args = ap.parse_args(argv)
-    try:
-        model = make_model(args.parameters)
-        ref = gait.reference_or_provisional(model, args.gait)
-    except (ValueError, FileNotFoundError) as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 2
-    orbit = gait.constraint_orbit(model, ref, speed=args.speed)
-    if not orbit.converged:
-        print(f"no periodic orbit of the constraint model: {orbit.message}")
-        return 1
+    found = reference_orbit(args)
+    if isinstance(found, int):
+        return found
+    model, ref, orbit = found
     cycle = gait.reference_cycle(model, ref, orbit)
-    print(f"reference: {ref.name or args.gait}; D = 10 N m s/rad on every joint")
+    print("D = 10 N m s/rad on every joint")
     for P in (1500.0, 700.0):
         fl = floquet.floquet(model, cycle, P)
         dom = [m for i, m in enumerate(fl.multipliers) if i != fl.analysis.unit_index][:4]

@@ -12,29 +12,21 @@ from __future__ import annotations
 import argparse
 import sys
 
-from . import gait, make_model, plots
+from . import gait, plots
+from ._cli import add_reference_arguments, reference_orbit
 
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m flexgait.reference_report")
-    ap.add_argument("--gait", help="gait file (JSON); default: the provisional knee-bend reference")
-    ap.add_argument("--parameters", help="body/contact parameter file (JSON or TOML)")
+    add_reference_arguments(ap)
     ap.add_argument("--figures", default="figures/reference", help="folder for the figures")
     ap.add_argument("--hat-order", type=int, default=32)
-    ap.add_argument("--speed", type=float, default=0.0, help="initial forward speed of the HAT guess (m/s)")
     ap.add_argument("--no-euler", action="store_true", help="skip the forward-Euler runs (CVODE only)")
     args = ap.parse_args(argv)
-    try:
-        model = make_model(args.parameters)
-        ref = gait.reference_or_provisional(model, args.gait)
-    except (ValueError, FileNotFoundError) as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 2
-    print(f"reference: {ref.name or args.gait} (T = {ref.period} s)")
-    orbit = gait.constraint_orbit(model, ref, speed=args.speed)
-    if not orbit.converged:
-        print(f"no periodic orbit of the constraint model: {orbit.message}")
-        return 1
+    found = reference_orbit(args)
+    if isinstance(found, int):
+        return found
+    model, ref, orbit = found
     cycle = gait.reference_cycle(model, ref, orbit, hat_order=args.hat_order)
     checks = gait.check_reference(model, cycle, orbit, methods=("cvode",) if args.no_euler else ("cvode", "euler"))
     for line in checks.lines():
