@@ -62,9 +62,9 @@ int main() {
   std::sort(wall.begin(), wall.end());
   std::sort(steps.begin(), steps.end());
   const double med = wall[wall.size() / 2];
-  std::printf("monodromy at a new gain set (variational, CVODES rtol 1e-10): median %.1f ms over %zu gain sets "
-              "(target <= 20 ms: %s), median %ld steps per period\n",
-              1e3 * med, wall.size(), med <= 0.020 ? "met" : "NOT met", steps[steps.size() / 2]);
+  std::printf("reference route, variational equations (CVODES rtol 1e-10): median %.1f ms per gain set over %zu, "
+              "median %ld steps per period\n",
+              1e3 * med, wall.size(), steps[steps.size() / 2]);
   std::printf("finite-difference route (36 CVODE runs, rtol 1e-12): %.1f ms; ratio FD / variational = %.2f\n", 1e3 * fd_wall[0],
               fd_wall[0] / med);
   return 0;
