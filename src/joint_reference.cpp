@@ -1,5 +1,7 @@
 #include "flexgait/gait/joint_reference.hpp"
 
+#include "text_file.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <fstream>
@@ -118,11 +120,7 @@ JointReference gait_from_json(const std::string& text, const std::string& origin
 }
 
 JointReference load_gait(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open gait file '" + path + "'");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return gait_from_json(buf.str(), path);
+  return gait_from_json(detail::read_text_file(path, "gait"), path);
 }
 
 std::string gait_to_json(const JointReference& r) {

@@ -1,10 +1,11 @@
 #include "flexgait/model/parameters.hpp"
 
+#include "text_file.hpp"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -126,11 +127,7 @@ Parameters parameters_from_json(const std::string& json_text, const std::string&
 }
 
 Parameters load_parameters(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error("cannot open parameter file '" + path + "'");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  return parameters_from_json(buf.str(), path);
+  return parameters_from_json(detail::read_text_file(path, "parameter"), path);
 }
 
 std::string parameters_to_json(const Parameters& p) {
