@@ -54,15 +54,18 @@ PeriodicOrbit find_periodic_orbit(const Model& model, const JointReference& ref,
   }
   x(kX) = 0.0;
   Vec18 xT;
-  for (int it = 0; it <= opt.max_newton_iterations; ++it) {
-    const std::string err = period_map(x, xT);
-    if (!err.empty()) {
-      orbit.message = "shooting: the constraint model fell within one period: " + err;
-      orbit.x0 = x;
-      return orbit;
-    }
+  auto residual = [&](const Vec18& xs, const Vec18& xe) {
     Eigen::Matrix<double, 5, 1> r;
-    for (int i = 0; i < 5; ++i) r(i) = xT(kShoot[i]) - x(kShoot[i]);
+    for (int i = 0; i < 5; ++i) r(i) = xe(kShoot[i]) - xs(kShoot[i]);
+    return r;
+  };
+  if (const std::string err = period_map(x, xT); !err.empty()) {
+    orbit.message = "shooting: the constraint model fell within one period: " + err;
+    orbit.x0 = x;
+    return orbit;
+  }
+  Eigen::Matrix<double, 5, 1> r = residual(x, xT);
+  for (int it = 0;; ++it) {
     orbit.residual = r.cwiseAbs().maxCoeff();
     orbit.stride = xT(kX) - x(kX);
     orbit.newton_iterations = it;
@@ -85,11 +88,31 @@ PeriodicOrbit find_periodic_orbit(const Model& model, const JointReference& ref,
       for (int i = 0; i < 5; ++i) A(i, j) = (fp(kShoot[i]) - fm(kShoot[i])) / (2 * opt.fd_step) - (i == j ? 1.0 : 0.0);
     }
     const Eigen::Matrix<double, 5, 1> du = A.fullPivLu().solve(-r);
-    for (int i = 0; i < 5; ++i) x(kShoot[i]) += du(i);
+    // Damped Newton: far from the orbit a full step can make the model fall (the period map
+    // is only piecewise smooth across contact events); halve it until the residual drops.
+    bool accepted = false;
+    double lambda = 1.0;
+    for (int k = 0; k < 10 && !accepted; ++k, lambda *= 0.5) {
+      Vec18 xc = x, xcT;
+      for (int i = 0; i < 5; ++i) xc(kShoot[i]) += lambda * du(i);
+      if (!period_map(xc, xcT).empty()) continue;
+      const Eigen::Matrix<double, 5, 1> rc = residual(xc, xcT);
+      if (rc.cwiseAbs().maxCoeff() < orbit.residual) {
+        x = xc;
+        xT = xcT;
+        r = rc;
+        accepted = true;
+      }
+    }
+    if (!accepted) {
+      orbit.message = "shooting: no damped Newton step reduced the residual";
+      break;
+    }
   }
   orbit.x0 = x;
   orbit.speed = orbit.stride / ref.period;
   std::ostringstream s;
+  if (!orbit.message.empty()) s << orbit.message << "; ";
   s << (orbit.converged ? "converged" : "did not converge") << ": residual " << orbit.residual << " after "
     << orbit.newton_iterations << " Newton iterations, stride " << orbit.stride << " m";
   orbit.message = s.str();

@@ -187,10 +187,27 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
     res.x.push_back(x0);
   }
   int roots[10];
+  int grazing_restarts = 0;
   while (t < t1) {
     const double tout = (k < samples.size() && samples[k] < stops[stop]) ? samples[k] : stops[stop];
     realtype tret = t;
     const int flag = CVode(mem, tout, cv.y(), &tret, CV_NORMAL);
+    if (flag == CV_ILL_INPUT && data.error.find("very near") != std::string::npos && ++grazing_restarts <= 100) {
+      // A contact point grazing the ground (touchdown and liftoff closer than CVODE can
+      // separate): restart from the last returned state, where CVODE sets a root function
+      // that is zero aside until it moves away, and take the contact flags from the forces.
+      data.error.clear();
+      add_counters();
+      cv.state() = x;
+      detail::check_cv(CVodeReInit(mem, t, cv.y()), "CVodeReInit");
+      detail::check_cv(CVodeSetStopTime(mem, stops[stop]), "CVodeSetStopTime");
+      detail::rhs_monitored(model, law, x, t, &mon);
+      for (int i = 0; i < 4; ++i) {
+        const bool now = mon.force[i].y() > 0.0;
+        if (now != in_contact[i]) detail::record_contact_change(in_contact, i, t, t0, opt, res.events);
+      }
+      continue;
+    }
     if (flag < 0) {
       // y holds the last successful state; CVODE's message says why it stopped.
       CVodeGetCurrentTime(mem, &tret);

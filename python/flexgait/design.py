@@ -1,0 +1,535 @@
+"""Ground-frame design of a walking gait for the seven-link body (docs/default_gait.md).
+
+Stance is designed where walking is easy to state, in the ground frame, and its joint angles
+come out of inverse kinematics; swing, where it is easy to state, in joint space:
+
+1. Stance feet. Each foot lands on its heel with its sole pitched ``heel_strike_pitch_deg``
+   toe up, rolls about the heel until flat at ``foot_flat`` (heel rocker), stays flat and still,
+   lifts its heel at ``heel_off`` and rolls about the toe (toe rocker) to ``toe_off_pitch_deg``
+   at toe-off. Left heel contact is phase 0; the right foot does the same half a period later
+   and one step ahead. Double support lasts ``double_support`` of the cycle per step, so
+   toe-off is at 0.5 + double_support.
+2. HAT. Leaning forward by ``hat_lean_deg``. Its hip bobs by ``hip_bob`` m twice per cycle,
+   lowest at ``hip_low_phase``, as high as the stance legs reach with every stance knee at
+   least ``min_stance_knee_deg`` flexed. Its horizontal path is solved so that the whole
+   body's zero-moment point travels from heel to toe under the stance foot and from the
+   trailing toe to the leading heel in double support: a cart-table (linear inverted pendulum)
+   correction in the Fourier domain, x_k += dp_k / (1 + (h/g)(k Omega)^2), iterated on the
+   multibody ZMP of the whole design (inverse dynamics of all seven links).
+3. Swing legs. The ankle's path is planned relative to the moving hip (x) and lifted by
+   ``swing_lift`` m at ``swing_lift_phase`` (y), meeting the stance motion in value and rate at
+   toe-off and heel contact; inverse kinematics gives hip and knee; the ankle joint goes by a
+   quintic in joint space to ``swing_ankle_deg`` at mid-swing.
+4. Periodic series of ``order`` fitted to the six angles (fit_reference).
+
+Positions in m, angles of the design in degrees (as written in the docs), phases as fractions
+of the cycle, everything else SI. ``design_gait`` returns the designed motion;
+``design_reference`` the fitted JointReference and the HAT state at phase 0 for the
+constraint model's orbit search.
+"""
+
+from __future__ import annotations
+
+import json
+from dataclasses import asdict, dataclass, fields
+
+import numpy as np
+
+from . import _core
+
+__all__ = ["GaitDesign", "DesignedGait", "design_gait", "design_reference", "WalkingMeasures", "measure_walking"]
+
+_DEG = np.pi / 180.0
+
+
+@dataclass(frozen=True)
+class GaitDesign:
+    """The documented inputs of a gait design (lengths m, angles degrees, phases in cycles,
+    phase 0 = left heel contact)."""
+
+    period: float = 1.135  # s, the paper's
+    step_length: float = 0.64  # m, heel to heel; stride = 2 steps, speed = stride / period
+    double_support: float = 0.10  # of the cycle, per step
+    heel_strike_pitch_deg: float = 20.0  # sole to ground at heel contact, toe up
+    heel_strike_pitch_rate_deg_s: float = 400.0  # of the sole coming down about the heel
+    foot_flat: float = 0.12  # phase at which the sole lands flat
+    heel_off: float = 0.40  # phase at which the heel rises
+    toe_off_pitch_deg: float = 35.0  # sole to ground at toe-off, heel up
+    toe_off_pitch_rate_deg_s: float = 400.0  # of the sole rolling over the toe at toe-off
+    swing_lift: float = 0.10  # m, peak rise of the ankle above its flat-foot height
+    swing_lift_phase: float = 0.72
+    swing_ankle_deg: float = 0.0  # ankle at mid-swing (dorsiflexion +)
+    hip_bob: float = 0.02  # m, amplitude of the hip's vertical bob (twice per cycle)
+    hip_low_phase: float = -0.02  # phase of its lowest point (and 0.5 later)
+    hat_lean_deg: float = 2.0  # forward +
+    min_stance_knee_deg: float = 8.0
+    stance_sink: float = -1.0  # m, depth of the stance sole in the ground; < 0: the static depth
+    # of one foot carrying body weight on two points, (m g / 2 k)^(1/3), from the model
+    zmp_margin: float = 0.01  # m, ZMP kept this far inside heel and toe while the foot is flat
+    order: int = 24  # of the fitted series (the paper's 8 ripples: docs/default_gait.md)
+    samples: int = 1024  # per cycle, for the design and the fit
+    iterations: int = 40  # of the ZMP correction
+
+    def __post_init__(self):
+        for f in fields(self):
+            v = getattr(self, f.name)
+            if isinstance(v, bool) or not isinstance(v, (int, float)) or not np.isfinite(v):
+                raise ValueError(f"GaitDesign.{f.name} must be a finite number, got {v!r}")
+        d = self.double_support
+        if not (self.period > 0 and self.step_length > 0 and 0 < d < 0.25):
+            raise ValueError("GaitDesign: need period > 0, step_length > 0 and 0 < double_support < 0.25")
+        if not (d <= self.foot_flat < self.heel_off < 0.5 + d < self.swing_lift_phase < 1.0):
+            raise ValueError("GaitDesign: phases must satisfy double_support <= foot_flat < heel_off "
+                             "< 0.5 + double_support < swing_lift_phase < 1")
+        if self.order < 1 or self.samples < 4 * self.order + 4 or self.iterations < 0:
+            raise ValueError("GaitDesign: need order >= 1, samples >= 4 order + 4, iterations >= 0")
+
+    @classmethod
+    def from_dict(cls, data: dict) -> "GaitDesign":
+        known = {f.name for f in fields(cls)}
+        unknown = set(data) - known
+        if unknown:
+            raise ValueError(f"unknown GaitDesign key(s) {sorted(unknown)}; known: {sorted(known)}")
+        return cls(**data)
+
+    def to_dict(self) -> dict:
+        return asdict(self)
+
+    @property
+    def speed(self) -> float:
+        """m/s: one stride (two steps) per period."""
+        return 2.0 * self.step_length / self.period
+
+    @property
+    def toe_off(self) -> float:
+        return 0.5 + self.double_support
+
+
+def _quintic(t, t0, t1, y0, v0, y1, v1, a0=0.0, a1=0.0):
+    """The quintic on [t0, t1] with the given end values, rates and accelerations."""
+    h = t1 - t0
+    s = (np.asarray(t, float) - t0) / h
+    v0, v1, a0, a1 = v0 * h, v1 * h, a0 * h * h, a1 * h * h
+    c3 = 10 * (y1 - y0) - 6 * v0 - 4 * v1 - 1.5 * a0 + 0.5 * a1
+    c4 = -15 * (y1 - y0) + 8 * v0 + 7 * v1 + 1.5 * a0 - a1
+    c5 = 6 * (y1 - y0) - 3 * v0 - 3 * v1 - 0.5 * a0 + 0.5 * a1
+    return y0 + v0 * s + 0.5 * a0 * s * s + c3 * s ** 3 + c4 * s ** 4 + c5 * s ** 5
+
+
+def _bump(s, peak):
+    """s^a (1 - s)^b on [0, 1], zero with two derivatives at both ends, 1 at s = peak."""
+    a = 3.0
+    b = a * (1.0 - peak) / peak
+    s = np.clip(s, 0.0, 1.0)
+    return (s / peak) ** a * ((1.0 - s) / (1.0 - peak)) ** b
+
+
+def _rot(a, v):
+    """Rotate the 2-vector v counter-clockwise by the angles a (array)."""
+    c, s = np.cos(a), np.sin(a)
+    return np.stack([c * v[0] - s * v[1], s * v[0] + c * v[1]], axis=-1)
+
+
+def _sink(design: GaitDesign, model):
+    p = model.parameters
+    if design.stance_sink >= 0:
+        return design.stance_sink
+    return (model.body_weight / (2.0 * p.contact_stiffness)) ** (1.0 / 3.0)
+
+
+def _stance_foot(design: GaitDesign, model, phase):
+    """Sole pitch (rad, toe up +) and ankle position (N, 2) of the left foot at stance phases
+    in [0, toe_off], in the frame where its heel lands at x = 0."""
+    p = model.parameters
+    hx, fh, tf = p.heel_offset, p.foot_height, model.toe_forward
+    a, b = design.heel_strike_pitch_deg * _DEG, design.toe_off_pitch_deg * _DEG
+    ff, ho, to = design.foot_flat, design.heel_off, design.toe_off
+    ph = np.asarray(phase, float)
+    pitch = np.zeros_like(ph)
+    ankle = np.zeros(ph.shape + (2,))
+    heel_rock = ph < ff
+    flat = (ph >= ff) & (ph < ho)
+    toe_rock = ph >= ho
+    pitch[heel_rock] = _quintic(ph[heel_rock], 0.0, ff, a, -design.heel_strike_pitch_rate_deg_s * _DEG * design.period,
+                                0.0, 0.0)
+    rate = -design.toe_off_pitch_rate_deg_s * _DEG * design.period  # per cycle
+    pitch[toe_rock] = _quintic(ph[toe_rock], ho, to, 0.0, 0.0, -b, rate)
+    ankle[heel_rock] = _rot(pitch[heel_rock], (hx, fh))
+    ankle[flat] = (hx, fh)
+    ankle[toe_rock] = np.array([hx + tf, 0.0]) + _rot(pitch[toe_rock], (-tf, fh))
+    # The loaded sole sits in the (compliant) ground, so the designed body height is the one
+    # the contact gives.
+    ankle[:, 1] -= _sink(design, model)
+    return pitch, ankle
+
+
+def _desired_zmp(design: GaitDesign, model, phase):
+    """The zero-moment point the HAT path is designed for (absolute x, m; left heel lands at 0)."""
+    hx, tf = model.parameters.heel_offset, model.toe_forward
+    d, ff, ho, s = design.double_support, design.foot_flat, design.heel_off, design.step_length
+    m = design.zmp_margin
+    toe = hx + tf
+    ph = np.asarray(phase, float)
+    out = np.empty_like(ph)
+    for half, x0 in ((0.0, 0.0), (0.5, s)):
+        u = ph - half
+        ds = (u >= 0) & (u < d)  # from the trailing toe (one step behind) to the leading heel
+        out[ds] = _quintic(u[ds], 0.0, d, x0 - s + toe, 0.0, x0, 0.0)
+        early = (u >= d) & (u < ff)
+        out[early] = x0
+        fl = (u >= max(d, ff)) & (u < ho)
+        out[fl] = _quintic(u[fl], max(d, ff), ho, x0 + m, 0.0, x0 + toe - m, 0.0)
+        late = (u >= ho) & (u < 0.5)
+        out[late] = x0 + toe
+    return out
+
+
+def _leg_ik(model, hip, ankle, pitch):
+    """(ankle, knee, hip) joint angles of a leg with its hip, ankle (N, 2) and sole pitch; the
+    hip angle relative to the vertical (add the HAT lean). NaN where the leg cannot reach."""
+    p = model.parameters
+    L3, L2 = p.length_thigh, p.length_shank
+    d = ankle - hip
+    r = np.hypot(d[..., 0], d[..., 1])
+    with np.errstate(invalid="ignore"):
+        knee = np.pi - np.arccos((L3 ** 2 + L2 ** 2 - r ** 2) / (2 * L3 * L2))
+        thigh = np.arctan2(d[..., 0], -d[..., 1]) + np.arccos((L3 ** 2 + r ** 2 - L2 ** 2) / (2 * L3 * r))
+    shank = thigh - knee
+    return pitch - shank, knee, thigh
+
+
+def _periodic_derivatives(y, period):
+    """First and second time derivatives of samples of a periodic signal (spectral)."""
+    n = y.shape[0]
+    k = np.fft.rfftfreq(n, d=period / n) * 2 * np.pi
+    Y = np.fft.rfft(y, axis=0)
+    ik = (1j * k).reshape((-1,) + (1,) * (y.ndim - 1))
+    return np.fft.irfft(ik * Y, n=n, axis=0), np.fft.irfft(ik * ik * Y, n=n, axis=0)
+
+
+def _fourier_at(samples, phase):
+    """Band-limited interpolation of periodic samples (uniform in [0, 1)) at any phases."""
+    n = len(samples)
+    C = np.fft.rfft(samples) / n
+    k = np.arange(len(C))
+    w = np.where((k == 0) | ((n % 2 == 0) & (k == n // 2)), 1.0, 2.0)
+    e = np.exp(2j * np.pi * np.outer(np.asarray(phase, float), k))
+    return (e * (w * C)).real.sum(axis=1)
+
+
+def _swing(design: GaitDesign, model, leg, xh, yh, per_x, lean):
+    """Joint angles (ankle, knee, hip) of a leg over its swing samples. The ankle's path is
+    planned relative to the moving hip (x) and lifted to ``swing_lift`` (y); both meet the
+    stance motion at toe-off and heel contact in value and rate. The ankle joint itself goes
+    by a quintic in joint space to ``swing_ankle_deg`` at mid-swing."""
+    T, s, v, to, shift = design.period, design.step_length, design.speed, design.toe_off, leg["shift"]
+    dlt = 1e-4
+    ends = {}
+    for key, uj in (("to", to), ("hs", 1.0)):
+        us = uj + dlt * np.array([-1.0, 0.0, 1.0])
+        # The stance polynomials continued across the junction (the next heel contact is one
+        # stride ahead in this leg's frame).
+        pitch, ankle = _stance_foot(design, model, us - (1.0 if key == "hs" else 0.0))
+        if key == "hs":
+            ankle[:, 0] += 2 * s
+        lp = (us + shift) % 1.0
+        hip = np.c_[_fourier_at(per_x, lp) + v * T * (us + shift) - shift * 2 * s, _fourier_at(yh, lp)]
+        ank = _leg_ik(model, hip, ankle, pitch)[0]
+        ends[key] = {name: (val[1], (val[2] - val[0]) / (2 * dlt)) for name, val in
+                     (("rel", ankle[:, 0] - hip[:, 0]), ("y", ankle[:, 1]), ("ankle", ank))}
+    sw = ~leg["stance"]
+    u = leg["u"][sw]
+    hip = np.c_[xh[sw] - leg["off"][sw], yh[sw]]
+
+    def quintic(name, uu=u, t0=to, t1=1.0, start=None, end=None):
+        a, b = start or ends["to"][name], end or ends["hs"][name]
+        return _quintic(uu, t0, t1, a[0], a[1], b[0], b[1])
+
+    lp_ = design.swing_lift_phase
+    peak = (design.swing_lift + model.parameters.foot_height, 0.0)
+    up = u < lp_
+    y = np.where(up, quintic("y", t1=lp_, end=peak), quintic("y", t0=lp_, start=peak))
+    ankle = np.c_[hip[:, 0] + quintic("rel"), y]
+    ank_joint, knee, thigh = _leg_ik(model, hip, ankle, np.zeros(len(u)))
+    if not np.all(np.isfinite(knee)):
+        raise ValueError(f"gait design: the swing leg cannot reach its ankle (phase {u[~np.isfinite(knee)][0]:.3f} "
+                         "of its own cycle); lower swing_lift or the hip")
+    mid = 0.5 * (1.0 + to)
+    base = quintic("ankle", np.array([mid]))[0]
+    ank = quintic("ankle") + (design.swing_ankle_deg * _DEG - base) * _bump((u - to) / (1.0 - to), 0.5)
+    return np.c_[ank, knee, thigh + lean], ankle
+
+
+@dataclass
+class DesignedGait:
+    """A designed gait sampled over one cycle: ``phase`` (N,), ``q`` (N, 9) with x absolute
+    (m), ``qd``, ``qdd``, the desired and achieved zero-moment point (m), the stance flags,
+    and the largest ZMP error in single support (m)."""
+
+    design: GaitDesign
+    phase: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    qdd: np.ndarray
+    zmp_desired: np.ndarray
+    zmp: np.ndarray
+    stance: dict
+    zmp_error: float
+
+    @property
+    def angles(self) -> dict:
+        from .gait import JOINTS
+
+        return {j: self.q[:, 3 + i] for i, j in enumerate(JOINTS)}
+
+
+def _zmp(model, q, qd, qdd, lift):
+    """Multibody ZMP on the ground of a motion. The body is lifted by ``lift`` m (its designed
+    sink into the ground) so that inverse dynamics sees no contact force: nothing else in the
+    equations depends on the height."""
+    out = np.empty(len(q))
+    up = np.zeros(9)
+    up[2] = lift + 1e-6
+    for i in range(len(q)):
+        U = _core.inverse_dynamics(model, q[i] + up, qd[i], qdd[i])
+        # theta turns the whole body clockwise about the HAT CoM c: a force F at (p, 0) gives
+        # Q_theta = -F_x c_y - F_y (p - c_x).
+        out[i] = q[i, 1] - (U[0] + U[1] * q[i, 2]) / U[2]
+    return out
+
+
+def design_gait(model, design: GaitDesign | None = None, verbose: bool = False) -> DesignedGait:
+    """The designed motion of ``design`` on ``model`` (its segment lengths and foot geometry)."""
+    design = design or GaitDesign()
+    p = model.parameters
+    T, s, n = design.period, design.step_length, int(design.samples)
+    v = design.speed
+    to = design.toe_off
+    phase = np.arange(n) / n
+    t = phase * T
+    lean = design.hat_lean_deg * _DEG
+    l0 = p.com_hat
+    L3, L2 = p.length_thigh, p.length_shank
+    reach = np.sqrt(L3 ** 2 + L2 ** 2 + 2 * L3 * L2 * np.cos(design.min_stance_knee_deg * _DEG))
+    swing_reach = np.sqrt(L3 ** 2 + L2 ** 2 + 2 * L3 * L2 * np.cos(2.0 * _DEG))
+    g = p.gravity
+    k = np.arange(n // 2 + 1)
+    Omega = 2 * np.pi / T
+    zd = _desired_zmp(design, model, phase)
+
+    # Each leg's own phase and its stance-frame offset (the right foot lands one step ahead,
+    # and is one step behind while it finishes the previous cycle).
+    legs = []
+    for shift in (0.0, 0.5):
+        u = (phase - shift) % 1.0
+        off = np.where(phase >= shift, shift * 2 * s, shift * 2 * s - 2 * s)
+        stance = u < to
+        pitch, ankle = _stance_foot(design, model, u)
+        ankle[:, 0] += off
+        legs.append(dict(u=u, off=off, stance=stance, pitch=pitch, ankle=ankle, shift=shift))
+    xh = v * (t - 0.3 * T) + p.heel_offset  # start: over mid-foot at mid-stance
+    bob = -design.hip_bob * np.cos(4 * np.pi * (phase - design.hip_low_phase))
+    for it in range(int(design.iterations) + 1):
+        ymax = np.full(n, np.inf)
+        for leg in legs:
+            dx = xh - leg["ankle"][:, 0]
+            y = leg["ankle"][:, 1] + np.sqrt(np.maximum(reach ** 2 - dx ** 2, 0.0))
+            ymax = np.where(leg["stance"], np.minimum(ymax, y), ymax)
+            if "swing_ankle" in leg:  # the swing leg of the last iteration must reach too
+                dx = xh - leg["swing_ankle"][:, 0]
+                y = leg["swing_ankle"][:, 1] + np.sqrt(np.maximum(swing_reach ** 2 - dx ** 2, 0.0))
+                ymax = np.where(leg["stance"], ymax, np.minimum(ymax, y))
+        yh = bob + np.min(ymax - bob)
+        hip = np.c_[xh, yh]
+        per_x = xh - v * t
+        q = np.empty((n, 9))
+        q[:, 0] = lean
+        q[:, 1] = xh + l0 * np.sin(lean)
+        q[:, 2] = yh + l0 * np.cos(lean)
+        for j, leg in enumerate(legs):
+            ang = np.stack(_leg_ik(model, hip, leg["ankle"], leg["pitch"]), axis=1)
+            ang[:, 2] += lean
+            bad = leg["stance"] & ~np.all(np.isfinite(ang), axis=1)
+            if np.any(bad):
+                raise ValueError(f"gait design: a stance leg cannot reach its ankle at phase {phase[bad][0]:.3f}")
+            ang[~leg["stance"]], ankle = _swing(design, model, leg, xh, yh, per_x, lean)
+            leg["swing_ankle"] = np.zeros((n, 2))
+            leg["swing_ankle"][~leg["stance"]] = ankle + np.c_[leg["off"][~leg["stance"]], 0 * ankle[:, 1]]
+            q[:, 3 + 3 * j:6 + 3 * j] = ang
+        per = q.copy()
+        per[:, 1] -= v * t
+        qd, qdd = _periodic_derivatives(per, T)
+        qd[:, 1] += v
+        zmp = _zmp(model, q, qd, qdd, _sink(design, model))
+        single = ~(legs[0]["stance"] & legs[1]["stance"])
+        zerr = float(np.abs(np.where(single, zd - zmp, 0.0)).max())
+        if verbose:
+            print(f"iteration {it}: max ZMP error in single support {zerr * 1e3:.3f} mm")
+        if it == design.iterations:
+            break
+        # In double support the ZMP may lie anywhere between the feet: aim at the design there
+        # only softly, so that the single-support targets dominate.
+        e = np.clip(np.where(single, zd - zmp, 0.3 * (zd - zmp)), -0.05, 0.05)
+        h = np.mean(q[:, 2])
+        xh = xh + 0.6 * np.fft.irfft(np.fft.rfft(e) / (1 + (h / g) * (k * Omega) ** 2), n=n)
+    return DesignedGait(design, phase, q, qd, qdd, zd, zmp,
+                        {"left": legs[0]["stance"], "right": legs[1]["stance"]}, zerr)
+
+
+def design_reference(model, design: GaitDesign | None = None, name: str = "", source: str = ""):
+    """(JointReference fitted to the design, its HAT state (theta, x, y, theta', x', y') at
+    phase 0 with x = 0, the DesignedGait)."""
+    from .gait import fit_reference
+
+    g = design_gait(model, design)
+    d = g.design
+    ref = fit_reference(g.phase, g.angles, d.period, int(d.order), name=name,
+                        source=source or "flexgait.design: " + json.dumps(d.to_dict(), sort_keys=True))
+    hat = np.array([g.q[0, 0], 0.0, g.q[0, 2], g.qd[0, 0], g.qd[0, 1], g.qd[0, 2]])
+    return ref, hat, g
+
+
+@dataclass
+class WalkingMeasures:
+    """What the default-gait criteria ask of a walking reference, measured on one period of
+    its constraint-model orbit (docs/default_gait.md). Phases in cycles, lengths in m."""
+
+    speed: float  # m/s
+    stride: float  # m
+    left_heel_contact_phase: float  # of the touchdown nearest phase 0 (want 0)
+    double_support: float  # share of the cycle per step with both feet loaded
+    min_swing_clearance: float  # lowest heel or toe over the middle 80 % of the left swing
+    stance_slip: float  # largest horizontal travel of a loaded left contact point
+    grf_peaks: tuple  # (first peak, valley, second peak) of the vertical GRF of the left foot / BW
+    max_grf: float  # largest total vertical GRF / BW
+    rms_vs_normative_deg: dict = None  # per joint, if normative curves were given
+    constraint_multipliers: tuple = ()
+
+    def lines(self) -> list[str]:
+        p = self.grf_peaks
+        out = [f"speed {self.speed:.3f} m/s (stride {self.stride:.3f} m)",
+               f"left heel contact at phase {self.left_heel_contact_phase:+.4f}",
+               f"double support {100 * self.double_support:.1f} % of the cycle per step",
+               f"swing clearance (middle 80 % of swing) {1e3 * self.min_swing_clearance:.1f} mm",
+               f"stance slip (largest travel of a loaded point) {1e3 * self.stance_slip:.1f} mm",
+               f"vertical GRF of the stance foot: peaks {p[0]:.2f} and {p[2]:.2f} BW, valley {p[1]:.2f} BW; "
+               f"largest total {self.max_grf:.2f} BW"]
+        if self.rms_vs_normative_deg:
+            out.append("RMS from the normative curves: " + ", ".join(
+                f"{k} {v:.1f} deg" for k, v in self.rms_vs_normative_deg.items()))
+        if self.constraint_multipliers:
+            out.append("constraint-model |multipliers|: " + ", ".join(f"{m:.3g}" for m in self.constraint_multipliers))
+        return out
+
+
+def measure_walking(model, reference, orbit, normative: str | None = None, samples: int = 2000) -> WalkingMeasures:
+    """Measures a walking reference on its constraint-model orbit (``orbit`` from
+    flexgait.gait.constraint_orbit); ``normative``: path of the shared normative CSV."""
+    from . import simulate
+    from .gait import ConstraintModelLaw, read_normative_csv
+
+    if not orbit.converged:
+        raise ValueError(f"measure_walking needs a converged orbit: {orbit.message}")
+    T = reference.period
+    t = np.linspace(0.0, T, samples, endpoint=False)
+    r = simulate(model, orbit.x0, (0.0, T), ConstraintModelLaw(model, reference), "cvode", rtol=1e-10, atol=1e-12,
+                 t_eval=t)
+    if r.status != "success":
+        raise RuntimeError(f"the constraint model did not complete its period: {r.message}")
+    F = np.array([_core.contact_forces(model, x[:9], x[9:]) for x in r.x])[:, :, 1]  # (N, 4) vertical
+    pts = np.array([_core.contact_points(model, x[:9], x[9:])[0] for x in r.x])  # (N, 4, 2)
+    bw = model.body_weight
+    loaded = F > 1e-3 * bw
+    left, right = loaded[:, :2].any(axis=1), loaded[:, 2:].any(axis=1)
+    ds = float(np.mean(left & right)) / 2.0
+    hs = r.event_times("touchdown", point="heel_left")
+    ph = ((hs / T + 0.5) % 1.0) - 0.5
+    heel_phase = float(ph[np.argmin(np.abs(ph))]) if len(ph) else float("nan")
+    # Left swing: the longest run (around the cycle) of samples where the left foot carries
+    # nothing; its middle 80 %.
+    clearance = float("nan")
+    free = ~left
+    if free.any() and not free.all():
+        k0 = int(np.argmax(~free))  # a loaded sample: start the scan there, so no run wraps
+        roll = np.roll(free, -k0)
+        edges = np.flatnonzero(np.diff(np.r_[0, roll.astype(int), 0]))
+        starts, ends = edges[::2], edges[1::2]
+        j = int(np.argmax(ends - starts))
+        lo = starts[j] + int(0.1 * (ends[j] - starts[j]))
+        hi = starts[j] + int(0.9 * (ends[j] - starts[j]))
+        idx = (np.arange(lo, hi) + k0) % samples
+        clearance = float(pts[idx][:, :2, 1].min())
+    slip = 0.0
+    for i in range(2):
+        on = loaded[:, i]
+        if on.any():
+            # each loaded run's horizontal travel of the point
+            runs = np.split(np.flatnonzero(on), np.flatnonzero(np.diff(np.flatnonzero(on)) > 1) + 1)
+            for run in runs:
+                slip = max(slip, float(np.ptp(pts[run, i, 0])))
+    fl = F[:, :2].sum(axis=1) / bw
+    u = t / T
+    first, second = fl[u < 0.25].max(), fl[(u >= 0.25) & (u < 0.6)].max()
+    i1, i2 = np.argmax(np.where(u < 0.25, fl, -1)), np.argmax(np.where((u >= 0.25) & (u < 0.6), fl, -1))
+    valley = fl[min(i1, i2):max(i1, i2) + 1].min()
+    rms = None
+    if normative:
+        phase, ang = read_normative_csv(normative)
+        q, _, _ = reference.evaluate(phase * T)
+        rms = {j: float(np.sqrt(np.mean((q[:, k] - ang[j]) ** 2)) / _DEG)
+               for k, j in enumerate(("ankle_left", "knee_left", "hip_left"))}
+    mult = tuple(sorted((abs(m) for m in orbit.multipliers), reverse=True))
+    return WalkingMeasures(float(orbit.speed), float(orbit.stride), heel_phase, ds, clearance, slip,
+                           (float(first), float(valley), float(second)), float(F.sum(axis=1).max() / bw), rms, mult)
+
+
+def main(argv=None) -> int:
+    """python -m flexgait.design [-o gait.json] [--normative CSV] [--set key=value ...]:
+    designs the gait of GaitDesign (with overrides), finds its constraint-model orbit, prints
+    the walking measures and writes the gait file."""
+    import argparse
+
+    from . import make_model
+    from .gait import OrbitOptions, constraint_orbit
+
+    ap = argparse.ArgumentParser(prog="python -m flexgait.design", description=main.__doc__)
+    ap.add_argument("-o", "--output", help="gait file to write (JSON)")
+    ap.add_argument("--normative", help="normative curves (CSV) to report the RMS deviation from")
+    ap.add_argument("--floquet", type=float, nargs="*", metavar="P",
+                    help="also the full model's Floquet multipliers at these P gains (D = 10; default 1500 700)")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a GaitDesign field")
+    a = ap.parse_args(argv)
+    over = {}
+    for kv in a.set:
+        k, _, v = kv.partition("=")
+        over[k] = float(v) if k not in ("order", "samples", "iterations") else int(v)
+    design = GaitDesign.from_dict({**GaitDesign().to_dict(), **over})
+    model = make_model()
+    ref, hat, g = design_reference(model, design, name="flexgait walking (ground-frame design)")
+    print(f"design: ZMP error in single support {1e3 * g.zmp_error:.2f} mm")
+    opt = OrbitOptions()
+    opt.transient_cycles = 0
+    orbit = constraint_orbit(model, ref, hat_guess=hat, options=opt)
+    print(f"constraint-model orbit: {orbit.message}")
+    if orbit.converged:
+        for line in measure_walking(model, ref, orbit, a.normative).lines():
+            print("  " + line)
+    if orbit.converged and a.floquet is not None:
+        from .floquet import floquet
+        from .gait import reference_cycle
+
+        cycle = reference_cycle(model, ref, orbit)
+        for P in a.floquet or (1500.0, 700.0):
+            f = floquet(model, cycle, P, 10.0)
+            top = ", ".join(f"{z.real:.4g}{z.imag:+.3g}i" if abs(z.imag) > 1e-9 else f"{z.real:.4g}"
+                            for z in f.multipliers[:4])
+            print(f"  full model, P = {P:g}, D = 10: max |multiplier| {f.max_multiplier:.4g} "
+                  f"({'stable' if f.stable else 'unstable'}); largest: {top}")
+    if a.output:
+        ref.save(a.output)
+        print(f"wrote {a.output}")
+    return 0 if orbit.converged else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
