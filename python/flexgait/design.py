@@ -250,7 +250,7 @@ def _swing(design: GaitDesign, model, leg, xh, yh, per_x, lean):
     up = u < lp_
     y = np.where(up, quintic("y", t1=lp_, end=peak), quintic("y", t0=lp_, start=peak))
     ankle = np.c_[hip[:, 0] + quintic("rel"), y]
-    ank_joint, knee, thigh = _leg_ik(model, hip, ankle, np.zeros(len(u)))
+    _, knee, thigh = _leg_ik(model, hip, ankle, np.zeros(len(u)))
     if not np.all(np.isfinite(knee)):
         raise ValueError(f"gait design: the swing leg cannot reach its ankle (phase {u[~np.isfinite(knee)][0]:.3f} "
                          "of its own cycle); lower swing_lift or the hip")
