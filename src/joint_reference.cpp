@@ -51,6 +51,9 @@ void JointReference::validate() const {
       throw std::invalid_argument(s.str());
     }
   }
+  if (!hat_start.empty() && hat_start.size() != 6) throw std::invalid_argument("hat_start must have 6 entries or none");
+  for (double h : hat_start)
+    if (!std::isfinite(h)) throw std::invalid_argument("hat_start is not finite");
 }
 
 JointReference gait_from_json(const std::string& text, const std::string& origin) {
@@ -61,7 +64,7 @@ JointReference gait_from_json(const std::string& text, const std::string& origin
     bad(origin, std::string("not valid JSON: ") + e.what());
   }
   if (!j.is_object()) bad(origin, "expected a JSON object");
-  static const std::set<std::string> top = {"flexgait_gait", "name", "source", "notes", "period", "angle_unit", "joints"};
+  static const std::set<std::string> top = {"flexgait_gait", "name", "source", "notes", "period", "angle_unit", "joints", "hat_start"};
   for (auto it = j.begin(); it != j.end(); ++it)
     if (!top.count(it.key())) bad(origin, "unknown key '" + it.key() + "'");
   if (!j.contains("period")) bad(origin, "missing 'period' (s)");
@@ -78,6 +81,12 @@ JointReference gait_from_json(const std::string& text, const std::string& origin
   }
   if (j.contains("name")) r.name = j["name"].get<std::string>();
   if (j.contains("source")) r.source = j["source"].get<std::string>();
+  if (j.contains("hat_start")) {
+    const auto& h = j["hat_start"];
+    if (!h.is_array() || h.size() != 6)
+      bad(origin, "'hat_start' must be 6 numbers (theta, x, y, theta', x', y'), got " + h.dump());
+    for (std::size_t i = 0; i < 6; ++i) r.hat_start.push_back(number(h[i], origin, "'hat_start'[" + std::to_string(i) + "]"));
+  }
   const auto& joints = j["joints"];
   for (auto it = joints.begin(); it != joints.end(); ++it) {
     bool known = false;
@@ -140,6 +149,7 @@ std::string gait_to_json(const JointReference& r) {
     joints[kJointNames[k]] = c;
   }
   j["joints"] = joints;
+  if (!r.hat_start.empty()) j["hat_start"] = r.hat_start;
   return j.dump(2);
 }
 

@@ -6,34 +6,58 @@
 
 namespace flexgait {
 
-ReferenceCycle make_reference_cycle(const Model& model, const JointReference& ref, const PeriodicOrbit& orbit, int hat_order,
-                                    int samples, const OrbitOptions& opt) {
+ReferenceCycle make_reference_cycle(const Model& model, const JointReference& ref, const PeriodicOrbit& orbit, int samples,
+                                    const OrbitOptions& opt) {
   if (!orbit.converged) throw std::invalid_argument("make_reference_cycle: the periodic orbit did not converge: " + orbit.message);
-  if (samples < 2 * hat_order + 1) throw std::invalid_argument("make_reference_cycle: samples must be >= 2 hat_order + 1");
+  if (samples < 16) throw std::invalid_argument("make_reference_cycle: samples must be >= 16");
   const double T = ref.period;
   const ConstraintModelLaw law(model, ref);
+  // Knots and the midpoints between them in one run.
   SimulationOptions o = detail::quiet_cvode(opt.rtol, opt.atol, opt.fall);
-  for (int i = 0; i < samples; ++i) o.t_eval.push_back(T * i / samples);
+  for (int i = 0; i < 2 * samples; ++i) o.t_eval.push_back(T * i / (2.0 * samples));
   const SimulationResult r = integrate_cvode(model, law, orbit.x0, 0.0, T, o);
-  if (!r.success()) throw std::runtime_error("make_reference_cycle: sampling the orbit failed: " + r.message);
+  if (!r.success() || static_cast<int>(r.x.size()) != 2 * samples)
+    throw std::runtime_error("make_reference_cycle: sampling the orbit failed: " + r.message);
   ReferenceCycle c;
   c.joints = ref;
   c.period = T;
   c.speed = orbit.stride / T;
   c.x_start = orbit.x0(kX);
-  std::vector<double> th(samples), y(samples), xw(samples);
-  for (int i = 0; i < samples; ++i) {
-    th[i] = r.x[i](kTheta);
-    y[i] = r.x[i](kY);
-    xw[i] = r.x[i](kX) - c.x_start - c.speed * r.t[i];
+  PeriodicTable* tab[3] = {&c.theta, &c.x_wave, &c.y};
+  const int idx[3] = {kTheta, kX, kY};
+  for (PeriodicTable* p : tab) {
+    p->period = T;
+    p->y.resize(samples);
+    p->dy.resize(samples);
+    p->ddy.resize(samples);
+    p->dddy.resize(samples);
   }
-  c.theta = fit_fourier(r.t, th, T, hat_order);
-  c.y = fit_fourier(r.t, y, T, hat_order);
-  c.x_wave = fit_fourier(r.t, xw, T, hat_order);
   for (int i = 0; i < samples; ++i) {
-    c.fit_residual[0] = std::max(c.fit_residual[0], std::abs(c.theta(r.t[i]) - th[i]));
-    c.fit_residual[1] = std::max(c.fit_residual[1], std::abs(c.x_wave(r.t[i]) - xw[i]));
-    c.fit_residual[2] = std::max(c.fit_residual[2], std::abs(c.y(r.t[i]) - y[i]));
+    const Vec18& x = r.x[2 * i];
+    const double t = r.t[2 * i];
+    const auto f = [&](const Vec18& xs, double ts) {
+      return detail::state_derivative_unchecked<double>(model, xs, law.torque<double>(xs, ts));
+    };
+    const Vec18 xd = f(x, t);
+    // The jerk: the derivative of f along the orbit's own tangent, by a central difference.
+    const double dt = 1e-6;
+    const Vec18 jerk = (f(x + dt * xd, t + dt) - f(x - dt * xd, t - dt)) / (2 * dt);
+    for (int k = 0; k < 3; ++k) {
+      tab[k]->y[i] = x(idx[k]);
+      tab[k]->dy[i] = xd(idx[k]);
+      tab[k]->ddy[i] = xd(kNq + idx[k]);
+      tab[k]->dddy[i] = jerk(kNq + idx[k]);
+    }
+    tab[1]->y[i] -= c.x_start + c.speed * t;
+    tab[1]->dy[i] -= c.speed;
+  }
+  for (int i = 0; i < samples; ++i) {
+    const Vec18& x = r.x[2 * i + 1];
+    const double t = r.t[2 * i + 1];
+    const double wave = x(kX) - c.x_start - c.speed * t;
+    c.fit_residual[0] = std::max(c.fit_residual[0], std::abs(c.theta(t) - x(kTheta)));
+    c.fit_residual[1] = std::max(c.fit_residual[1], std::abs(c.x_wave(t) - wave));
+    c.fit_residual[2] = std::max(c.fit_residual[2], std::abs(c.y(t) - x(kY)));
   }
   return c;
 }

@@ -9,7 +9,8 @@ from . import gait, make_model
 
 
 def add_reference_arguments(ap: argparse.ArgumentParser) -> None:
-    ap.add_argument("--gait", help="gait file (JSON); default: the provisional knee-bend reference")
+    ap.add_argument("--gait", help="gait file (JSON), or 'knee-bend' for the provisional knee-bend reference; "
+                    "default: flexgait's default walking gait")
     ap.add_argument("--parameters", help="body/contact parameter file (JSON or TOML)")
     ap.add_argument("--speed", type=float, default=0.0, help="initial forward speed of the orbit guess (m/s)")
 
@@ -19,7 +20,7 @@ def reference_orbit(args):
     not: 2 for bad input, 1 when the constraint model has no periodic orbit from the guess."""
     try:
         model = make_model(args.parameters)
-        ref = gait.reference_or_provisional(model, args.gait)
+        ref = gait.gait_from_argument(model, args.gait)
     except (ValueError, FileNotFoundError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

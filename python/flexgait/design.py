@@ -4,11 +4,14 @@ Stance is designed where walking is easy to state, in the ground frame, and its 
 come out of inverse kinematics; swing, where it is easy to state, in joint space:
 
 1. Stance feet. Each foot lands on its heel with its sole pitched ``heel_strike_pitch_deg``
-   toe up, rolls about the heel until flat at ``foot_flat`` (heel rocker), stays flat and still,
-   lifts its heel at ``heel_off`` and rolls about the toe (toe rocker) to ``toe_off_pitch_deg``
-   at toe-off. Left heel contact is phase 0; the right foot does the same half a period later
-   and one step ahead. Double support lasts ``double_support`` of the cycle per step, so
-   toe-off is at 0.5 + double_support.
+   toe up, rolls about the heel until its toe touches at ``foot_flat`` (heel rocker), stays
+   flat and still, lifts its heel at ``heel_off`` and rolls about the toe (toe rocker) to
+   ``toe_off_pitch_deg`` at toe-off. Left heel contact is phase 0; the right foot does the same
+   half a period later and one step ahead. Double support lasts ``double_support`` of the
+   cycle per step, so toe-off is at 0.5 + double_support. Every loaded point sits at the depth
+   at which the contact law carries its share of the load (the lever rule on the designed ZMP
+   between the loaded points, ``_Depths``): a point touches down and lifts off unloaded, and
+   the load passes from heel to toe and from foot to foot without an impact.
 2. HAT. Leaning forward by ``hat_lean_deg``. Its hip bobs by ``hip_bob`` m twice per cycle,
    lowest at ``hip_low_phase``, as high as the stance legs reach with every stance knee at
    least ``min_stance_knee_deg`` flexed. Its horizontal path is solved so that the whole
@@ -31,6 +34,7 @@ constraint model's orbit search.
 from __future__ import annotations
 
 import json
+import sys
 from dataclasses import asdict, dataclass, fields
 
 import numpy as np
@@ -48,7 +52,7 @@ class GaitDesign:
     phase 0 = left heel contact)."""
 
     period: float = 1.135  # s, the paper's
-    step_length: float = 0.64  # m, heel to heel; stride = 2 steps, speed = stride / period
+    step_length: float = 0.63  # m, heel to heel; stride = 2 steps, speed = stride / period
     double_support: float = 0.10  # of the cycle, per step
     heel_strike_pitch_deg: float = 20.0  # sole to ground at heel contact, toe up
     heel_strike_pitch_rate_deg_s: float = 400.0  # of the sole coming down about the heel
@@ -59,16 +63,15 @@ class GaitDesign:
     swing_lift: float = 0.10  # m, peak rise of the ankle above its flat-foot height
     swing_lift_phase: float = 0.72
     swing_ankle_deg: float = 0.0  # ankle at mid-swing (dorsiflexion +)
-    hip_bob: float = 0.02  # m, amplitude of the hip's vertical bob (twice per cycle)
+    hip_bob: float = 0.01  # m, amplitude of the hip's vertical bob (twice per cycle)
     hip_low_phase: float = -0.02  # phase of its lowest point (and 0.5 later)
-    hat_lean_deg: float = 2.0  # forward +
+    hat_lean_deg: float = 0.0  # forward +
     min_stance_knee_deg: float = 8.0
-    stance_sink: float = -1.0  # m, depth of the stance sole in the ground; < 0: the static depth
-    # of one foot carrying body weight on two points, (m g / 2 k)^(1/3), from the model
-    zmp_margin: float = 0.01  # m, ZMP kept this far inside heel and toe while the foot is flat
     order: int = 24  # of the fitted series (the paper's 8 ripples: docs/default_gait.md)
     samples: int = 1024  # per cycle, for the design and the fit
-    iterations: int = 40  # of the ZMP correction
+    iterations: int = 40  # of the ZMP correction per pass
+    load_passes: int = 3  # updates of the stance points' loads from the designed motion
+    load_harmonics: int = 6  # of the total vertical force kept for those updates
 
     def __post_init__(self):
         for f in fields(self):
@@ -81,8 +84,10 @@ class GaitDesign:
         if not (d <= self.foot_flat < self.heel_off < 0.5 + d < self.swing_lift_phase < 1.0):
             raise ValueError("GaitDesign: phases must satisfy double_support <= foot_flat < heel_off "
                              "< 0.5 + double_support < swing_lift_phase < 1")
-        if self.order < 1 or self.samples < 4 * self.order + 4 or self.iterations < 0:
-            raise ValueError("GaitDesign: need order >= 1, samples >= 4 order + 4, iterations >= 0")
+        if self.order < 1 or self.samples < 4 * self.order + 4 or self.iterations < 1 or self.load_passes < 0 \
+                or self.load_harmonics < 0:
+            raise ValueError("GaitDesign: need order >= 1, samples >= 4 order + 4, iterations >= 1, "
+                             "load_passes >= 0, load_harmonics >= 0")
 
     @classmethod
     def from_dict(cls, data: dict) -> "GaitDesign":
@@ -130,36 +135,125 @@ def _rot(a, v):
     return np.stack([c * v[0] - s * v[1], s * v[0] + c * v[1]], axis=-1)
 
 
-def _sink(design: GaitDesign, model):
-    p = model.parameters
-    if design.stance_sink >= 0:
-        return design.stance_sink
-    return (model.body_weight / (2.0 * p.contact_stiffness)) ** (1.0 / 3.0)
+class _Depths:
+    """Designed depth in the ground (m) of the heel and toe of a stance foot over its own phase:
+    the depth at which the contact law carries the point's share of the load, so that loads pass
+    from point to point and foot to foot without impacts (docs/default_gait.md). Each point's
+    share of the vertical force comes from the designed zero-moment point by the lever rule
+    between the (at most two) loaded points; the depth solves F = k d^3 (1 + c d') (the contact
+    law on a still point)."""
+
+    def __init__(self, design, model, force_total, grid: int = 4000):
+        p = model.parameters
+        T = design.period
+        L = p.heel_offset + model.toe_forward
+        d, ff, ho, to, s = design.double_support, design.foot_flat, design.heel_off, design.toe_off, design.step_length
+        u = np.linspace(0.0, to, grid)
+        self.u, self.du = u, u[1] - u[0]
+        n = len(force_total)
+        F = np.interp(u, np.arange(n + 1) / n, np.r_[force_total, force_total[0]])
+        z = _desired_zmp(design, model, u)  # the left foot's heel lands at x = 0
+        Fh, Ft = np.zeros_like(u), np.zeros_like(u)
+
+        def lever(za, zb):  # share of the point at za when the other is at zb
+            return np.clip((zb - z) / (zb - za), 0.0, 1.0)
+
+        ds1 = u < d  # with the trailing toe of the other foot
+        Fh[ds1] = (F * lever(0.0, -s + L))[ds1]
+        heel_only = (u >= d) & (u < ff)
+        Fh[heel_only] = F[heel_only]
+        flat = (u >= ff) & (u < ho)
+        Fh[flat] = (F * lever(0.0, L))[flat]
+        Ft[flat] = F[flat] - Fh[flat]
+        toe_only = (u >= ho) & (u < 0.5)
+        Ft[toe_only] = F[toe_only]
+        ds2 = u >= 0.5  # with the leading heel of the other foot
+        Ft[ds2] = (F * lever(L, s))[ds2]
+        k, c = p.contact_stiffness, p.contact_damping
+        self.force = (Fh, Ft)
+        self.depth = [_depth_under(Fi, self.du * T, k, c) for Fi in (Fh, Ft)]
+
+    def at(self, point: int, phase):
+        """Depth of point 0 (heel) or 1 (toe) at phases in [0, toe_off], continued linearly
+        (negative: above the ground) before and after."""
+        d = self.depth[point]
+        ph = np.asarray(phase, float)
+        out = np.interp(ph, self.u, d)
+        lo, hi = ph < self.u[0], ph > self.u[-1]
+        out[lo] = d[0] + (d[1] - d[0]) / self.du * (ph[lo] - self.u[0])
+        out[hi] = d[-1] + (d[-1] - d[-2]) / self.du * (ph[hi] - self.u[-1])
+        return out
+
+    def rates(self, point: int, phase: float, side: int):
+        """(value, first, second derivative per cycle) of a depth at a phase, one-sided."""
+        h = 2.0 * self.du
+        x = phase + side * h * np.arange(3.0)
+        y = self.at(point, x)
+        return y[0], side * (-3 * y[0] + 4 * y[1] - y[2]) / (2 * h), (y[0] - 2 * y[1] + y[2]) / (h * h)
 
 
-def _stance_foot(design: GaitDesign, model, phase):
+def _depth_under(F, dt, k, c):
+    """Depth d(t) (m) of a still contact point carrying the vertical force F(t) (N, sampled
+    every dt s, the point free before the first sample): the contact law k d^3 (1 + c d') = F
+    read as an equation for d, integrated by backward Euler from d = 0. Where the force falls
+    faster than the ground lets go (d' = -1/c) the point rises unloaded at that rate."""
+    d = np.zeros_like(F)
+    prev = 0.0
+    for i in range(len(F)):
+        if F[i] <= 0.0:
+            prev = max(prev - dt / c, 0.0)
+            d[i] = prev
+            continue
+        # g(x) = k x^3 (1 + c (x - prev) / dt) - F: increasing for x >= prev * 3/4; start above
+        # its root.
+        x = max(prev, np.cbrt(F[i] / k))
+        for _ in range(50):
+            g = k * x ** 3 * (1 + c * (x - prev) / dt) - F[i]
+            dg = 3 * k * x ** 2 * (1 + c * (x - prev) / dt) + k * x ** 3 * c / dt
+            step = g / dg
+            x -= step
+            if abs(step) < 1e-15:
+                break
+        prev = x
+        d[i] = x
+    return d
+
+
+def _stance_foot(design: GaitDesign, model, phase, depths: _Depths):
     """Sole pitch (rad, toe up +) and ankle position (N, 2) of the left foot at stance phases
-    in [0, toe_off], in the frame where its heel lands at x = 0."""
+    in [0, toe_off] (continued smoothly outside), in the frame where its heel lands at x = 0.
+    Heel rocker: the heel still at its designed depth, the toe coming down by a quintic in
+    height to touch (unloaded) at foot_flat; flat: heel and toe at their depths; toe rocker: the
+    toe still, the heel rising by a quintic in height."""
     p = model.parameters
     hx, fh, tf = p.heel_offset, p.foot_height, model.toe_forward
+    L = hx + tf
+    T = design.period
     a, b = design.heel_strike_pitch_deg * _DEG, design.toe_off_pitch_deg * _DEG
     ff, ho, to = design.foot_flat, design.heel_off, design.toe_off
-    ph = np.asarray(phase, float)
-    pitch = np.zeros_like(ph)
-    ankle = np.zeros(ph.shape + (2,))
+    ph = np.atleast_1d(np.asarray(phase, float))
+    yh, yt = -depths.at(0, ph), -depths.at(1, ph)
     heel_rock = ph < ff
-    flat = (ph >= ff) & (ph < ho)
     toe_rock = ph >= ho
-    pitch[heel_rock] = _quintic(ph[heel_rock], 0.0, ff, a, -design.heel_strike_pitch_rate_deg_s * _DEG * design.period,
-                                0.0, 0.0)
-    rate = -design.toe_off_pitch_rate_deg_s * _DEG * design.period  # per cycle
-    pitch[toe_rock] = _quintic(ph[toe_rock], ho, to, 0.0, 0.0, -b, rate)
-    ankle[heel_rock] = _rot(pitch[heel_rock], (hx, fh))
-    ankle[flat] = (hx, fh)
-    ankle[toe_rock] = np.array([hx + tf, 0.0]) + _rot(pitch[toe_rock], (-tf, fh))
-    # The loaded sole sits in the (compliant) ground, so the designed body height is the one
-    # the contact gives.
-    ankle[:, 1] -= _sink(design, model)
+    # Heel rocker: toe height from the heel-strike pitch and pitch rate to touching at foot_flat.
+    d0, r0, _ = depths.rates(0, 0.0, +1)
+    wa = -design.heel_strike_pitch_rate_deg_s * _DEG * T  # pitch rate per cycle
+    t1 = depths.rates(1, ff, +1)
+    yt[heel_rock] = _quintic(ph[heel_rock], 0.0, ff, -d0 + L * np.sin(a), -r0 + L * np.cos(a) * wa,
+                             -t1[0], -t1[1], 0.0, -t1[2])
+    # Toe rocker: heel height from leaving (unloaded) at heel_off to the toe-off pitch and rate.
+    h0 = depths.rates(0, ho, -1)
+    te, tr, _ = depths.rates(1, to, -1)
+    wb = -design.toe_off_pitch_rate_deg_s * _DEG * T
+    yh[toe_rock] = _quintic(ph[toe_rock], ho, to, -h0[0], -h0[1], -te + L * np.sin(b),
+                            -tr + L * np.cos(b) * (-wb), -h0[2], 0.0)
+    pitch = np.arcsin(np.clip((yt - yh) / L, -1.0, 1.0))
+    heel = np.zeros(ph.shape + (2,))
+    heel[:, 1] = yh
+    # The heel stays at x = 0 until heel_off, the toe where it was then.
+    xt_ho = np.sqrt(L ** 2 - (depths.at(0, np.array([ho]))[0] - depths.at(1, np.array([ho]))[0]) ** 2)
+    heel[toe_rock, 0] = xt_ho - L * np.cos(pitch[toe_rock])
+    ankle = heel + _rot(pitch, (hx, fh))
     return pitch, ankle
 
 
@@ -167,7 +261,6 @@ def _desired_zmp(design: GaitDesign, model, phase):
     """The zero-moment point the HAT path is designed for (absolute x, m; left heel lands at 0)."""
     hx, tf = model.parameters.heel_offset, model.toe_forward
     d, ff, ho, s = design.double_support, design.foot_flat, design.heel_off, design.step_length
-    m = design.zmp_margin
     toe = hx + tf
     ph = np.asarray(phase, float)
     out = np.empty_like(ph)
@@ -178,7 +271,7 @@ def _desired_zmp(design: GaitDesign, model, phase):
         early = (u >= d) & (u < ff)
         out[early] = x0
         fl = (u >= max(d, ff)) & (u < ho)
-        out[fl] = _quintic(u[fl], max(d, ff), ho, x0 + m, 0.0, x0 + toe - m, 0.0)
+        out[fl] = _quintic(u[fl], max(d, ff), ho, x0, 0.0, x0 + toe, 0.0)
         late = (u >= ho) & (u < 0.5)
         out[late] = x0 + toe
     return out
@@ -229,7 +322,7 @@ def _swing(design: GaitDesign, model, leg, xh, yh, per_x, lean):
         us = uj + dlt * np.array([-1.0, 0.0, 1.0])
         # The stance polynomials continued across the junction (the next heel contact is one
         # stride ahead in this leg's frame).
-        pitch, ankle = _stance_foot(design, model, us - (1.0 if key == "hs" else 0.0))
+        pitch, ankle = _stance_foot(design, model, us - (1.0 if key == "hs" else 0.0), leg["depths"])
         if key == "hs":
             ankle[:, 0] += 2 * s
         lp = (us + shift) % 1.0
@@ -264,7 +357,8 @@ def _swing(design: GaitDesign, model, leg, xh, yh, per_x, lean):
 class DesignedGait:
     """A designed gait sampled over one cycle: ``phase`` (N,), ``q`` (N, 9) with x absolute
     (m), ``qd``, ``qdd``, the desired and achieved zero-moment point (m), the stance flags,
-    and the largest ZMP error in single support (m)."""
+    the largest ZMP error (m), the designed vertical load of the left heel and toe (N, over
+    the left foot's own phase ``load_phase``) and their depths in the ground (m)."""
 
     design: GaitDesign
     phase: np.ndarray
@@ -275,6 +369,9 @@ class DesignedGait:
     zmp: np.ndarray
     stance: dict
     zmp_error: float
+    load_phase: np.ndarray = None
+    loads: tuple = ()
+    depths: tuple = ()
 
     @property
     def angles(self) -> dict:
@@ -283,19 +380,20 @@ class DesignedGait:
         return {j: self.q[:, 3 + i] for i, j in enumerate(JOINTS)}
 
 
-def _zmp(model, q, qd, qdd, lift):
-    """Multibody ZMP on the ground of a motion. The body is lifted by ``lift`` m (its designed
-    sink into the ground) so that inverse dynamics sees no contact force: nothing else in the
-    equations depends on the height."""
-    out = np.empty(len(q))
+def _zmp(model, q, qd, qdd):
+    """Multibody ZMP on the ground of a motion, and the total vertical ground force (N) it
+    needs. The body is lifted so that inverse dynamics sees no contact force: nothing else in
+    the equations depends on the height."""
+    out, fy = np.empty(len(q)), np.empty(len(q))
     up = np.zeros(9)
-    up[2] = lift + 1e-6
+    up[2] = 0.1
     for i in range(len(q)):
         U = _core.inverse_dynamics(model, q[i] + up, qd[i], qdd[i])
         # theta turns the whole body clockwise about the HAT CoM c: a force F at (p, 0) gives
         # Q_theta = -F_x c_y - F_y (p - c_x).
         out[i] = q[i, 1] - (U[0] + U[1] * q[i, 2]) / U[2]
-    return out
+        fy[i] = U[2]
+    return out, fy
 
 
 def design_gait(model, design: GaitDesign | None = None, verbose: bool = False) -> DesignedGait:
@@ -323,13 +421,26 @@ def design_gait(model, design: GaitDesign | None = None, verbose: bool = False) 
     for shift in (0.0, 0.5):
         u = (phase - shift) % 1.0
         off = np.where(phase >= shift, shift * 2 * s, shift * 2 * s - 2 * s)
-        stance = u < to
-        pitch, ankle = _stance_foot(design, model, u)
-        ankle[:, 0] += off
-        legs.append(dict(u=u, off=off, stance=stance, pitch=pitch, ankle=ankle, shift=shift))
+        legs.append(dict(u=u, off=off, stance=u < to, shift=shift))
     xh = v * (t - 0.3 * T) + p.heel_offset  # start: over mid-foot at mid-stance
     bob = -design.hip_bob * np.cos(4 * np.pi * (phase - design.hip_low_phase))
-    for it in range(int(design.iterations) + 1):
+    fy = np.full(n, model.body_weight)
+    # Inner loop: the HAT path for the ZMP, with the loads (and so the depths of the stance
+    # points) of the last pass; outer: the loads of the motion found.
+    passes = int(design.load_passes)
+    total = (passes + 1) * int(design.iterations)
+    for it in range(total + 1):
+        if it > 0 and it % int(design.iterations) == 0:
+            # its slow part only: the fast one is what the depths themselves excite
+            Fk = np.fft.rfft(fy_new)
+            Fk[int(design.load_harmonics) + 1:] = 0.0
+            fy = np.fft.irfft(Fk, n=n)
+        # Both feet by the same design, half a period apart: the left foot's loads serve both.
+        depths = _Depths(design, model, fy)
+        for leg in legs:
+            leg["pitch"], leg["ankle"] = _stance_foot(design, model, leg["u"], depths)
+            leg["ankle"][:, 0] += leg["off"]
+            leg["depths"] = depths
         ymax = np.full(n, np.inf)
         for leg in legs:
             dx = xh - leg["ankle"][:, 0]
@@ -360,20 +471,19 @@ def design_gait(model, design: GaitDesign | None = None, verbose: bool = False) 
         per[:, 1] -= v * t
         qd, qdd = _periodic_derivatives(per, T)
         qd[:, 1] += v
-        zmp = _zmp(model, q, qd, qdd, _sink(design, model))
-        single = ~(legs[0]["stance"] & legs[1]["stance"])
-        zerr = float(np.abs(np.where(single, zd - zmp, 0.0)).max())
+        zmp, fy_new = _zmp(model, q, qd, qdd)
+        zerr = float(np.abs(zd - zmp).max())
         if verbose:
-            print(f"iteration {it}: max ZMP error in single support {zerr * 1e3:.3f} mm")
-        if it == design.iterations:
+            print(f"iteration {it}: largest ZMP error {zerr * 1e3:.3f} mm")
+        if it == total:
             break
-        # In double support the ZMP may lie anywhere between the feet: aim at the design there
-        # only softly, so that the single-support targets dominate.
-        e = np.clip(np.where(single, zd - zmp, 0.3 * (zd - zmp)), -0.05, 0.05)
+        # The ZMP fixes the load shared by the two feet in double support (the depths above):
+        # aim at the design there too.
+        e = np.clip(zd - zmp, -0.05, 0.05)
         h = np.mean(q[:, 2])
         xh = xh + 0.6 * np.fft.irfft(np.fft.rfft(e) / (1 + (h / g) * (k * Omega) ** 2), n=n)
-    return DesignedGait(design, phase, q, qd, qdd, zd, zmp,
-                        {"left": legs[0]["stance"], "right": legs[1]["stance"]}, zerr)
+    return DesignedGait(design, phase, q, qd, qdd, zd, zmp, {"left": legs[0]["stance"], "right": legs[1]["stance"]},
+                        zerr, depths.u, depths.force, tuple(depths.depth))
 
 
 def design_reference(model, design: GaitDesign | None = None, name: str = "", source: str = ""):
@@ -500,13 +610,17 @@ def main(argv=None) -> int:
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a GaitDesign field")
     a = ap.parse_args(argv)
     over = {}
-    for kv in a.set:
-        k, _, v = kv.partition("=")
-        over[k] = float(v) if k not in ("order", "samples", "iterations") else int(v)
-    design = GaitDesign.from_dict({**GaitDesign().to_dict(), **over})
+    try:
+        for kv in a.set:
+            k, _, v = kv.partition("=")
+            over[k] = int(v) if k in ("order", "samples", "iterations", "load_passes", "load_harmonics") else float(v)
+        design = GaitDesign.from_dict({**GaitDesign().to_dict(), **over})
+    except ValueError as err:
+        print(f"error: --set: {err}", file=sys.stderr)
+        return 2
     model = make_model()
     ref, hat, g = design_reference(model, design, name="flexgait walking (ground-frame design)")
-    print(f"design: ZMP error in single support {1e3 * g.zmp_error:.2f} mm")
+    print(f"design: largest ZMP error {1e3 * g.zmp_error:.4f} mm")
     opt = OrbitOptions()
     opt.transient_cycles = 0
     orbit = constraint_orbit(model, ref, hat_guess=hat, options=opt)
@@ -526,6 +640,10 @@ def main(argv=None) -> int:
             print(f"  full model, P = {P:g}, D = 10: max |multiplier| {f.max_multiplier:.4g} "
                   f"({'stable' if f.stable else 'unstable'}); largest: {top}")
     if a.output:
+        if not orbit.converged:
+            print("error: no orbit, no gait file written", file=sys.stderr)
+            return 1
+        ref.hat_start = np.asarray(orbit.x0)[[0, 1, 2, 9, 10, 11]]
         ref.save(a.output)
         print(f"wrote {a.output}")
     return 0 if orbit.converged else 1

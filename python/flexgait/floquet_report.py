@@ -1,10 +1,11 @@
 """Floquet analysis of a reference cycle (paper §3-4, figures 3-6): multipliers at the paper's
-gain pair, the root locus along P = 1500 - p(1, 1, 1) with where stability is lost, a stability
-map over (Pa, Pk, Ph) in [0, 1500]^3, eigenvectors against phi0, c-coefficient traces.
+gain pair, the root locus along P = 1500 - p(1, 1, 1) (continued up to P = 3000) with where
+stability is lost, a stability map over (Pa, Pk, Ph) in [0, 1500]^3, eigenvectors against phi0,
+c-coefficient traces.
 
-    python -m flexgait.floquet_report [--gait FILE.json] [--grid 8] [--figures DIR]
+    python -m flexgait.floquet_report [--gait FILE.json | knee-bend] [--grid 8] [--figures DIR]
 
-With no gait file it uses the provisional knee-bend reference (docs/gait.md).
+With no gait file it uses flexgait's default walking gait (docs/default_gait.md).
 """
 
 from __future__ import annotations
@@ -40,8 +41,9 @@ def main(argv=None) -> int:
               f"{fl.analysis.n_unstable} unstable; dominant " + ", ".join(f"{m:.4f}" for m in dom))
     grid = floquet.variational_grid(model, cycle, 0.0, args.steps)
     t0 = time.time()
-    locus = floquet.root_locus(model, cycle, p=np.linspace(0.0, 1500.0, 151), grid=grid)
-    print(f"root locus along (1500, 1500, 1500) - p (1, 1, 1), 151 gain sets in {time.time() - t0:.1f} s:")
+    locus = floquet.root_locus(model, cycle, p=np.linspace(-1500.0, 1500.0, 301), grid=grid)
+    print(f"root locus along (1500, 1500, 1500) - p (1, 1, 1), p in [-1500, 1500], 301 gain sets in "
+          f"{time.time() - t0:.1f} s:")
     for e in locus.events:
         print(f"  P = {e['gains'][0]:7.1f}: {e['kind']}, {e['detail']}")
     axis = np.linspace(0.0, 1500.0, args.grid)

@@ -22,13 +22,28 @@ JOINTS = ("ankle_left", "knee_left", "hip_left", "ankle_right", "knee_right", "h
 __all__ = [
     "JOINTS", "FourierSeries", "JointReference", "ConstraintModelLaw", "OrbitOptions", "PeriodicOrbit",
     "ReferenceCycle", "TrackingLaw", "fit_fourier", "knee_bend_reference", "fit_reference", "read_gait_csv",
-    "read_normative_csv", "load_gait", "constraint_orbit", "reference_cycle", "GaitChecks", "check_reference",
+    "read_normative_csv", "load_gait", "default_gait", "gait_from_argument", "DEFAULT_GAIT", "constraint_orbit",
+    "reference_cycle", "GaitChecks", "check_reference",
 ]
 
 
-def reference_or_provisional(model, path: str | os.PathLike | None) -> JointReference:
-    """The gait file at ``path``, or the provisional knee-bend reference when None."""
-    return load_gait(path) if path else knee_bend_reference(model)
+DEFAULT_GAIT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gaits", "default.json")
+
+
+def default_gait() -> JointReference:
+    """flexgait's default walking gait (docs/default_gait.md): the gait every command uses
+    unless given another."""
+    return load_gait(DEFAULT_GAIT)
+
+
+def gait_from_argument(model, name: str | os.PathLike | None) -> JointReference:
+    """The gait a command was given: None for the default walking gait, "knee-bend" for the
+    provisional knee-bend reference (knee_bend_reference), else the path of a gait file."""
+    if name is None:
+        return default_gait()
+    if str(name) == "knee-bend":
+        return knee_bend_reference(model)
+    return load_gait(name)
 
 
 def load_gait(path: str | os.PathLike) -> JointReference:
@@ -136,8 +151,15 @@ def constraint_orbit(model, reference: JointReference, hat_guess=None, options: 
                      speed: float = 0.0) -> PeriodicOrbit:
     """The constraint model's periodic gait (eq. 2.3) by simulation and Newton shooting.
 
-    hat_guess: (theta, x, y, dtheta, dx, dy) at phase 0; default upright at the height where
-    the reference posture of phase 0 stands, moving forward at ``speed`` (m/s)."""
+    hat_guess: (theta, x, y, dtheta, dx, dy) at phase 0; default the gait file's ``hat_start``
+    (a point of its orbit: then no transient cycles are run unless ``options`` say so), else
+    upright at the height where the reference posture of phase 0 stands, moving forward at
+    ``speed`` (m/s)."""
+    if hat_guess is None and reference.hat_start is not None:
+        hat_guess = reference.hat_start
+        if options is None:
+            options = OrbitOptions()
+            options.transient_cycles = 0
     if hat_guess is None:
         q, _, _ = reference.evaluate(np.array(0.0))
         stand = _core.standing_state(model, np.r_[0.0, 0.0, 0.0, q])
@@ -145,15 +167,16 @@ def constraint_orbit(model, reference: JointReference, hat_guess=None, options: 
     return find_periodic_orbit(model, reference, np.asarray(hat_guess, float), options or OrbitOptions())
 
 
-def reference_cycle(model, reference: JointReference, orbit: PeriodicOrbit | None = None, hat_order: int = 32,
-                    samples: int = 2048, options: OrbitOptions | None = None) -> ReferenceCycle:
-    """x_r (eq. 2.12) of a reference: its constraint-model orbit, HAT fitted by series of
-    ``hat_order`` (see ``fit_residual``)."""
+def reference_cycle(model, reference: JointReference, orbit: PeriodicOrbit | None = None, samples: int = 4096,
+                    options: OrbitOptions | None = None) -> ReferenceCycle:
+    """x_r (eq. 2.12) of a reference: its constraint-model orbit, the HAT motion tabulated at
+    ``samples`` knots per period with its rate, acceleration and jerk and read back by septic
+    Hermite interpolation (``fit_residual``: its largest error midway between knots, rad and m)."""
     options = options or OrbitOptions()
     orbit = orbit or constraint_orbit(model, reference, options=options)
     if not orbit.converged:
         raise RuntimeError(f"no periodic orbit: {orbit.message}")
-    return make_reference_cycle(model, reference, orbit, hat_order, samples, options)
+    return make_reference_cycle(model, reference, orbit, samples, options)
 
 
 @dataclass
@@ -173,7 +196,7 @@ class GaitChecks:
         out = [
             f"constraint-model orbit: {o.message}",
             f"  speed {o.speed:.4g} m/s, |Floquet multipliers| {mult}",
-            "  HAT fit residual: " + ", ".join(f"{k} {v:.2e}" for k, v in c.fit_residual.items()),
+            "  HAT table residual (midway between knots): " + ", ".join(f"{k} {v:.2e}" for k, v in c.fit_residual.items()),
             f"eq. (2.8): max |U_ff HAT rows| / body weight = {self.max_hat_feedforward_rel:.3e} (target <= 1e-6)",
             f"x_r solves the full model: max ||f(x_r, t) - x_r'|| / max ||x_r'|| = {self.max_residual_rel:.3e}",
         ]

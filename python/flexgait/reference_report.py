@@ -20,14 +20,14 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="python -m flexgait.reference_report")
     add_reference_arguments(ap)
     ap.add_argument("--figures", default="figures/reference", help="folder for the figures")
-    ap.add_argument("--hat-order", type=int, default=32)
+    ap.add_argument("--hat-samples", type=int, default=4096, help="knots of the HAT table per period")
     ap.add_argument("--no-euler", action="store_true", help="skip the forward-Euler runs (CVODE only)")
     args = ap.parse_args(argv)
     found = reference_orbit(args)
     if isinstance(found, int):
         return found
     model, ref, orbit = found
-    cycle = gait.reference_cycle(model, ref, orbit, hat_order=args.hat_order)
+    cycle = gait.reference_cycle(model, ref, orbit, samples=args.hat_samples)
     checks = gait.check_reference(model, cycle, orbit, methods=("cvode",) if args.no_euler else ("cvode", "euler"))
     for line in checks.lines():
         print(line)

@@ -82,6 +82,19 @@ void bind_gait(py::module_& mod) {
       .def_readonly("period", &JointReference::period)
       .def_readwrite("name", &JointReference::name)
       .def_readwrite("source", &JointReference::source)
+      .def_property("hat_start",
+          [](const JointReference& r) -> py::object {
+            if (r.hat_start.empty()) return py::none();
+            return py::cast(Eigen::Matrix<double, 6, 1>(r.hat_start.data()));
+          },
+          [](JointReference& r, const py::object& v) {
+            r.hat_start.clear();
+            if (v.is_none()) return;
+            const Eigen::Matrix<double, 6, 1> h = vec<6>(py::cast<Array>(v), "hat_start");
+            detail::require_finite(h, "hat_start");
+            r.hat_start.assign(h.data(), h.data() + 6);
+          },
+          "the constraint model's HAT state (theta, x, y, theta', x', y') at phase 0 on its orbit, or None")
       .def_property_readonly("joints", [](const JointReference& r) { return std::vector<FourierSeries>(r.joint, r.joint + 6); })
       .def("evaluate", [](const JointReference& r, const Array& t) {
         return eval_many(t, 6, [&](double ti, Vec9& a, Vec9& b, Vec9& c) { r.evaluate(ti, a, b, c); }, 3);
@@ -147,9 +160,7 @@ void bind_gait(py::module_& mod) {
       .def_readonly("period", &ReferenceCycle::period)
       .def_readonly("speed", &ReferenceCycle::speed)
       .def_readonly("x_start", &ReferenceCycle::x_start)
-      .def_readonly("theta", &ReferenceCycle::theta)
-      .def_readonly("y", &ReferenceCycle::y)
-      .def_readonly("x_wave", &ReferenceCycle::x_wave)
+      .def_property_readonly("samples", [](const ReferenceCycle& c) { return c.theta.size(); })
       .def_property_readonly("fit_residual", [](const ReferenceCycle& c) {
         return py::dict(py::arg("theta") = c.fit_residual[0], py::arg("x") = c.fit_residual[1], py::arg("y") = c.fit_residual[2]);
       })
@@ -164,18 +175,19 @@ void bind_gait(py::module_& mod) {
         const py::tuple r = eval_many(t, 9, [&](double ti, Vec9& a, Vec9&, Vec9&) { a = feedforward(m, c, ti); });
         return py::object(r[0]);
       }, py::arg("model"), py::arg("t"));
-  mod.def("make_reference_cycle", [](const Model& m, const JointReference& r, const PeriodicOrbit& o, int hat_order, int samples,
+  mod.def("make_reference_cycle", [](const Model& m, const JointReference& r, const PeriodicOrbit& o, int samples,
                                      const OrbitOptions& opt) {
     py::gil_scoped_release release;
-    return make_reference_cycle(m, r, o, hat_order, samples, opt);
-  }, py::arg("model"), py::arg("reference"), py::arg("orbit"), py::arg("hat_order") = 32, py::arg("samples") = 2048,
-     py::arg("options") = OrbitOptions{});
+    return make_reference_cycle(m, r, o, samples, opt);
+  }, py::arg("model"), py::arg("reference"), py::arg("orbit"), py::arg("samples") = 4096, py::arg("options") = OrbitOptions{});
 
   py::class_<TrackingLaw>(mod, "TrackingLaw")
       .def(py::init([](const Model& m, const ReferenceCycle& c, const py::object& P, const py::object& D, double phi0) {
              TrackingLaw law(m, c, {}, {}, phi0);
              law.P = gains_arg(P, "P");
              law.D = gains_arg(D, "D");
+             if (law.P.head<3>().any() || law.D.head<3>().any())
+               throw py::value_error("TrackingLaw: the HAT is unactuated (eq. 2.7): the first three entries of P and D must be 0");
              return law;
            }),
            py::arg("model"), py::arg("cycle"), py::arg("P"), py::arg("D"), py::arg("phi0") = 0.0, py::keep_alive<1, 2>(),

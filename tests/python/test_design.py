@@ -1,7 +1,8 @@
-"""The ground-frame gait design (flexgait.design) and its walking measures."""
+"""The ground-frame gait design (flexgait.design), its walking measures, and the shipped default
+gait: every criterion of its acceptance (docs/default_gait.md) checked on the file itself."""
 
 import json
-import os
+import pathlib
 
 import numpy as np
 import pytest
@@ -9,19 +10,23 @@ import pytest
 import flexgait as fg
 from flexgait import design as D
 from flexgait import gait
+from flexgait.floquet import analyze_monodromy, monodromy_affine, variational_grid
 
-HERE = os.path.dirname(__file__)
-CANDIDATE = os.path.join(HERE, "..", "..", "data", "gaits", "walking_candidate.json")
-
-
-@pytest.fixture(scope="module")
-def model():
-    return fg.make_model()
+NORMATIVE = pathlib.Path(__file__).resolve().parents[2].parent / "shared" / "data" / "normative-sagittal-gait.csv"
 
 
 @pytest.fixture(scope="module")
 def designed(model):
     return D.design_reference(model, D.GaitDesign(), name="flexgait walking (ground-frame design)")
+
+
+@pytest.fixture(scope="module")
+def default(model):
+    """The shipped default gait, its constraint-model orbit from the file's hat_start, x_r."""
+    ref = gait.default_gait()
+    orbit = gait.constraint_orbit(model, ref)
+    assert orbit.converged, orbit.message
+    return ref, orbit, gait.reference_cycle(model, ref, orbit)
 
 
 def test_design_inputs_are_checked():
@@ -33,25 +38,36 @@ def test_design_inputs_are_checked():
         D.GaitDesign(heel_off=0.05)
     with pytest.raises(ValueError, match="double_support"):
         D.GaitDesign(double_support=0.3)
+    with pytest.raises(ValueError, match="load_passes"):
+        D.GaitDesign(load_passes=-1)
 
 
-def test_designed_stance_feet_stay_put(model, designed):
+def test_designed_stance_feet_stay_put_and_load_without_impact(model, designed):
     _, _, g = designed
     d = g.design
-    sink = (model.body_weight / (2 * model.parameters.contact_stiffness)) ** (1 / 3)
     pts = [fg.body_points(model, q) for q in g.q]
     heel = np.array([p["heel_left"] for p in pts])
     toe = np.array([p["toe_left"] for p in pts])
     u = g.phase
-    heel_on = u < d.heel_off  # heel rocker and flat foot: the heel is the pivot
-    toe_on = (u >= d.foot_flat) & (u < d.toe_off)  # flat foot and toe rocker
-    assert np.ptp(heel[heel_on, 0]) < 1e-9 and np.allclose(heel[heel_on, 1], -sink, atol=1e-9)
-    assert np.ptp(toe[toe_on, 0]) < 1e-9 and np.allclose(toe[toe_on, 1], -sink, atol=1e-9)
+    heel_on = u < d.heel_off  # heel rocker and flat foot: the heel is still
+    toe_rock = (u >= d.heel_off) & (u < d.toe_off)  # toe rocker: the toe is still
+    flat = (u >= d.foot_flat) & (u < d.heel_off)
+    assert np.ptp(heel[heel_on, 0]) < 1e-9
+    assert np.ptp(toe[toe_rock, 0]) < 1e-9
+    assert np.ptp(toe[flat | toe_rock, 0]) < 5e-4  # the flat sole tilts by the depth difference
+    # Loaded points sit in the ground by mm (the depth that carries their load) ...
+    assert heel[heel_on, 1].max() < 1e-6 and heel[heel_on, 1].min() > -0.015
+    assert toe[flat | toe_rock, 1].max() < 1e-3 and toe[flat | toe_rock, 1].min() > -0.015
+    # ... and touch down unloaded: the heel at heel contact, the toe at foot flat.
+    assert abs(heel[0, 1]) < 1e-6
+    i = np.searchsorted(u, d.foot_flat)
+    assert abs(toe[i, 1]) < 2e-4
     # one stride between consecutive left heel contacts, one step to the right one
     right = np.array([p["heel_right"] for p in pts])
-    i = np.searchsorted(u, 0.5 + 0.05)
-    assert right[i, 0] - heel[0, 0] == pytest.approx(d.step_length, abs=1e-9)
-    assert g.zmp_error < 2e-3  # the HAT path puts the ZMP where designed (m)
+    j = np.searchsorted(u, 0.5 + 0.05)
+    assert right[j, 0] - heel[0, 0] == pytest.approx(d.step_length, abs=1e-9)
+    # the HAT path puts the whole-body ZMP where designed, single and double support (m)
+    assert np.abs(g.zmp - g.zmp_desired).max() < 1e-4
 
 
 def test_swing_foot_clears_the_ground_in_the_design(model, designed):
@@ -69,12 +85,14 @@ def test_fit_reproduces_the_design(designed):
     assert np.sqrt(np.mean((q - g.q[:, 3:]) ** 2, axis=0)).max() < np.deg2rad(0.1)
 
 
-def test_regeneration_reproduces_the_shipped_candidate(designed):
+def test_regeneration_reproduces_the_shipped_default(designed):
     ref, _, _ = designed
-    with open(CANDIDATE) as fh:
+    with open(gait.DEFAULT_GAIT) as fh:
         shipped = json.load(fh)
     mine = json.loads(ref.to_json())
-    assert shipped["source"] == mine["source"]  # the design inputs are recorded in the file
+    # the design inputs are recorded in the file, and they are GaitDesign's defaults
+    assert shipped["source"] == mine["source"]
+    assert D.GaitDesign.from_dict(json.loads(shipped["source"].split(": ", 1)[1])) == D.GaitDesign()
     for joint, s in shipped["joints"].items():
         m = mine["joints"][joint]
         assert m["a0"] == pytest.approx(s["a0"], abs=1e-9)
@@ -82,21 +100,54 @@ def test_regeneration_reproduces_the_shipped_candidate(designed):
         np.testing.assert_allclose(m["b"], s["b"], atol=1e-9)
 
 
-def test_constraint_model_walks_the_designed_stride(model, designed):
-    ref, hat, _ = designed
-    opt = gait.OrbitOptions()
-    opt.transient_cycles = 0
-    orbit = gait.constraint_orbit(model, ref, hat_guess=hat, options=opt)
-    assert orbit.converged, orbit.message
+def test_design_command_writes_a_gait_with_its_orbit(tmp_path, capsys):
+    out = tmp_path / "g.json"
+    assert D.main(["-o", str(out), "--floquet", "1500"]) == 0
+    text = capsys.readouterr().out
+    assert "full model, P = 1500, D = 10" in text and "stable" in text
+    ref = gait.load_gait(out)
+    np.testing.assert_allclose(ref.hat_start, gait.default_gait().hat_start, atol=1e-7)
+    assert D.main(["--set", "no_such_key=1"]) == 2
+    assert D.main(["--set", "step_length=abc"]) == 2
+    assert "unknown GaitDesign key(s) ['no_such_key']" in capsys.readouterr().err
+
+
+def test_default_gait_meets_the_walking_criteria(model, default):
+    ref, orbit, _ = default
+    # the file's hat_start is a point of the orbit: no Newton step needed
+    assert orbit.newton_iterations <= 1
     # no shuffling: the orbit's stride is the designed one within 2 % (slip would shorten it)
     assert orbit.stride == pytest.approx(2 * D.GaitDesign().step_length, rel=0.02)
-    m = D.measure_walking(model, ref, orbit)
+    m = D.measure_walking(model, ref, orbit, str(NORMATIVE) if NORMATIVE.exists() else None)
     assert 1.1 <= m.speed <= 1.4
-    assert m.stance_slip < 5e-3
-    assert abs(m.left_heel_contact_phase) < 0.05
-    assert 0.05 < m.double_support < 0.15
-    assert all(np.isfinite(v) for v in (m.min_swing_clearance, m.max_grf, *m.grf_peaks))
-    assert any("speed" in line for line in m.lines())
+    assert abs(m.left_heel_contact_phase) < 0.01  # the paper's phase origin
+    assert 0.07 < m.double_support < 0.13  # ~10 % per step
+    assert m.min_swing_clearance > 5e-3
+    assert m.stance_slip < 3e-3
+    first, valley, second = m.grf_peaks
+    # double-humped; the second (push-off) peak is 1.29 BW, above the issue's ~1.25 (docs)
+    assert 0.95 < first < 1.3 and 0.95 < second < 1.35 and valley < 0.9 and m.max_grf < 1.4
+    if m.rms_vs_normative_deg:  # measured 9.8, 20.8, 13.2 deg (docs/default_gait.md)
+        r = m.rms_vs_normative_deg
+        assert r["ankle_left"] < 11 and r["knee_left"] < 22 and r["hip_left"] < 15
+
+
+def test_default_gait_stability_structure(model, default):
+    """Item 2 of the acceptance, D = 10 on every joint: stable at P = 1500 (every multiplier but
+    the unit one inside the unit circle). The paper's cycle is unstable at 700; ours is stable
+    from P ~ 324 to ~ 2114 on the diagonal (docs/default_gait.md), so 700 is stable and 300 and
+    3000 are not."""
+    _, _, cycle = default
+    grid = variational_grid(model, cycle, 0.0, 2000)
+    result = {P: analyze_monodromy(monodromy_affine(grid, P, 10.0)) for P in (3000.0, 1500.0, 700.0, 300.0)}
+    assert result[1500.0].stable and result[1500.0].max_multiplier < 0.9
+    assert result[700.0].stable
+    assert not result[300.0].stable and not result[3000.0].stable
+    # the fast path agrees with the CVODES variational route on this walking cycle
+    from flexgait.floquet import floquet
+
+    exact = floquet(model, cycle, 1500.0, 10.0)
+    assert exact.max_multiplier == pytest.approx(result[1500.0].max_multiplier, rel=1e-5)
 
 
 def test_measure_walking_refuses_an_unconverged_orbit(model, designed):

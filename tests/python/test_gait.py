@@ -74,6 +74,32 @@ def test_fit_gait_command_and_files(tmp_path):
         gait.load_gait(tmp_path / "m.json")
 
 
+def test_gait_file_hat_start(tmp_path):
+    ref = gait.default_gait()
+    h = ref.hat_start
+    assert h is not None and h.shape == (6,) and 0.9 < h[2] < 1.3 and 1.0 < h[4] < 1.5  # y (m), x' (m/s)
+    ref.hat_start = h + 1.0
+    again = gait.JointReference.from_json_text(ref.to_json())
+    np.testing.assert_array_equal(again.hat_start, h + 1.0)
+    ref.hat_start = None
+    assert gait.JointReference.from_json_text(ref.to_json()).hat_start is None
+    with pytest.raises(ValueError, match="hat_start"):
+        ref.hat_start = [0.0, np.nan, 1.0, 0.0, 1.0, 0.0]
+    doc = json.loads(gait.default_gait().to_json())
+    doc["hat_start"] = [0.0, 1.0]
+    with pytest.raises(ValueError, match="'hat_start' must be 6 numbers"):
+        gait.JointReference.from_json_text(json.dumps(doc))
+    doc["hat_start"] = [0.0, 0.0, "high", 0.0, 1.0, 0.0]
+    with pytest.raises(ValueError, match=r"'hat_start'\[2\] must be a number"):
+        gait.JointReference.from_json_text(json.dumps(doc))
+
+
+def test_gait_from_argument(model):
+    assert gait.gait_from_argument(model, None).name == gait.default_gait().name
+    kb = gait.gait_from_argument(model, "knee-bend")
+    assert kb.hat_start is None and "knee" in kb.name.lower()
+
+
 @pytest.mark.skipif(not NORMATIVE.exists(), reason="shared/data not beside the repository")
 def test_normative_curves_fit(tmp_path):
     phase, angles = gait.read_normative_csv(NORMATIVE)
@@ -97,7 +123,7 @@ def test_knee_bend_orbit_and_reference_checks(model, knee_bend):
     assert np.sort(mult)[-2] < 0.95  # stable apart from the unit multiplier
     checks = gait.check_reference(model, cycle, orbit, gains=(1500.0,), cycles=3, methods=("cvode",))
     assert checks.max_hat_feedforward_rel < 1e-6
-    assert checks.max_residual_rel < 1e-10
+    assert checks.max_residual_rel < 1e-4  # the unactuated HAT: the table round-off of eq. (2.8)
     assert checks.on_cycle_deviation[1500.0] < 1e-6
     assert "returns to x_r" in checks.perturbed[(1500.0, "cvode")]
     assert any("eq. (2.8)" in line for line in checks.lines())

@@ -22,8 +22,10 @@ struct TrackingLaw {
     Vec9 q, qd, qdd;
     cycle->evaluate(t + cycle->period * phi0, q, qd, qdd);
     const Vec9 uff = inverse_dynamics<double>(*model, q, qd, qdd);
+    // The HAT is unactuated (eq. 2.8: U_ff vanishes there on x_r, up to the table's error).
     Vector9<S> U;
-    for (int i = 0; i < kNq; ++i) U(i) = uff(i) + P(i) * (q(i) - x(i)) + D(i) * (qd(i) - x(kNq + i));
+    for (int i = 0; i < 3; ++i) U(i) = S(0.0);
+    for (int i = 3; i < kNq; ++i) U(i) = uff(i) + P(i) * (q(i) - x(i)) + D(i) * (qd(i) - x(kNq + i));
     return U;
   }
 };

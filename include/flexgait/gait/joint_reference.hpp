@@ -5,6 +5,7 @@
 #include "flexgait/gait/fourier.hpp"
 
 #include <string>
+#include <vector>
 
 namespace flexgait {
 
@@ -14,6 +15,10 @@ struct JointReference {
   FourierSeries joint[6];
   std::string name;
   std::string source;
+  // Optional: the constraint model's HAT state (theta, x, y, theta', x', y'; rad, m, rad/s,
+  // m/s) at phase 0 on its periodic orbit, a ready start for the orbit search of a walking
+  // gait (empty when the file gives none).
+  std::vector<double> hat_start;
 
   // A right limb that follows the left one half a period later (a symmetric gait).
   static JointReference symmetric(const FourierSeries& ankle, const FourierSeries& knee, const FourierSeries& hip);
@@ -27,7 +32,8 @@ struct JointReference {
 };
 
 // Gait files (JSON, docs/gait.md): period, angle unit, and per joint {a0, a, b}; the right limb
-// may be omitted (then it is the left one shifted by T/2). Unknown keys, a missing joint, a
+// may be omitted (then it is the left one shifted by T/2); optionally hat_start (6 numbers, SI,
+// angles in rad whatever angle_unit says). Unknown keys, a missing joint, a
 // non-positive period or a non-finite coefficient are errors naming what is wrong.
 JointReference gait_from_json(const std::string& text, const std::string& origin = "<string>");
 JointReference load_gait(const std::string& path);

@@ -1,9 +1,10 @@
 // The reference limit cycle x_r(t; phi0) of eq. (2.12) and the feed-forward torque U_ff of
-// eq. (2.6): the joints from the reference series, the HAT from a Fourier fit of the constraint
-// model's periodic motion, all with exact derivatives.
+// eq. (2.6): the joints from the reference series, the HAT from the constraint model's periodic
+// motion tabulated with its rates and accelerations (PeriodicTable).
 #pragma once
 
 #include "flexgait/gait/periodic_orbit.hpp"
+#include "flexgait/gait/periodic_table.hpp"
 
 namespace flexgait {
 
@@ -13,8 +14,9 @@ struct ReferenceCycle {
   double speed = 0.0;    // mean forward speed (m/s): x advances by one stride per period
   double x_start = 0.0;  // x at t = 0
   // HAT: theta(t), y(t), and x(t) = x_start + speed t + x_wave(t).
-  FourierSeries theta, y, x_wave;
-  double fit_residual[3] = {0, 0, 0};  // max |fit - samples| of theta (rad), x, y (m)
+  PeriodicTable theta, y, x_wave;
+  // Largest |table - orbit| of theta (rad), x, y (m), measured midway between the knots.
+  double fit_residual[3] = {0, 0, 0};
 
   // qbar, qbar', qbar'' at time t (eq. 2.3); x_r(t; phi0) uses t + T phi0.
   void evaluate(double t, Vec9& q, Vec9& qd, Vec9& qdd) const {
@@ -36,10 +38,11 @@ struct ReferenceCycle {
   }
 };
 
-// Samples the orbit over one period (CVODE at the orbit's tolerances) and fits the HAT motion
-// with series of order hat_order; fit_residual reports how well they represent it.
+// Samples the orbit at `samples` knots over one period (CVODE at the orbit's tolerances; the HAT
+// accelerations and jerks from the constraint model at each knot) and tabulates the HAT motion;
+// fit_residual compares the table with the orbit midway between the knots.
 ReferenceCycle make_reference_cycle(const Model& model, const JointReference& ref, const PeriodicOrbit& orbit,
-                                    int hat_order = 32, int samples = 2048, const OrbitOptions& opt = {});
+                                    int samples = 4096, const OrbitOptions& opt = {});
 
 // U_ff(t) = J(qbar) qbar'' + H(qbar, qbar'), eq. (2.6), at t (no phase shift).
 inline Vec9 feedforward(const Model& model, const ReferenceCycle& cycle, double t) {
