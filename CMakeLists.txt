@@ -74,6 +74,8 @@ if(NOT FLEXGAIT_BUILD_PYTHON)
     COMPATIBILITY SameMinorVersion)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexgaitConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/flexgaitConfigVersion.cmake
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexgait)
+  # The default walking gait, for C++ apps: load_gait(<prefix>/share/flexgait/gaits/default.json).
+  install(FILES python/flexgait/gaits/default.json DESTINATION ${CMAKE_INSTALL_DATADIR}/flexgait/gaits)
 endif()
 
 if(FLEXGAIT_BUILD_TESTS AND NOT FLEXGAIT_BUILD_PYTHON)

@@ -1,5 +1,8 @@
-// One monodromy matrix at a new gain set (variational equations, CVODES) on the provisional
-// knee-bend reference; medians over gain sets, with the step count per period.
+// One monodromy matrix at a new gain set (variational equations, CVODES, and the gain-affine fast
+// path) on a gait: the provisional knee-bend reference, or the gait file given as the argument
+// (flexgait's default walking gait in scripts/bench.sh, which then also gets the stability check
+// of the default-gait issue: stable at P = 1500, and what it is at 700); medians over gain sets,
+// with the step count per period.
 #include <flexgait/flexgait.hpp>
 
 #include <algorithm>
@@ -10,14 +13,26 @@
 
 using namespace flexgait;
 
-int main() {
+int main(int argc, char** argv) {
   const Model m;
-  const JointReference ref = knee_bend_reference(m);
-  Vec9 q = Vec9::Zero(), qd = q, qdd = q;
-  ref.evaluate(0.0, q, qd, qdd);
+  const JointReference ref = argc > 1 ? load_gait(argv[1]) : knee_bend_reference(m);
   Eigen::Matrix<double, 6, 1> guess;
-  guess << 0, 0, standing_state(m, q)(kY), 0, 0, 0;
-  const ReferenceCycle cycle = make_reference_cycle(m, ref, find_periodic_orbit(m, ref, guess));
+  OrbitOptions opt;
+  if (ref.hat_start.size() == 6) {
+    guess = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(ref.hat_start.data());
+    opt.transient_cycles = 0;
+  } else {
+    Vec9 q = Vec9::Zero(), qd = q, qdd = q;
+    ref.evaluate(0.0, q, qd, qdd);
+    guess << 0, 0, standing_state(m, q)(kY), 0, 0, 0;
+  }
+  const PeriodicOrbit orbit = find_periodic_orbit(m, ref, guess, opt);
+  if (!orbit.converged) {
+    std::printf("no periodic orbit of the constraint model: %s\n", orbit.message.c_str());
+    return 1;
+  }
+  const ReferenceCycle cycle = make_reference_cycle(m, ref, orbit);
+  std::printf("gait: %s\n", ref.name.c_str());
   std::vector<double> wall, fd_wall;
   std::vector<long> steps;
   for (double P : {1500.0, 1300.0, 1100.0, 900.0, 700.0}) {
@@ -67,5 +82,11 @@ int main() {
               1e3 * med, wall.size(), steps[steps.size() / 2]);
   std::printf("finite-difference route (36 CVODE runs, rtol 1e-12): %.1f ms; ratio FD / variational = %.2f\n", 1e3 * fd_wall[0],
               fd_wall[0] / med);
+  for (double P : {1500.0, 700.0}) {
+    const TrackingLaw law(m, cycle, {P, P, P}, {10, 10, 10});
+    const FloquetAnalysis a = analyze_monodromy(monodromy_variational(m, law, cycle.state(0.0), 0.0, cycle.period).monodromy);
+    std::printf("stability at P = %g, D = 10 (variational route): max |multiplier| %.4f, %s\n", P, a.max_multiplier,
+                a.stable() ? "stable" : "unstable");
+  }
   return 0;
 }

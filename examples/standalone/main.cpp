@@ -1,10 +1,11 @@
 // Links flexgait::flexgait from an installed tree: builds the default model, stands it still,
-// and checks that the feet carry the body weight.
+// and checks that the feet carry the body weight; given the installed default gait
+// (<prefix>/share/flexgait/gaits/default.json), loads it and finds its constraint-model orbit.
 #include <flexgait/flexgait.hpp>
 
 #include <cstdio>
 
-int main() {
+int main(int argc, char** argv) {
   using namespace flexgait;
   const Model model;
   const Vec18 x = standing_state(model);
@@ -16,5 +17,16 @@ int main() {
   const PDControl hold(q, {1500, 1500, 1500}, {10, 10, 10});
   const Mat18 A = rhs_jacobian(model, hold, x, 0.0);
   std::printf("df/dx at standing: max |entry| %.3g\n", A.cwiseAbs().maxCoeff());
-  return std::abs(total - model.body_weight()) < 1e-6 * model.body_weight() ? 0 : 1;
+  if (std::abs(total - model.body_weight()) >= 1e-6 * model.body_weight()) return 1;
+  if (argc > 1) {
+    const JointReference gait = load_gait(argv[1]);
+    if (gait.hat_start.size() != 6) return 1;
+    OrbitOptions opt;
+    opt.transient_cycles = 0;  // hat_start is a point of the orbit
+    const PeriodicOrbit orbit =
+        find_periodic_orbit(model, gait, Eigen::Map<const Eigen::Matrix<double, 6, 1>>(gait.hat_start.data()), opt);
+    std::printf("%s: %s, speed %.3f m/s\n", gait.name.c_str(), orbit.message.c_str(), orbit.speed);
+    if (!orbit.converged) return 1;
+  }
+  return 0;
 }

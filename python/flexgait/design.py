@@ -594,7 +594,7 @@ def measure_walking(model, reference, orbit, normative: str | None = None, sampl
 
 
 def main(argv=None) -> int:
-    """python -m flexgait.design [-o gait.json] [--normative CSV] [--set key=value ...]:
+    """python -m flexgait.design [-o gait.json] [--normative CSV] [--set key=value ...] [--param key=value ...]:
     designs the gait of GaitDesign (with overrides), finds its constraint-model orbit, prints
     the walking measures and writes the gait file."""
     import argparse
@@ -608,6 +608,8 @@ def main(argv=None) -> int:
     ap.add_argument("--floquet", type=float, nargs="*", metavar="P",
                     help="also the full model's Floquet multipliers at these P gains (D = 10; default 1500 700)")
     ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a GaitDesign field")
+    ap.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
+                    help="override a model parameter (docs/model.md), e.g. contact_damping=10")
     a = ap.parse_args(argv)
     over = {}
     try:
@@ -615,10 +617,14 @@ def main(argv=None) -> int:
             k, _, v = kv.partition("=")
             over[k] = int(v) if k in ("order", "samples", "iterations", "load_passes", "load_harmonics") else float(v)
         design = GaitDesign.from_dict({**GaitDesign().to_dict(), **over})
+        params = {}
+        for kv in a.param:
+            k, _, v = kv.partition("=")
+            params[k] = float(v)
+        model = make_model(**params)
     except ValueError as err:
-        print(f"error: --set: {err}", file=sys.stderr)
+        print(f"error: {err}", file=sys.stderr)
         return 2
-    model = make_model()
     ref, hat, g = design_reference(model, design, name="flexgait walking (ground-frame design)")
     print(f"design: largest ZMP error {1e3 * g.zmp_error:.4f} mm")
     opt = OrbitOptions()

@@ -46,12 +46,26 @@ def main(argv=None) -> int:
           f"{time.time() - t0:.1f} s:")
     for e in locus.events:
         print(f"  P = {e['gains'][0]:7.1f}: {e['kind']}, {e['detail']}")
+    stable = locus.max_multiplier() < 1.0
+    if stable.any():
+        P = locus.gains[:, 0]
+        print(f"  stable on the diagonal for P in [{P[stable].min():g}, {P[stable].max():g}] (grid step "
+              f"{abs(P[1] - P[0]):g}); most stable at P = {P[np.argmin(locus.max_multiplier())]:g}")
+    dims = []
+    for P in (300.0, 100.0, 0.0):
+        a = floquet.analyze_monodromy(floquet.monodromy_affine(grid, P, 10.0))
+        dims.append(f"P = {P:g}: {a.n_unstable}")
+    print("  unstable multipliers (dimension of the unstable manifold): " + ", ".join(dims))
     axis = np.linspace(0.0, 1500.0, args.grid)
     t0 = time.time()
     smap = floquet.stability_map(model, cycle, axis, axis, axis, grid=grid)
     pa, pk, ph, mm = smap.most_stable()
     print(f"stability map {args.grid}^3 over [0, 1500]^3 in {time.time() - t0:.1f} s: {smap.stable.mean() * 100:.1f} % stable; "
           f"most stable at (Pa, Pk, Ph) = ({pa:g}, {pk:g}, {ph:g}) with max |multiplier| {mm:.4f}")
+    share = smap.stable.mean(axis=(0, 1))
+    print("  stable share of (Pa, Pk) at each Ph: " + ", ".join(f"{h:g}: {100 * s:.0f} %" for h, s in zip(axis, share)))
+    share = smap.stable.mean(axis=(0, 2))
+    print("  stable share of (Pa, Ph) at each Pk: " + ", ".join(f"{k:g}: {100 * s:.0f} %" for k, s in zip(axis, share)))
     os.makedirs(args.figures, exist_ok=True)
     smap.save(os.path.join(args.figures, "stability_map.npz"))
     phases, vecs, _ = floquet.eigenvector_phase_scan(model, cycle, 700.0, phases=np.linspace(0, 1, 21, endpoint=False),

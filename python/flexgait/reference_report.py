@@ -1,10 +1,11 @@
 """The desired-gait machinery on a reference: constraint-model orbit, x_r, U_ff and the checks
 of eq. (2.8) and of the full model started on and near x_r; figures to a folder.
 
-    python -m flexgait.reference_report [--gait FILE.json | --provisional] [--figures DIR]
+    python -m flexgait.reference_report [--gait FILE.json | knee-bend] [--normative CSV] [--figures DIR]
 
-With no gait file it uses the provisional reference (rhythmic knee bends with both feet
-planted, flexgait.gait.knee_bend_reference) until flexgait has its default walking gait.
+With no gait file it uses flexgait's default walking gait (docs/default_gait.md); ``knee-bend``
+is the provisional reference of rhythmic knee bends with both feet planted
+(flexgait.gait.knee_bend_reference). ``--normative`` overlays normative joint-angle curves.
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ def main(argv=None) -> int:
     ap.add_argument("--figures", default="figures/reference", help="folder for the figures")
     ap.add_argument("--hat-samples", type=int, default=4096, help="knots of the HAT table per period")
     ap.add_argument("--no-euler", action="store_true", help="skip the forward-Euler runs (CVODE only)")
+    ap.add_argument("--normative", help="normative joint-angle curves (CSV) to draw over the joint angles")
     args = ap.parse_args(argv)
     found = reference_orbit(args)
     if isinstance(found, int):
@@ -31,7 +33,8 @@ def main(argv=None) -> int:
     checks = gait.check_reference(model, cycle, orbit, methods=("cvode",) if args.no_euler else ("cvode", "euler"))
     for line in checks.lines():
         print(line)
-    for path in plots.save_reference_figures(model, cycle, args.figures):
+    normative = gait.read_normative_csv(args.normative) if args.normative else None
+    for path in plots.save_reference_figures(model, cycle, args.figures, normative):
         print(f"figure: {path}")
     return 0
 

@@ -92,6 +92,20 @@ TEST_CASE("gait files round-trip; malformed ones get clear errors", "[gait][file
   CHECK_THROWS_WITH(gait_from_json(doc("1.0", R"("ankle_left": {"a0": 0, "a": [1, 2], "b": [0]}, "knee_left": {"a0": 0, "a": [1], "b": [0]}, "hip_left": {"a0": 0, "a": [1], "b": [0]})")),
                     Catch::Contains("same length"));
   CHECK_THROWS_WITH(load_gait("no/such/gait.json"), Catch::Contains("cannot open gait file"));
+  // hat_start: optional, six numbers, kept through a round trip (in SI whatever angle_unit says).
+  CHECK(h.hat_start.empty());
+  const auto with_hat = [&](const std::string& hat) {
+    return "{\"period\": 1.0, \"angle_unit\": \"deg\", \"hat_start\": " + hat + ", \"joints\": {" + three + "}}";
+  };
+  JointReference w = gait_from_json(with_hat("[0.01, 0, 1.1, 0, 1.2, 0.03]"));
+  REQUIRE(w.hat_start.size() == 6);
+  CHECK(w.hat_start[0] == 0.01);
+  CHECK(w.hat_start[4] == 1.2);
+  CHECK(gait_from_json(gait_to_json(w)).hat_start == w.hat_start);
+  CHECK_THROWS_WITH(gait_from_json(with_hat("[0, 1]")), Catch::Contains("'hat_start' must be 6 numbers"));
+  CHECK_THROWS_WITH(gait_from_json(with_hat("[0, 0, \"high\", 0, 1, 0]")), Catch::Contains("'hat_start'[2] must be a number"));
+  w.hat_start[1] = std::nan("");
+  CHECK_THROWS_WITH(gait_to_json(w), Catch::Contains("hat_start is not finite"));
 }
 
 TEST_CASE("the constraint model: joints follow the reference, the HAT is unactuated", "[gait][constraint]") {

@@ -109,7 +109,9 @@ def test_design_command_writes_a_gait_with_its_orbit(tmp_path, capsys):
     np.testing.assert_allclose(ref.hat_start, gait.default_gait().hat_start, atol=1e-7)
     assert D.main(["--set", "no_such_key=1"]) == 2
     assert D.main(["--set", "step_length=abc"]) == 2
-    assert "unknown GaitDesign key(s) ['no_such_key']" in capsys.readouterr().err
+    assert D.main(["--param", "contact_dampign=3"]) == 2
+    err = capsys.readouterr().err
+    assert "unknown GaitDesign key(s) ['no_such_key']" in err and "contact_dampign" in err
 
 
 def test_default_gait_meets_the_walking_criteria(model, default):
