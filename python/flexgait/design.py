@@ -63,7 +63,7 @@ class GaitDesign:
     swing_lift: float = 0.10  # m, peak rise of the ankle above its flat-foot height
     swing_lift_phase: float = 0.72
     swing_ankle_deg: float = 0.0  # ankle at mid-swing (dorsiflexion +)
-    hip_bob: float = 0.01  # m, amplitude of the hip's vertical bob (twice per cycle)
+    hip_bob: float = 0.005  # m, amplitude of the hip's vertical bob (twice per cycle)
     hip_low_phase: float = -0.02  # phase of its lowest point (and 0.5 later)
     hat_lean_deg: float = 0.0  # forward +
     min_stance_knee_deg: float = 8.0

@@ -13,7 +13,7 @@ from ._core import FloquetAnalysis, VariationalGrid, analyze_monodromy, impedanc
 
 __all__ = ["Floquet", "floquet", "monodromy", "analyze_monodromy", "impedance_split", "FloquetAnalysis",
            "VariationalGrid", "variational_grid", "monodromy_affine", "StabilityMap", "stability_map", "RootLocus",
-           "root_locus", "eigenvector_phase_scan", "coefficient_traces"]
+           "root_locus", "CycleGrowth", "growth_along_cycle", "eigenvector_phase_scan", "coefficient_traces"]
 
 
 def monodromy(model, law, x0, t0: float, period: float, method: str = "variational", rtol: float = 1e-10,
@@ -182,6 +182,43 @@ def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0
                                "detail": f"complex pair turns real near {b.real:+.3f}"})
     events.sort(key=lambda e: e["p"])
     return RootLocus(p, gains, M, unit, events)
+
+
+@dataclass
+class CycleGrowth:
+    """Where along the cycle a Floquet mode grows: ``phase`` (start of each piece), ``growth``
+    (factor by which the piece's transition matrix stretches the mode carried from the start
+    of the cycle; their product is |lambda|), ``stretch`` (the piece's largest singular value),
+    and the multiplier followed."""
+
+    phase: np.ndarray
+    growth: np.ndarray
+    stretch: np.ndarray
+    multiplier: complex
+
+
+def growth_along_cycle(model, cycle, P, D=10.0, pieces: int = 40, mode: int = 0, phi0: float = 0.0) -> CycleGrowth:
+    """Splits one period into ``pieces`` and follows the Floquet vector of the ``mode``-th largest
+    multiplier (unit one excluded; real part of a complex vector) through each piece's
+    transition matrix (variational route): the pieces with the large factors are where the
+    cycle loses (or gains) its stability, e.g. a heel strike."""
+    law = _core.TrackingLaw(model, cycle, P, D, phi0)
+    T = cycle.period
+    f = floquet(model, cycle, P, D, phi0)
+    order = [i for i in np.argsort(-np.abs(f.multipliers)) if i != f.analysis.unit_index]
+    lam = f.multipliers[order[mode]]
+    w, V = np.linalg.eig(f.monodromy)
+    v = V[:, np.argmin(np.abs(w - lam))].real
+    v /= np.linalg.norm(v)
+    phase, growth, stretch = np.arange(pieces) / pieces, np.empty(pieces), np.empty(pieces)
+    for i in range(pieces):
+        t0 = T * i / pieces
+        Phi, _ = monodromy(model, law, cycle.state(t0, phi0), t0, T / pieces)
+        nv = Phi @ v
+        growth[i] = np.linalg.norm(nv)
+        stretch[i] = np.linalg.svd(Phi, compute_uv=False)[0]
+        v = nv / growth[i]
+    return CycleGrowth(phase, growth, stretch, complex(lam))
 
 
 def eigenvector_phase_scan(model, cycle, P, D=10.0, phases=None, n_modes: int = 3, steps: int = 2000):

@@ -127,17 +127,17 @@ def test_default_gait_meets_the_walking_criteria(model, default):
     assert m.min_swing_clearance > 5e-3
     assert m.stance_slip < 3e-3
     first, valley, second = m.grf_peaks
-    # double-humped; the second (push-off) peak is 1.29 BW, above the issue's ~1.25 (docs)
-    assert 0.95 < first < 1.3 and 0.95 < second < 1.35 and valley < 0.9 and m.max_grf < 1.4
-    if m.rms_vs_normative_deg:  # measured 9.8, 20.8, 13.2 deg (docs/default_gait.md)
+    # double-humped, peaks ~1-1.25 body weight (measured 1.07 and 1.24)
+    assert 0.95 < first < 1.25 and 0.95 < second < 1.25 and valley < 0.9 and m.max_grf < 1.3
+    if m.rms_vs_normative_deg:  # measured 10.0, 21.8, 13.5 deg (docs/default_gait.md)
         r = m.rms_vs_normative_deg
-        assert r["ankle_left"] < 11 and r["knee_left"] < 22 and r["hip_left"] < 15
+        assert r["ankle_left"] < 11 and r["knee_left"] < 23 and r["hip_left"] < 15
 
 
 def test_default_gait_stability_structure(model, default):
     """Item 2 of the acceptance, D = 10 on every joint: stable at P = 1500 (every multiplier but
     the unit one inside the unit circle). The paper's cycle is unstable at 700; ours is stable
-    from P ~ 324 to ~ 2114 on the diagonal (docs/default_gait.md), so 700 is stable and 300 and
+    from P ~ 340 to ~ 2180 on the diagonal (docs/default_gait.md), so 700 is stable and 300 and
     3000 are not."""
     _, _, cycle = default
     grid = variational_grid(model, cycle, 0.0, 2000)
@@ -150,6 +150,17 @@ def test_default_gait_stability_structure(model, default):
 
     exact = floquet(model, cycle, 1500.0, 10.0)
     assert exact.max_multiplier == pytest.approx(result[1500.0].max_multiplier, rel=1e-5)
+
+
+def test_growth_along_the_cycle_multiplies_to_the_multiplier(model, default):
+    """The pieces' growth factors of a real mode multiply to its multiplier."""
+    from flexgait.floquet import growth_along_cycle
+
+    _, _, cycle = default
+    g = growth_along_cycle(model, cycle, 300.0, 10.0, pieces=20)
+    assert abs(g.multiplier.imag) < 1e-9 and abs(g.multiplier) > 1.0  # the real unstable one
+    assert np.prod(g.growth) == pytest.approx(abs(g.multiplier), rel=1e-5)
+    assert np.all(g.stretch >= g.growth * (1 - 1e-9)) and len(g.phase) == 20
 
 
 def test_measure_walking_refuses_an_unconverged_orbit(model, designed):
