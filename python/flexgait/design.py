@@ -81,9 +81,11 @@ class GaitDesign:
         d = self.double_support
         if not (self.period > 0 and self.step_length > 0 and 0 < d < 0.25):
             raise ValueError("GaitDesign: need period > 0, step_length > 0 and 0 < double_support < 0.25")
-        if not (d <= self.foot_flat < self.heel_off < 0.5 + d < self.swing_lift_phase < 1.0):
+        # heel_off < 0.5: the heel rises before the other heel lands, so that at most two points
+        # are loaded at once and the lever rule fixes their loads
+        if not (d <= self.foot_flat < self.heel_off < 0.5 < 0.5 + d < self.swing_lift_phase < 1.0):
             raise ValueError("GaitDesign: phases must satisfy double_support <= foot_flat < heel_off "
-                             "< 0.5 + double_support < swing_lift_phase < 1")
+                             "< 0.5 < 0.5 + double_support < swing_lift_phase < 1")
         if self.order < 1 or self.samples < 4 * self.order + 4 or self.iterations < 1 or self.load_passes < 0 \
                 or self.load_harmonics < 0:
             raise ValueError("GaitDesign: need order >= 1, samples >= 4 order + 4, iterations >= 1, "

@@ -36,6 +36,8 @@ def test_design_inputs_are_checked():
         D.GaitDesign(step_length=float("nan"))
     with pytest.raises(ValueError, match="phases must satisfy"):
         D.GaitDesign(heel_off=0.05)
+    with pytest.raises(ValueError, match="phases must satisfy"):
+        D.GaitDesign(heel_off=0.55)  # three loaded points in double support
     with pytest.raises(ValueError, match="double_support"):
         D.GaitDesign(double_support=0.3)
     with pytest.raises(ValueError, match="load_passes"):
