@@ -9,6 +9,7 @@
 #include <chrono>
 #include <thread>
 #include <cstdio>
+#include <utility>
 #include <vector>
 
 using namespace flexgait;
@@ -16,17 +17,9 @@ using namespace flexgait;
 int main(int argc, char** argv) {
   const Model m;
   const JointReference ref = argc > 1 ? load_gait(argv[1]) : knee_bend_reference(m);
-  Eigen::Matrix<double, 6, 1> guess;
   OrbitOptions opt;
-  if (ref.hat_start.size() == 6) {
-    guess = Eigen::Map<const Eigen::Matrix<double, 6, 1>>(ref.hat_start.data());
-    opt.transient_cycles = 0;
-  } else {
-    Vec9 q = Vec9::Zero(), qd = q, qdd = q;
-    ref.evaluate(0.0, q, qd, qdd);
-    guess << 0, 0, standing_state(m, q)(kY), 0, 0, 0;
-  }
-  const PeriodicOrbit orbit = find_periodic_orbit(m, ref, guess, opt);
+  if (!ref.hat_start.empty()) opt.transient_cycles = 0;  // a point of the orbit
+  const PeriodicOrbit orbit = find_periodic_orbit(m, ref, default_hat_guess(m, ref), opt);
   if (!orbit.converged) {
     std::printf("no periodic orbit of the constraint model: %s\n", orbit.message.c_str());
     return 1;
@@ -35,11 +28,13 @@ int main(int argc, char** argv) {
   std::printf("gait: %s\n", ref.name.c_str());
   std::vector<double> wall, fd_wall;
   std::vector<long> steps;
+  std::vector<std::pair<double, FloquetAnalysis>> checked;  // the default-gait issue's gain sets
   for (double P : {1500.0, 1300.0, 1100.0, 900.0, 700.0}) {
     const TrackingLaw law(m, cycle, {P, P, P}, {10, 10, 10});
     const MonodromyResult r = monodromy_variational(m, law, cycle.state(0.0), 0.0, cycle.period);
     wall.push_back(r.wall_time);
     steps.push_back(r.n_steps);
+    if (P == 1500.0 || P == 700.0) checked.emplace_back(P, analyze_monodromy(r.monodromy));
     if (P == 1500.0) {
       MonodromyOptions fo;
       fo.rtol = 1e-12;
@@ -82,11 +77,8 @@ int main(int argc, char** argv) {
               1e3 * med, wall.size(), steps[steps.size() / 2]);
   std::printf("finite-difference route (36 CVODE runs, rtol 1e-12): %.1f ms; ratio FD / variational = %.2f\n", 1e3 * fd_wall[0],
               fd_wall[0] / med);
-  for (double P : {1500.0, 700.0}) {
-    const TrackingLaw law(m, cycle, {P, P, P}, {10, 10, 10});
-    const FloquetAnalysis a = analyze_monodromy(monodromy_variational(m, law, cycle.state(0.0), 0.0, cycle.period).monodromy);
+  for (const auto& [P, a] : checked)
     std::printf("stability at P = %g, D = 10 (variational route): max |multiplier| %.4f, %s\n", P, a.max_multiplier,
                 a.stable() ? "stable" : "unstable");
-  }
   return 0;
 }

@@ -1,6 +1,7 @@
 #include "flexgait/gait/periodic_orbit.hpp"
 
 #include "flexgait/integrators/cvode.hpp"
+#include "flexgait/model/standing.hpp"
 
 #include <Eigen/Eigenvalues>
 #include <Eigen/LU>
@@ -30,6 +31,16 @@ SimulationResult constraint_model_period(const Model& model, const JointReferenc
   SimulationOptions o = detail::quiet_cvode(opt.rtol, opt.atol, opt.fall);
   o.cycle_period = ref.period;
   return integrate_cvode(model, law, x0, 0.0, cycles * ref.period, o);
+}
+
+Eigen::Matrix<double, 6, 1> default_hat_guess(const Model& model, const JointReference& ref, double speed) {
+  ref.validate();
+  if (ref.hat_start.size() == 6) return Eigen::Map<const Eigen::Matrix<double, 6, 1>>(ref.hat_start.data());
+  Vec9 q = Vec9::Zero(), qd = q, qdd = q;
+  ref.evaluate(0.0, q, qd, qdd);
+  Eigen::Matrix<double, 6, 1> guess;
+  guess << 0, 0, standing_state(model, q)(kY), 0, speed, 0;
+  return guess;
 }
 
 PeriodicOrbit find_periodic_orbit(const Model& model, const JointReference& ref, const Eigen::Matrix<double, 6, 1>& hat_guess,

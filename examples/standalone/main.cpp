@@ -23,8 +23,7 @@ int main(int argc, char** argv) {
     if (gait.hat_start.size() != 6) return 1;
     OrbitOptions opt;
     opt.transient_cycles = 0;  // hat_start is a point of the orbit
-    const PeriodicOrbit orbit =
-        find_periodic_orbit(model, gait, Eigen::Map<const Eigen::Matrix<double, 6, 1>>(gait.hat_start.data()), opt);
+    const PeriodicOrbit orbit = find_periodic_orbit(model, gait, default_hat_guess(model, gait), opt);
     std::printf("%s: %s, speed %.3f m/s\n", gait.name.c_str(), orbit.message.c_str(), orbit.speed);
     if (!orbit.converged) return 1;
   }

@@ -312,7 +312,7 @@ def _fourier_at(samples, phase):
     return (e * (w * C)).real.sum(axis=1)
 
 
-def _swing(design: GaitDesign, model, leg, xh, yh, per_x, lean):
+def _swing(design: GaitDesign, model, leg, depths, xh, yh, per_x, lean):
     """Joint angles (ankle, knee, hip) of a leg over its swing samples. The ankle's path is
     planned relative to the moving hip (x) and lifted to ``swing_lift`` (y); both meet the
     stance motion at toe-off and heel contact in value and rate. The ankle joint itself goes
@@ -324,7 +324,7 @@ def _swing(design: GaitDesign, model, leg, xh, yh, per_x, lean):
         us = uj + dlt * np.array([-1.0, 0.0, 1.0])
         # The stance polynomials continued across the junction (the next heel contact is one
         # stride ahead in this leg's frame).
-        pitch, ankle = _stance_foot(design, model, us - (1.0 if key == "hs" else 0.0), leg["depths"])
+        pitch, ankle = _stance_foot(design, model, us - (1.0 if key == "hs" else 0.0), depths)
         if key == "hs":
             ankle[:, 0] += 2 * s
         lp = (us + shift) % 1.0
@@ -442,7 +442,6 @@ def design_gait(model, design: GaitDesign | None = None, verbose: bool = False) 
         for leg in legs:
             leg["pitch"], leg["ankle"] = _stance_foot(design, model, leg["u"], depths)
             leg["ankle"][:, 0] += leg["off"]
-            leg["depths"] = depths
         ymax = np.full(n, np.inf)
         for leg in legs:
             dx = xh - leg["ankle"][:, 0]
@@ -465,7 +464,7 @@ def design_gait(model, design: GaitDesign | None = None, verbose: bool = False) 
             bad = leg["stance"] & ~np.all(np.isfinite(ang), axis=1)
             if np.any(bad):
                 raise ValueError(f"gait design: a stance leg cannot reach its ankle at phase {phase[bad][0]:.3f}")
-            ang[~leg["stance"]], ankle = _swing(design, model, leg, xh, yh, per_x, lean)
+            ang[~leg["stance"]], ankle = _swing(design, model, leg, depths, xh, yh, per_x, lean)
             leg["swing_ankle"] = np.zeros((n, 2))
             leg["swing_ankle"][~leg["stance"]] = ankle + np.c_[leg["off"][~leg["stance"]], 0 * ankle[:, 1]]
             q[:, 3 + 3 * j:6 + 3 * j] = ang

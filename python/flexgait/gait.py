@@ -155,15 +155,11 @@ def constraint_orbit(model, reference: JointReference, hat_guess=None, options: 
     (a point of its orbit: then no transient cycles are run unless ``options`` say so), else
     upright at the height where the reference posture of phase 0 stands, moving forward at
     ``speed`` (m/s)."""
-    if hat_guess is None and reference.hat_start is not None:
-        hat_guess = reference.hat_start
-        if options is None:
+    if hat_guess is None:
+        hat_guess = _core.default_hat_guess(model, reference, speed)
+        if options is None and reference.hat_start is not None:
             options = OrbitOptions()
             options.transient_cycles = 0
-    if hat_guess is None:
-        q, _, _ = reference.evaluate(np.array(0.0))
-        stand = _core.standing_state(model, np.r_[0.0, 0.0, 0.0, q])
-        hat_guess = np.array([0.0, 0.0, stand[2], 0.0, speed, 0.0])
     return find_periodic_orbit(model, reference, np.asarray(hat_guess, float), options or OrbitOptions())
 
 

@@ -148,6 +148,7 @@ void bind_gait(py::module_& mod) {
       .def_readonly("monodromy", &PeriodicOrbit::monodromy)
       .def_readonly("multipliers", &PeriodicOrbit::multipliers)
       .def("__repr__", [](const PeriodicOrbit& o) { return "PeriodicOrbit(" + o.message + ")"; });
+  mod.def("default_hat_guess", &default_hat_guess, py::arg("model"), py::arg("reference"), py::arg("speed") = 0.0);
   mod.def("find_periodic_orbit", [](const Model& m, const JointReference& r, const Array& hat_guess, const OrbitOptions& o) {
     const Eigen::Matrix<double, 6, 1> g = vec<6>(hat_guess, "hat_guess");
     detail::require_finite(g, "hat_guess");

@@ -42,11 +42,7 @@ struct KneeBend {
   PeriodicOrbit orbit;
   ReferenceCycle cycle;
   KneeBend() : ref(knee_bend_reference(model)) {
-    Vec9 q = Vec9::Zero(), qd = q, qdd = q;
-    ref.evaluate(0.0, q, qd, qdd);
-    Eigen::Matrix<double, 6, 1> guess;
-    guess << 0, 0, standing_state(model, q)(kY), 0, 0, 0;
-    orbit = find_periodic_orbit(model, ref, guess);
+    orbit = find_periodic_orbit(model, ref, default_hat_guess(model, ref));
     cycle = make_reference_cycle(model, ref, orbit);
   }
 };

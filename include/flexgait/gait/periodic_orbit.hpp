@@ -33,6 +33,11 @@ struct PeriodicOrbit {
   Eigen::Matrix<std::complex<double>, 6, 1> multipliers;
 };
 
+// Where the orbit search starts when no guess is given: the gait file's hat_start (a point of
+// its orbit: search it with transient_cycles = 0), else upright at the height where the reference
+// posture of phase 0 stands, moving forward at `speed` (m/s).
+Eigen::Matrix<double, 6, 1> default_hat_guess(const Model& model, const JointReference& ref, double speed = 0.0);
+
 // hat_guess: (theta, x, y, dtheta, dx, dy) at t = 0; the joints start on the reference.
 PeriodicOrbit find_periodic_orbit(const Model& model, const JointReference& ref, const Eigen::Matrix<double, 6, 1>& hat_guess,
                                   const OrbitOptions& opt = {});
