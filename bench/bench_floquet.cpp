@@ -17,14 +17,12 @@ using namespace flexgait;
 int main(int argc, char** argv) {
   const Model m;
   const JointReference ref = argc > 1 ? load_gait(argv[1]) : knee_bend_reference(m);
-  OrbitOptions opt;
-  if (!ref.hat_start.empty()) opt.transient_cycles = 0;  // a point of the orbit
-  const PeriodicOrbit orbit = find_periodic_orbit(m, ref, default_hat_guess(m, ref), opt);
+  const PeriodicOrbit orbit = constraint_orbit(m, ref);
   if (!orbit.converged) {
     std::printf("no periodic orbit of the constraint model: %s\n", orbit.message.c_str());
     return 1;
   }
-  const ReferenceCycle cycle = make_reference_cycle(m, ref, orbit);
+  const ReferenceCycle cycle = reference_cycle(m, ref, orbit);
   std::printf("gait: %s\n", ref.name.c_str());
   std::vector<double> wall, fd_wall;
   std::vector<long> steps;

@@ -25,11 +25,40 @@ Vec18 on_reference(const JointReference& ref, const Eigen::Matrix<double, 6, 1>&
 }
 }  // namespace
 
+void OrbitOptions::validate() const {
+  const OrbitOptions& o = *this;
+  FLEXGAIT_ORBIT_OPTION_LIST(FLEXGAIT_CHECK_OPTION)
+  if (!std::isfinite(fall.min_hat_height) || !(std::isfinite(fall.max_tilt) && fall.max_tilt > 0.0))
+    throw std::invalid_argument("fall criteria must be finite (max_tilt > 0)");
+}
+
+const std::vector<OptionInfo>& orbit_option_info() {
+  static const std::vector<OptionInfo> info = {FLEXGAIT_ORBIT_OPTION_LIST(FLEXGAIT_OPTION_INFO)};
+  return info;
+}
+
+namespace {
+PeriodicOrbit shoot(const Model& model, const JointReference& ref, const Eigen::Matrix<double, 6, 1>& hat_guess,
+                    const OrbitOptions& opt, int transient_cycles);
+}  // namespace
+
+PeriodicOrbit constraint_orbit(const Model& model, const JointReference& ref, const OrbitOptions& opt) {
+  opt.validate();
+  const int transients = opt.transient_cycles >= 0 ? opt.transient_cycles : (ref.hat_start.size() == 6 ? 0 : kTransientCycles);
+  return shoot(model, ref, default_hat_guess(model, ref, opt.start_speed), opt, transients);
+}
+
+PeriodicOrbit constraint_orbit(const Model& model, const JointReference& ref, const Eigen::Matrix<double, 6, 1>& hat_guess,
+                               const OrbitOptions& opt) {
+  opt.validate();
+  detail::require_finite(hat_guess, "hat_guess");
+  return shoot(model, ref, hat_guess, opt, opt.transient_cycles >= 0 ? opt.transient_cycles : kTransientCycles);
+}
+
 SimulationResult constraint_model_period(const Model& model, const JointReference& ref, const Vec18& x0, const OrbitOptions& opt,
                                          int cycles) {
   const ConstraintModelLaw law(model, ref);
-  SimulationOptions o = detail::quiet_cvode(opt.rtol, opt.atol, opt.fall);
-  o.cycle_period = ref.period;
+  const SimulationOptions o = detail::quiet_cvode(opt.rtol, opt.atol, opt.fall);
   return integrate_cvode(model, law, x0, 0.0, cycles * ref.period, o);
 }
 
@@ -43,8 +72,9 @@ Eigen::Matrix<double, 6, 1> default_hat_guess(const Model& model, const JointRef
   return guess;
 }
 
-PeriodicOrbit find_periodic_orbit(const Model& model, const JointReference& ref, const Eigen::Matrix<double, 6, 1>& hat_guess,
-                                  const OrbitOptions& opt) {
+namespace {
+PeriodicOrbit shoot(const Model& model, const JointReference& ref, const Eigen::Matrix<double, 6, 1>& hat_guess,
+                    const OrbitOptions& opt, int transient_cycles) {
   ref.validate();
   PeriodicOrbit orbit;
   Vec18 x = on_reference(ref, hat_guess);
@@ -54,8 +84,8 @@ PeriodicOrbit find_periodic_orbit(const Model& model, const JointReference& ref,
     out = r.x_final;
     return std::string();
   };
-  if (opt.transient_cycles > 0) {
-    const SimulationResult r = constraint_model_period(model, ref, x, opt, opt.transient_cycles);
+  if (transient_cycles > 0) {
+    const SimulationResult r = constraint_model_period(model, ref, x, opt, transient_cycles);
     if (!r.success()) {
       orbit.message = "the constraint model did not walk from the guess: " + r.message;
       orbit.x0 = x;
@@ -138,5 +168,6 @@ PeriodicOrbit find_periodic_orbit(const Model& model, const JointReference& ref,
   orbit.multipliers = Eigen::EigenSolver<Eigen::Matrix<double, 6, 6>>(orbit.monodromy).eigenvalues();
   return orbit;
 }
+}  // namespace
 
 }  // namespace flexgait

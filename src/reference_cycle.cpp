@@ -6,18 +6,19 @@
 
 namespace flexgait {
 
-ReferenceCycle make_reference_cycle(const Model& model, const JointReference& ref, const PeriodicOrbit& orbit, int samples,
-                                    const OrbitOptions& opt) {
-  if (!orbit.converged) throw std::invalid_argument("make_reference_cycle: the periodic orbit did not converge: " + orbit.message);
-  if (samples < 16) throw std::invalid_argument("make_reference_cycle: samples must be >= 16");
+ReferenceCycle reference_cycle(const Model& model, const JointReference& ref, const PeriodicOrbit& orbit, int samples,
+                               const OrbitOptions& opt) {
+  if (!orbit.converged) throw std::invalid_argument("reference_cycle: the periodic orbit did not converge: " + orbit.message);
+  if (samples < 16) throw std::invalid_argument("reference_cycle: samples must be >= 16, got " + std::to_string(samples));
+  opt.validate();
   const double T = ref.period;
   const ConstraintModelLaw law(model, ref);
-  // Knots and the midpoints between them in one run.
+  // Knots (the last at T) and the midpoints between them in one run.
   SimulationOptions o = detail::quiet_cvode(opt.rtol, opt.atol, opt.fall);
-  for (int i = 0; i < 2 * samples; ++i) o.t_eval.push_back(T * i / (2.0 * samples));
+  for (int i = 0; i <= 2 * samples; ++i) o.t_eval.push_back(i == 2 * samples ? T : T * i / (2.0 * samples));
   const SimulationResult r = integrate_cvode(model, law, orbit.x0, 0.0, T, o);
-  if (!r.success() || static_cast<int>(r.x.size()) != 2 * samples)
-    throw std::runtime_error("make_reference_cycle: sampling the orbit failed: " + r.message);
+  if (!r.success() || static_cast<int>(r.x.size()) != 2 * samples + 1)
+    throw std::runtime_error("reference_cycle: sampling the orbit failed: " + r.message);
   ReferenceCycle c;
   c.joints = ref;
   c.period = T;
@@ -27,12 +28,12 @@ ReferenceCycle make_reference_cycle(const Model& model, const JointReference& re
   const int idx[3] = {kTheta, kX, kY};
   for (PeriodicTable* p : tab) {
     p->period = T;
-    p->y.resize(samples);
-    p->dy.resize(samples);
-    p->ddy.resize(samples);
-    p->dddy.resize(samples);
+    p->y.resize(samples + 1);
+    p->dy.resize(samples + 1);
+    p->ddy.resize(samples + 1);
+    p->dddy.resize(samples + 1);
   }
-  for (int i = 0; i < samples; ++i) {
+  for (int i = 0; i <= samples; ++i) {
     const Vec18& x = r.x[2 * i];
     const double t = r.t[2 * i];
     const auto f = [&](const Vec18& xs, double ts) {

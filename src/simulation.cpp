@@ -1,6 +1,7 @@
 #include "flexgait/integrators/simulation.hpp"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
@@ -13,8 +14,42 @@ const char* status_name(Status s) {
     case Status::kFall: return "fall";
     case Status::kDiverged: return "diverged";
     case Status::kSolverFailure: return "solver_failure";
+    case Status::kInterrupted: return "interrupted";
   }
   return "?";
+}
+
+const char* method_name(Method m) {
+  switch (m) {
+    case Method::kEuler: return "euler";
+    case Method::kRK4: return "rk4";
+    case Method::kCVODE: return "cvode";
+  }
+  return "?";
+}
+
+Method method_from_name(const std::string& name) {
+  for (Method m : {Method::kEuler, Method::kRK4, Method::kCVODE})
+    if (name == method_name(m)) return m;
+  throw std::invalid_argument("method must be 'euler', 'rk4' or 'cvode', got '" + name + "'");
+}
+
+const std::vector<OptionInfo>& simulation_option_info() {
+  static const std::vector<OptionInfo> info = {FLEXGAIT_SIMULATION_OPTION_LIST(FLEXGAIT_OPTION_INFO)};
+  return info;
+}
+
+int active_fall_margins(const FallCriteria& c) { return !c.enabled ? 0 : (c.knee_or_hip_contact ? kFallMargins : 3); }
+
+const char* fall_margin_name(int i) {
+  static const char* names[kFallMargins] = {"HAT centre of mass below min_hat_height", "HAT tilt beyond max_tilt",
+                                            "HAT tilt beyond max_tilt", "hip touched the ground",
+                                            "left knee touched the ground", "right knee touched the ground"};
+  return (i >= 0 && i < kFallMargins) ? names[i] : "?";
+}
+
+std::array<double, kFallMargins> fall_margins(const Vec18& x, double hip_y, const double knee_y[2], const FallCriteria& c) {
+  return {x(kY) - c.min_hat_height, c.max_tilt - x(kTheta), c.max_tilt + x(kTheta), hip_y, knee_y[0], knee_y[1]};
 }
 
 const char* event_kind_name(EventKind k) {
@@ -30,6 +65,18 @@ const char* event_kind_name(EventKind k) {
 
 namespace detail {
 
+void check_option(const char* name, double v, const char* rule) {
+  const std::string r = rule;
+  const char* need = nullptr;
+  if (r == "positive" && !(std::isfinite(v) && v > 0.0)) need = "finite and > 0";
+  else if (r == "nonnegative" && !(std::isfinite(v) && v >= 0.0)) need = "finite and >= 0";
+  else if (r == "finite" && !std::isfinite(v)) need = "finite";
+  if (!need) return;
+  std::ostringstream s;
+  s << name << " must be " << need << ", got " << v;
+  throw std::invalid_argument(s.str());
+}
+
 void validate_simulation(const Vec18& x0, double t0, double t1, const SimulationOptions& opt) {
   require_finite(x0, "initial state x0", state_name);
   auto fail = [](const std::string& m) { throw std::invalid_argument(m); };
@@ -39,25 +86,8 @@ void validate_simulation(const Vec18& x0, double t0, double t1, const Simulation
     s << "t_end (" << t1 << ") must not be before t_start (" << t0 << ")";
     fail(s.str());
   }
-  if (opt.method != Method::kCVODE && !(std::isfinite(opt.dt) && opt.dt > 0.0)) {
-    s << "dt must be finite and > 0, got " << opt.dt;
-    fail(s.str());
-  }
-  if (opt.method == Method::kCVODE) {
-    if (!(std::isfinite(opt.rtol) && opt.rtol > 0.0)) {
-      s << "rtol must be finite and > 0, got " << opt.rtol;
-      fail(s.str());
-    }
-    if (!(std::isfinite(opt.atol) && opt.atol > 0.0)) {
-      s << "atol must be finite and > 0, got " << opt.atol;
-      fail(s.str());
-    }
-    if (!(std::isfinite(opt.max_step) && opt.max_step >= 0.0)) fail("max_step must be finite and >= 0");
-  }
-  if (opt.max_steps < 0) fail("max_steps must be >= 0");
-  if (!(std::isfinite(opt.cycle_period) && opt.cycle_period > 0.0)) fail("cycle_period must be finite and > 0");
-  if (!std::isfinite(opt.phase0)) fail("phase0 must be finite");
-  if (!std::isfinite(opt.sample_dt)) fail("sample_dt must be finite");
+  const SimulationOptions& o = opt;
+  FLEXGAIT_SIMULATION_OPTION_LIST(FLEXGAIT_CHECK_OPTION)
   for (std::size_t i = 0; i < opt.t_eval.size(); ++i) {
     const double te = opt.t_eval[i];
     if (!std::isfinite(te) || te < t0 || te > t1) {
@@ -82,19 +112,15 @@ std::vector<double> sample_times(double t0, double t1, const SimulationOptions& 
   return out;
 }
 
-int cycle_index(double t, double t0, const SimulationOptions& opt) {
-  return static_cast<int>(std::floor(opt.phase0 + (t - t0) / opt.cycle_period + 1e-12));
+int CycleClock::index(double t) const {
+  if (!(period > 0.0)) return -1;
+  return static_cast<int>(std::floor(phase0 + (t - t0) / period + 1e-12));
 }
 
 const char* fall_reason(const Vec18& x, const Monitor& m, const FallCriteria& c) {
-  if (!c.enabled) return nullptr;
-  if (x(kY) < c.min_hat_height) return "HAT centre of mass below min_hat_height";
-  if (std::abs(x(kTheta)) > c.max_tilt) return "HAT tilt beyond max_tilt";
-  if (c.knee_or_hip_contact) {
-    if (m.hip_y <= 0.0) return "hip touched the ground";
-    if (m.knee_y[0] <= 0.0) return "left knee touched the ground";
-    if (m.knee_y[1] <= 0.0) return "right knee touched the ground";
-  }
+  const std::array<double, kFallMargins> g = fall_margins(x, m.hip_y, m.knee_y, c);
+  for (int i = 0; i < active_fall_margins(c); ++i)
+    if (g[i] < 0.0) return fall_margin_name(i);
   return nullptr;
 }
 
@@ -113,22 +139,24 @@ std::vector<double> stop_times(std::vector<double> switches, double t0, double t
   return stops;
 }
 
-std::string record_fall(SimulationResult& res, double t, double t_start, const SimulationOptions& opt, const char* why) {
-  res.fall_cycle = cycle_index(t, t_start, opt);
-  if (opt.record_events) res.events.push_back({t, EventKind::kFall, -1, -1, res.fall_cycle, why});
+std::string record_fall(SimulationResult& res, double t, const CycleClock& clock, bool record_events, const char* why) {
+  res.fall_cycle = clock.index(t);
+  if (record_events) res.events.push_back({t, EventKind::kFall, -1, -1, res.fall_cycle, why});
   std::ostringstream s;
-  s << "fall at t = " << t << " s (gait cycle " << res.fall_cycle << "): " << why;
+  s << "fall at t = " << t << " s";
+  if (res.fall_cycle >= 0) s << " (gait cycle " << res.fall_cycle << ")";
+  s << ": " << why;
   return s.str();
 }
 
-void record_contact_change(bool* in_contact, int point, double t, double t_start, const SimulationOptions& opt,
+void record_contact_change(bool* in_contact, int point, double t, const CycleClock& clock, bool record_events,
                            std::vector<Event>& events) {
   const int foot = point / 2, other = 2 * foot + (1 - point % 2);
   const bool foot_before = in_contact[point] || in_contact[other];
   in_contact[point] = !in_contact[point];
   const bool foot_after = in_contact[point] || in_contact[other];
-  if (!opt.record_events) return;
-  const int cycle = cycle_index(t, t_start, opt);
+  if (!record_events) return;
+  const int cycle = clock.index(t);
   events.push_back({t, in_contact[point] ? EventKind::kTouchdown : EventKind::kLiftoff, point, foot, cycle, {}});
   if (foot_before != foot_after)
     events.push_back({t, foot_after ? EventKind::kFootStrike : EventKind::kFootOff, point, foot, cycle, {}});
@@ -152,6 +180,14 @@ SimulationOptions quiet_cvode(double rtol, double atol, const FallCriteria& fall
   o.record_events = false;
   o.fall = fall;
   return o;
+}
+
+bool InterruptPoll::operator()() {
+  if (!f_ || (++calls_ & mask_) != 0) return false;
+  const double now = std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+  if (now < next_) return false;
+  next_ = now + 0.01;
+  return f_();
 }
 
 }  // namespace detail

@@ -21,9 +21,8 @@ int main(int argc, char** argv) {
   if (argc > 1) {
     const JointReference gait = load_gait(argv[1]);
     if (gait.hat_start.size() != 6) return 1;
-    OrbitOptions opt;
-    opt.transient_cycles = 0;  // hat_start is a point of the orbit
-    const PeriodicOrbit orbit = find_periodic_orbit(model, gait, default_hat_guess(model, gait), opt);
+    const PeriodicOrbit orbit = constraint_orbit(model, gait);
+    if (orbit.newton_iterations != 0) return 1;  // hat_start is a point of the orbit
     std::printf("%s: %s, speed %.3f m/s\n", gait.name.c_str(), orbit.message.c_str(), orbit.speed);
     if (!orbit.converged) return 1;
   }

@@ -15,6 +15,7 @@
 #include "flexgait/gait/reference_cycle.hpp"
 #include "flexgait/integrators/cvode.hpp"
 #include "flexgait/integrators/fixed_step.hpp"
+#include "flexgait/integrators/simulate.hpp"
 #include "flexgait/integrators/simulation.hpp"
 #include "flexgait/model/dynamics.hpp"
 #include "flexgait/model/kinematics.hpp"

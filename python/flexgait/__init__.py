@@ -19,7 +19,8 @@ from typing import Any, Mapping
 import numpy as np
 
 from . import _core
-from ._core import Event, FallCriteria, Model, Parameters, PDControl, SimulationResult, parameter_info, sundials_version
+from ._core import (PAPER_PERIOD, Event, FallCriteria, Model, MonodromyOptions, OrbitOptions, Parameters, PDControl,
+                    PythonLaw, SimulationOptions, SimulationResult, parameter_info, sundials_version)
 
 __version__ = _core.__version__
 
@@ -32,7 +33,8 @@ __all__ = [
     "sundials_version", "load_parameters", "make_model", "mass_matrix", "coriolis", "gravity",
     "ground_reaction", "contact_forces", "contact_points", "forward_dynamics", "inverse_dynamics",
     "state_derivative", "state_jacobian", "rhs", "rhs_jacobian", "body_points", "center_of_mass",
-    "standing_state", "simulate", "FallCriteria", "Event", "SimulationResult",
+    "standing_state", "simulate", "FallCriteria", "Event", "SimulationResult", "SimulationOptions", "MonodromyOptions",
+    "OrbitOptions", "PythonLaw", "PAPER_PERIOD",
 ]
 
 
@@ -180,38 +182,58 @@ def standing_state(model: Model, q=None) -> np.ndarray:
     return _core.standing_state(model, q)
 
 
-def simulate(model: Model, x0, t_span, law, method: str = "euler", *, t_eval=None, dt: float = 1e-5,
-             rtol: float = 1e-8, atol: float = 1e-10, sample_dt: float = 1e-3, max_steps: int = 0,
-             max_step: float = 0.0, fall: FallCriteria | None = None, cycle_period: float = 1.135,
-             phase0: float = 0.0, record_events: bool = True) -> SimulationResult:
-    """Integrate dx/dt = f(x, t) with the torque law ``law`` from ``x0`` over ``t_span``.
+def simulate(model: Model, x0, t_span, law, method: str | None = None, *, options: SimulationOptions | None = None,
+             **option_values) -> SimulationResult:
+    """Integrate dx/dt = f(x, t) with the torque law ``law`` from ``x0`` over ``t_span`` (s).
 
-    ``law``: PDControl (a posture), flexgait.gait.TrackingLaw (U_ff + PD about x_r, eq. 2.6-2.7)
-    or flexgait.gait.ConstraintModelLaw (the constraint model).
+    ``law``: PDControl (a posture), flexgait.gait.TrackingLaw (U_ff + PD about x_r, eq. 2.6-2.7),
+    flexgait.gait.ConstraintModelLaw (the constraint model) or PythonLaw (a Python callable).
 
-    Parameters
-    ----------
-    method : "euler" (the paper's, fixed ``dt``), "rk4" (fixed ``dt``) or "cvode" (BDF with the
-        exact Jacobian, tolerances ``rtol``/``atol``, largest step ``max_step`` s if > 0).
-    t_eval : sample times (s), sorted, inside ``t_span``. If None, every ``sample_dt`` s
-        (``sample_dt <= 0``: no samples; ``t_final``/``x_final`` are always set).
-        Samples between steps are cubic Hermite interpolants (CVODE: its own interpolant).
-    dt : fixed step (s), default 1e-5 as in the paper.
-    max_steps : fixed step: stop after this many steps (0: no limit); CVODE: internal steps
-        between outputs (0: 100000).
-    fall : FallCriteria (HAT CoM height, HAT tilt, knee or hip at the ground); a fall ends
-        the run with status "fall", its time and gait-cycle index.
-    cycle_period, phase0 : gait period T (s) and the phase (cycles) at t_start, for the
-        cycle index of events: floor(phase0 + (t - t_start) / T).
+    ``method``: "euler" (the paper's, fixed ``dt``), "rk4" (fixed ``dt``) or "cvode" (BDF with
+    the exact Jacobian). ``options``: a SimulationOptions; keyword arguments set its fields:
+
+    {options_table}
+    t_eval : sample times (s), sorted, inside ``t_span``; None: every ``sample_dt``. Samples
+        between steps are cubic Hermite interpolants (CVODE: its own interpolant).
+    fall : FallCriteria (HAT CoM height, HAT tilt, knee or hip at the ground); a fall ends the
+        run with status "fall", its time and gait-cycle index (the law's period T unless
+        ``cycle_period`` is given; -1 for a law without one).
 
     Returns a SimulationResult: ``t`` (N,), ``x`` (N, 18), ``y`` (18, N) as in
     scipy.integrate.solve_ivp, ``events`` (touchdown / liftoff of each point, foot_strike /
     foot_off of each foot, fall), ``t_final``, ``x_final``, ``status`` ("success", "fall",
     "diverged", "solver_failure"), ``message``, ``success``, ``fall_cycle`` and counters
-    ``n_steps``, ``n_rhs``, ``n_jacobian``, ``wall_time`` (s). The GIL is released while it runs.
+    ``n_steps``, ``n_rhs``, ``n_jacobian``, ``wall_time`` (s). The GIL is released while it
+    runs; Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt.
     """
-    return _core.simulate(model, x0, tuple(t_span), law, method, t_eval, dt, rtol, atol, sample_dt, max_steps,
-                          max_step, fall, cycle_period, phase0, record_events)
+    opt = SimulationOptions() if options is None else _copy_options(options)
+    if method is not None:
+        option_values["method"] = method
+    for key, value in option_values.items():
+        if key in ("t_eval", "fall") and value is None:
+            continue
+        if key not in _SIMULATION_OPTION_NAMES:
+            raise TypeError(f"simulate: unknown option '{key}'; options are {', '.join(sorted(_SIMULATION_OPTION_NAMES))}")
+        setattr(opt, key, value)
+    return _core.simulate(model, x0, tuple(t_span), law, opt)
+
+
+def _copy_options(options):
+    import copy
+
+    return copy.deepcopy(options)
+
+
+def _options_table(info) -> str:
+    lines = []
+    for i in info:
+        default = bool(i["default"]) if i["type"] == "bool" else (int(i["default"]) if i["type"] in ("int", "long") else i["default"])
+        lines.append(f"{i['name']} : {i['description']} [{i['unit']}], default {default!r}")
+    return "\n    ".join(lines)
+
+
+_SIMULATION_OPTION_NAMES = {i["name"] for i in SimulationOptions.info()} | {"method", "t_eval", "fall"}
+simulate.__doc__ = simulate.__doc__.replace("{options_table}", _options_table(SimulationOptions.info()))
 
 
 SimulationResult.y = property(lambda self: self.x.T, doc="sampled states, shape (18, N), as solve_ivp's y")

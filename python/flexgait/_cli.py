@@ -25,7 +25,7 @@ def reference_orbit(args):
         print(f"error: {err}", file=sys.stderr)
         return 2
     print(f"reference: {ref.name or args.gait} (T = {ref.period} s)")
-    orbit = gait.constraint_orbit(model, ref, speed=args.speed)
+    orbit = gait.constraint_orbit(model, ref, start_speed=args.speed)
     if not orbit.converged:
         print(f"no periodic orbit of the constraint model: {orbit.message}")
         return 1

@@ -9,20 +9,34 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _core
-from ._core import FloquetAnalysis, VariationalGrid, analyze_monodromy, impedance_split, monodromy_affine, variational_grid
+from ._core import (FloquetAnalysis, MonodromyOptions, VariationalGrid, analyze_monodromy, impedance_split, monodromy_affine,
+                    variational_grid)
 
 __all__ = ["Floquet", "floquet", "monodromy", "analyze_monodromy", "impedance_split", "FloquetAnalysis",
            "VariationalGrid", "variational_grid", "monodromy_affine", "StabilityMap", "stability_map", "RootLocus",
            "root_locus", "CycleGrowth", "growth_along_cycle", "eigenvector_phase_scan", "coefficient_traces"]
 
 
-def monodromy(model, law, x0, t0: float, period: float, method: str = "variational", rtol: float = 1e-10,
-              atol: float = 1e-12, fd_step: float = 1e-6):
+def monodromy(model, law, x0, t0: float, period: float, method: str = "variational",
+              options: MonodromyOptions | None = None, **option_values):
     """Phi = X(t0 + T) of dX/dt = D(t) X, X(t0) = I, from x0 (on the cycle). ``method``:
-    "variational" (CVODES forward sensitivities with the exact Jacobian) or
-    "finite_difference" (central differences of the one-period flow map, 36 runs).
-    Returns (Phi (18, 18), info dict with n_steps, n_jacobian, wall_time, x_end)."""
-    return _core.monodromy(model, law, x0, t0, period, method, rtol, atol, fd_step)
+    "variational" (CVODES forward sensitivities with the exact Jacobian; stops and restarts at
+    each switching time of the law) or "finite_difference" (central differences of the
+    one-period flow map, 36 runs). ``options`` (MonodromyOptions) or its fields as keywords:
+    rtol, atol, fd_step, max_steps. Returns (Phi (18, 18), info dict with n_steps, n_jacobian,
+    n_segments, wall_time, x_end)."""
+    return _core.monodromy(model, law, x0, t0, period, method, _monodromy_options(options, option_values))
+
+
+def _monodromy_options(options, values) -> MonodromyOptions:
+    opt = MonodromyOptions() if options is None else MonodromyOptions(
+        **{i["name"]: getattr(options, i["name"]) for i in MonodromyOptions.info()})
+    names = {i["name"] for i in MonodromyOptions.info()}
+    for key, value in values.items():
+        if key not in names:
+            raise TypeError(f"unknown monodromy option '{key}'; options are {', '.join(sorted(names))}")
+        setattr(opt, key, value)
+    return opt
 
 
 @dataclass
@@ -59,14 +73,14 @@ class Floquet:
         return self.analysis.coefficients(np.asarray(x_err, float))
 
 
-def floquet(model, cycle, P, D=10.0, phi0: float = 0.0, method: str = "variational", rtol: float = 1e-10,
-            atol: float = 1e-12) -> Floquet:
+def floquet(model, cycle, P, D=10.0, phi0: float = 0.0, method: str = "variational",
+            options: MonodromyOptions | None = None, **option_values) -> Floquet:
     """Floquet analysis of x_r(t; phi0) of ``cycle`` (a flexgait.gait.ReferenceCycle) under
     U_ff + PD feedback with gains ``P`` (N m/rad) and ``D`` (N m s/rad): a number, (ankle, knee,
-    hip), or a 9-vector diagonal."""
+    hip), or a 9-vector diagonal. ``method``, ``options`` and keywords as for monodromy."""
     law = _core.TrackingLaw(model, cycle, P, D, phi0)
     x0 = cycle.state(0.0, phi0)
-    Phi, info = monodromy(model, law, x0, 0.0, cycle.period, method, rtol, atol)
+    Phi, info = monodromy(model, law, x0, 0.0, cycle.period, method, options, **option_values)
     return Floquet(Phi, analyze_monodromy(Phi), np.asarray(law.P), np.asarray(law.D), phi0, info)
 
 

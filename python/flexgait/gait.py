@@ -14,8 +14,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _core
-from ._core import (ConstraintModelLaw, FourierSeries, JointReference, OrbitOptions, PeriodicOrbit, ReferenceCycle,
-                    TrackingLaw, find_periodic_orbit, fit_fourier, knee_bend_reference, make_reference_cycle)
+from ._core import (PAPER_PERIOD, REFERENCE_SAMPLES, ConstraintModelLaw, FourierSeries, JointReference, OrbitOptions,
+                    PeriodicOrbit, ReferenceCycle, TrackingLaw, fit_fourier, knee_bend_reference)
 
 JOINTS = ("ankle_left", "knee_left", "hip_left", "ankle_right", "knee_right", "hip_right")
 
@@ -55,7 +55,7 @@ def load_gait(path: str | os.PathLike) -> JointReference:
     return JointReference.load(path)
 
 
-def fit_reference(phase: np.ndarray, angles: dict[str, np.ndarray], period: float = 1.135, order: int = 8,
+def fit_reference(phase: np.ndarray, angles: dict[str, np.ndarray], period: float = PAPER_PERIOD, order: int = 8,
                   name: str = "", source: str = "") -> JointReference:
     """Fit periodic series of ``order`` to joint angles (rad) sampled at ``phase`` (cycle
     fractions in [0, 1), phase 0 = left heel contact). ``angles`` has the three left joints
@@ -148,31 +148,42 @@ def _one_cycle(phase, angles):
 
 
 def constraint_orbit(model, reference: JointReference, hat_guess=None, options: OrbitOptions | None = None,
-                     speed: float = 0.0) -> PeriodicOrbit:
-    """The constraint model's periodic gait (eq. 2.3) by simulation and Newton shooting.
+                     **option_values) -> PeriodicOrbit:
+    """The constraint model's periodic gait qbar(t) of eq. (2.3) by simulation and Newton shooting.
 
-    hat_guess: (theta, x, y, dtheta, dx, dy) at phase 0; default the gait file's ``hat_start``
-    (a point of its orbit: then no transient cycles are run unless ``options`` say so), else
-    upright at the height where the reference posture of phase 0 stands, moving forward at
-    ``speed`` (m/s)."""
-    if hat_guess is None:
-        hat_guess = _core.default_hat_guess(model, reference, speed)
-        if options is None and reference.hat_start is not None:
-            options = OrbitOptions()
-            options.transient_cycles = 0
-    return find_periodic_orbit(model, reference, np.asarray(hat_guess, float), options or OrbitOptions())
+    hat_guess: (theta, x, y, dtheta, dx, dy) at phase 0 (rad, m, rad/s, m/s); default the gait
+    file's ``hat_start``, else upright at the height where the reference posture of phase 0
+    stands, moving forward at ``start_speed``. ``options`` (OrbitOptions) or its fields as
+    keywords; ``transient_cycles`` left at -1 runs none from ``hat_start`` (a point of the
+    orbit) and 10 otherwise."""
+    opt = OrbitOptions(**_options_dict(options)) if options is not None else OrbitOptions()
+    for key, value in option_values.items():
+        if not hasattr(opt, key):
+            raise TypeError(f"constraint_orbit: unknown option '{key}'; options are "
+                            f"{', '.join(i['name'] for i in OrbitOptions.info())}, fall")
+        setattr(opt, key, value)
+    if hat_guess is not None:
+        hat_guess = np.asarray(hat_guess, float)
+    return _core.constraint_orbit(model, reference, hat_guess, opt)
 
 
-def reference_cycle(model, reference: JointReference, orbit: PeriodicOrbit | None = None, samples: int = 4096,
-                    options: OrbitOptions | None = None) -> ReferenceCycle:
-    """x_r (eq. 2.12) of a reference: its constraint-model orbit, the HAT motion tabulated at
-    ``samples`` knots per period with its rate, acceleration and jerk and read back by septic
-    Hermite interpolation (``fit_residual``: its largest error midway between knots, rad and m)."""
-    options = options or OrbitOptions()
+def _options_dict(options):
+    d = {i["name"]: getattr(options, i["name"]) for i in type(options).info()}
+    d["fall"] = options.fall
+    return d
+
+
+def reference_cycle(model, reference: JointReference, orbit: PeriodicOrbit | None = None,
+                    samples: int = REFERENCE_SAMPLES, options: OrbitOptions | None = None) -> ReferenceCycle:
+    """x_r (eq. 2.12) of a reference: its constraint-model orbit (found with ``options`` when not
+    given), the HAT motion tabulated over ``samples`` knot intervals per period with its rate,
+    acceleration and jerk and read back by septic Hermite interpolation (``fit_residual``: its
+    largest error midway between knots, rad and m)."""
+    options = options if options is not None else OrbitOptions()
     orbit = orbit or constraint_orbit(model, reference, options=options)
     if not orbit.converged:
         raise RuntimeError(f"no periodic orbit: {orbit.message}")
-    return make_reference_cycle(model, reference, orbit, samples, options)
+    return _core.reference_cycle(model, reference, orbit, samples, options)
 
 
 @dataclass

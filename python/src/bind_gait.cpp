@@ -103,7 +103,7 @@ void bind_gait(py::module_& mod) {
       .def("save", [](const JointReference& r, const std::string& path) { save_gait(path, r); }, py::arg("path"))
       .def_static("from_json_text", &gait_from_json, py::arg("text"), py::arg("origin") = "<string>")
       .def_static("load", &load_gait, py::arg("path"));
-  mod.def("knee_bend_reference", &knee_bend_reference, py::arg("model"), py::arg("period") = 1.135,
+  mod.def("knee_bend_reference", &knee_bend_reference, py::arg("model"), py::arg("period") = kPaperPeriod,
           py::arg("mean_knee") = 0.35, py::arg("amplitude") = 0.15, py::arg("order") = 8);
 
   py::class_<ConstraintModelLaw>(mod, "ConstraintModelLaw")
@@ -113,29 +113,10 @@ void bind_gait(py::module_& mod) {
              law.kd = kd;
              return law;
            }),
-           py::arg("model"), py::arg("reference"), py::arg("kp") = 1e4, py::arg("kd") = 200.0, py::keep_alive<1, 2>(),
-           py::keep_alive<1, 3>());
+           py::arg("model"), py::arg("reference"), py::arg("kp") = ConstraintModelLaw::kDefaultKp,
+           py::arg("kd") = ConstraintModelLaw::kDefaultKd, py::keep_alive<1, 2>(), py::keep_alive<1, 3>())
+      .def_property_readonly("period", &ConstraintModelLaw::period, "the reference's period T [s]");
   bind_law<ConstraintModelLaw>(mod);
-
-  py::class_<OrbitOptions>(mod, "OrbitOptions")
-      .def(py::init([](int transient_cycles, int max_newton_iterations, double tolerance, double rtol, double atol, double fd_step,
-                       const py::object& fall) {
-             OrbitOptions o;
-             o.transient_cycles = transient_cycles;
-             o.max_newton_iterations = max_newton_iterations;
-             o.tolerance = tolerance;
-             o.rtol = rtol;
-             o.atol = atol;
-             o.fd_step = fd_step;
-             if (!fall.is_none()) o.fall = py::cast<FallCriteria>(fall);
-             return o;
-           }),
-           py::arg("transient_cycles") = 10, py::arg("max_newton_iterations") = 20, py::arg("tolerance") = 1e-10,
-           py::arg("rtol") = 1e-12, py::arg("atol") = 1e-13, py::arg("fd_step") = 1e-6, py::arg("fall") = py::none())
-      .def_readwrite("transient_cycles", &OrbitOptions::transient_cycles)
-      .def_readwrite("tolerance", &OrbitOptions::tolerance)
-      .def_readwrite("rtol", &OrbitOptions::rtol)
-      .def_readwrite("atol", &OrbitOptions::atol);
 
   py::class_<PeriodicOrbit>(mod, "PeriodicOrbit")
       .def_readonly("x0", &PeriodicOrbit::x0)
@@ -149,19 +130,22 @@ void bind_gait(py::module_& mod) {
       .def_readonly("multipliers", &PeriodicOrbit::multipliers)
       .def("__repr__", [](const PeriodicOrbit& o) { return "PeriodicOrbit(" + o.message + ")"; });
   mod.def("default_hat_guess", &default_hat_guess, py::arg("model"), py::arg("reference"), py::arg("speed") = 0.0);
-  mod.def("find_periodic_orbit", [](const Model& m, const JointReference& r, const Array& hat_guess, const OrbitOptions& o) {
-    const Eigen::Matrix<double, 6, 1> g = vec<6>(hat_guess, "hat_guess");
-    detail::require_finite(g, "hat_guess");
+  mod.def("constraint_orbit", [](const Model& m, const JointReference& r, const py::object& hat_guess, const OrbitOptions& o) {
+    if (hat_guess.is_none()) {
+      py::gil_scoped_release release;
+      return constraint_orbit(m, r, o);
+    }
+    const Eigen::Matrix<double, 6, 1> g = vec<6>(py::cast<Array>(hat_guess), "hat_guess");
     py::gil_scoped_release release;
-    return find_periodic_orbit(m, r, g, o);
-  }, py::arg("model"), py::arg("reference"), py::arg("hat_guess"), py::arg("options") = OrbitOptions{});
+    return constraint_orbit(m, r, g, o);
+  }, py::arg("model"), py::arg("reference"), py::arg("hat_guess"), py::arg("options"));
 
   py::class_<ReferenceCycle>(mod, "ReferenceCycle")
       .def_readonly("joints", &ReferenceCycle::joints)
       .def_readonly("period", &ReferenceCycle::period)
       .def_readonly("speed", &ReferenceCycle::speed)
       .def_readonly("x_start", &ReferenceCycle::x_start)
-      .def_property_readonly("samples", [](const ReferenceCycle& c) { return c.theta.size(); })
+      .def_property_readonly("samples", [](const ReferenceCycle& c) { return c.theta.intervals(); })
       .def_property_readonly("fit_residual", [](const ReferenceCycle& c) {
         return py::dict(py::arg("theta") = c.fit_residual[0], py::arg("x") = c.fit_residual[1], py::arg("y") = c.fit_residual[2]);
       })
@@ -176,11 +160,12 @@ void bind_gait(py::module_& mod) {
         const py::tuple r = eval_many(t, 9, [&](double ti, Vec9& a, Vec9&, Vec9&) { a = feedforward(m, c, ti); });
         return py::object(r[0]);
       }, py::arg("model"), py::arg("t"));
-  mod.def("make_reference_cycle", [](const Model& m, const JointReference& r, const PeriodicOrbit& o, int samples,
-                                     const OrbitOptions& opt) {
+  mod.attr("REFERENCE_SAMPLES") = kReferenceSamples;
+  mod.def("reference_cycle", [](const Model& m, const JointReference& r, const PeriodicOrbit& o, int samples,
+                                const OrbitOptions& opt) {
     py::gil_scoped_release release;
-    return make_reference_cycle(m, r, o, samples, opt);
-  }, py::arg("model"), py::arg("reference"), py::arg("orbit"), py::arg("samples") = 4096, py::arg("options") = OrbitOptions{});
+    return reference_cycle(m, r, o, samples, opt);
+  }, py::arg("model"), py::arg("reference"), py::arg("orbit"), py::arg("samples"), py::arg("options"));
 
   py::class_<TrackingLaw>(mod, "TrackingLaw")
       .def(py::init([](const Model& m, const ReferenceCycle& c, const py::object& P, const py::object& D, double phi0) {
@@ -195,7 +180,8 @@ void bind_gait(py::module_& mod) {
            py::keep_alive<1, 3>())
       .def_readonly("P", &TrackingLaw::P)
       .def_readonly("D", &TrackingLaw::D)
-      .def_readonly("phi0", &TrackingLaw::phi0);
+      .def_readonly("phi0", &TrackingLaw::phi0)
+      .def_property_readonly("period", &TrackingLaw::period, "the cycle's period T [s]");
   bind_law<TrackingLaw>(mod);
 }
 

@@ -1,6 +1,7 @@
 // pybind11 bindings: a thin layer over the C++ core. Shapes are checked here so that a wrong
 // array gets an error naming the argument; loops over batches release the GIL.
 #include "common.hpp"
+#include "python_law.hpp"
 
 namespace flexgait_py {
 namespace {
@@ -207,7 +208,7 @@ PYBIND11_MODULE(_core, mod) {
              return FallCriteria{min_hat_height, max_tilt, knee_or_hip_contact, enabled};
            }),
            py::arg("min_hat_height") = FallCriteria{}.min_hat_height, py::arg("max_tilt") = FallCriteria{}.max_tilt,
-           py::arg("knee_or_hip_contact") = true, py::arg("enabled") = true)
+           py::arg("knee_or_hip_contact") = FallCriteria{}.knee_or_hip_contact, py::arg("enabled") = FallCriteria{}.enabled)
       .def_readwrite("min_hat_height", &FallCriteria::min_hat_height, "HAT CoM height below which the body has fallen [m]")
       .def_readwrite("max_tilt", &FallCriteria::max_tilt, "|theta| beyond which the body has fallen [rad]")
       .def_readwrite("knee_or_hip_contact", &FallCriteria::knee_or_hip_contact, "a knee or the hip at the ground is a fall")
@@ -309,5 +310,23 @@ PYBIND11_MODULE(_core, mod) {
     return a;
   }, py::arg("grid"), py::arg("Pa"), py::arg("Pk"), py::arg("Ph"), py::arg("D") = 10.0, py::arg("threads") = 0);
   bind_law<PDControl>(mod);
+
+  py::class_<PythonLaw>(mod, "PythonLaw",
+                        "A torque law written in Python, for prototyping (slow: every evaluation calls into Python).")
+      .def(py::init([](const py::object& torque, const py::object& jacobian, double period) {
+             if (!PyCallable_Check(torque.ptr())) throw py::type_error("PythonLaw: torque must be callable as torque(q, omega, t)");
+             if (!jacobian.is_none() && !PyCallable_Check(jacobian.ptr()))
+               throw py::type_error("PythonLaw: jacobian must be None or callable as jacobian(q, omega, t)");
+             detail::check_option("PythonLaw period", period, "nonnegative");
+             return PythonLaw{torque, jacobian, period};
+           }),
+           py::arg("torque"), py::arg("jacobian") = py::none(), py::arg("period") = 0.0)
+      .def_readonly("torque_function", &PythonLaw::torque_fn)
+      .def_readonly("jacobian_function", &PythonLaw::jacobian_fn)
+      .def_property_readonly("period", &PythonLaw::period, "gait period T for cycle indices [s] (0: none)");
+  bind_law<PythonLaw>(mod);
+
+  mod.attr("PAPER_PERIOD") = kPaperPeriod;
+  bind_options(mod);
   bind_gait(mod);
 }

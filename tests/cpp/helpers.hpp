@@ -42,8 +42,8 @@ struct KneeBend {
   PeriodicOrbit orbit;
   ReferenceCycle cycle;
   KneeBend() : ref(knee_bend_reference(model)) {
-    orbit = find_periodic_orbit(model, ref, default_hat_guess(model, ref));
-    cycle = make_reference_cycle(model, ref, orbit);
+    orbit = constraint_orbit(model, ref);
+    cycle = reference_cycle(model, ref, orbit);
   }
 };
 
@@ -51,5 +51,54 @@ inline const KneeBend& knee_bend() {
   static const KneeBend kb;
   return kb;
 }
+
+// flexgait's default walking gait (python/flexgait/gaits/default.json) with its orbit and x_r.
+struct DefaultGait {
+  Model model;
+  JointReference ref;
+  PeriodicOrbit orbit;
+  ReferenceCycle cycle;
+  DefaultGait() : ref(load_gait(FLEXGAIT_DEFAULT_GAIT)) {
+    orbit = constraint_orbit(model, ref);
+    cycle = reference_cycle(model, ref, orbit);
+  }
+};
+
+inline const DefaultGait& default_gait() {
+  static const DefaultGait g;
+  return g;
+}
+
+// A switched law for testing the switching-time machinery: TrackingLaw plus extra PD gains
+// toward x_r in a window [on, on + width) of every cycle (on a phase, width in s), so that
+// the torque and its Jacobian jump at the window's ends.
+struct WindowedGains {
+  TrackingLaw base;
+  Vec9 P_extra, D_extra;
+  double on, width;
+
+  double period() const { return base.period(); }
+  double window_start(long k) const { return (k + on) * base.period(); }
+  bool in_window(double t) const {
+    const double T = base.period();
+    const double start = window_start(static_cast<long>(std::floor(t / T - on)));
+    return t >= start && t < start + width;
+  }
+  std::vector<double> switching_times(double t0, double t1) const {
+    std::vector<double> out;
+    for (long k = static_cast<long>(std::floor(t0 / base.period() - on)) - 1; window_start(k) <= t1; ++k)
+      for (double ts : {window_start(k), window_start(k) + width})
+        if (ts > t0 && ts <= t1) out.push_back(ts);
+    return out;
+  }
+  template <class S, class Dx> Vector9<S> torque(const Eigen::MatrixBase<Dx>& x, double t) const {
+    Vector9<S> U = base.torque<S>(x, t);
+    if (!in_window(t)) return U;
+    Vec9 q, qd, qdd;
+    base.cycle->evaluate(t + base.period() * base.phi0, q, qd, qdd);
+    for (int i = 3; i < kNq; ++i) U(i) += P_extra(i) * (q(i) - x(i)) + D_extra(i) * (qd(i) - x(kNq + i));
+    return U;
+  }
+};
 
 }  // namespace flexgait::test

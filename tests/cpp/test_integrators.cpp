@@ -146,7 +146,7 @@ TEST_CASE("touchdown events are located on a drop with a known answer", "[integr
         const double tol = method == Method::kCVODE ? 1e-9 : (method == Method::kRK4 ? 1e-9 : o.dt);
         INFO("method " << int(method) << " point " << e.point << " t " << e.t << " t* " << t_star);
         CHECK(std::abs(e.t - t_star) < tol);
-        CHECK(e.cycle == 0);
+        CHECK(e.cycle == -1);  // a PDControl follows no gait cycle
       }
       if (e.kind == EventKind::kFootStrike && e.t < 0.08) ++strikes;
     }
@@ -196,12 +196,14 @@ TEST_CASE("a fall ends the run with its time and gait-cycle index", "[integrator
     SimulationOptions o;
     o.method = method;
     o.phase0 = 0.5;
+    o.cycle_period = 0.2;  // a PDControl has no period of its own: count cycles of 0.2 s
     o.sample_dt = 0.01;
     const SimulationResult r = simulate(m, limp, x0, 0.0, 5.0, o);
     INFO(r.message);
     REQUIRE(r.status == Status::kFall);
     CHECK(r.t_final < 5.0);
-    CHECK(r.fall_cycle == static_cast<int>(std::floor(0.5 + r.t_final / 1.135)));
+    CHECK(r.fall_cycle == static_cast<int>(std::floor(0.5 + r.t_final / 0.2)));
+    CHECK(r.fall_cycle >= 1);
     REQUIRE(!r.events.empty());
     CHECK(r.events.back().kind == EventKind::kFall);
     CHECK(r.events.back().t == r.t_final);

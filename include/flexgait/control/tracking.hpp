@@ -18,6 +18,8 @@ struct TrackingLaw {
   TrackingLaw(const Model& m, const ReferenceCycle& c, const JointGains& p, const JointGains& d, double phase0 = 0.0)
       : model(&m), cycle(&c), phi0(phase0), P(gain_diagonal(p)), D(gain_diagonal(d)) {}
 
+  double period() const { return cycle->period; }
+
   template <class S, class Dx> Vector9<S> torque(const Eigen::MatrixBase<Dx>& x, double t) const {
     Vec9 q, qd, qdd;
     cycle->evaluate(t + cycle->period * phi0, q, qd, qdd);

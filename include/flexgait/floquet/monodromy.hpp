@@ -5,17 +5,24 @@
 #pragma once
 
 #include "flexgait/integrators/cvode.hpp"
+#include "flexgait/integrators/simulate.hpp"
 
 #include <cvodes/cvodes.h>
 
 namespace flexgait {
 
+// X(type, name, default, unit, rule, description), as FLEXGAIT_SIMULATION_OPTION_LIST.
+#define FLEXGAIT_MONODROMY_OPTION_LIST(X)                                                             \
+  X(double, rtol, 1e-10, "1", positive, "CVODE(S) relative tolerance of the state and the sensitivities") \
+  X(double, atol, 1e-12, "1", positive, "CVODE(S) absolute tolerance")                                \
+  X(double, fd_step, 1e-6, "1", positive, "finite_difference route: central-difference step")          \
+  X(long, max_steps, 200000, "1", positive, "CVODE(S) internal steps per segment")
+
 struct MonodromyOptions {
-  double rtol = 1e-10;     // CVODE(S) tolerances of the state and the sensitivities
-  double atol = 1e-12;
-  double fd_step = 1e-6;   // route (b): central-difference step
-  long max_steps = 200000;
+  FLEXGAIT_MONODROMY_OPTION_LIST(FLEXGAIT_DECLARE_OPTION)
+  void validate() const;  // std::invalid_argument naming the option
 };
+const std::vector<OptionInfo>& monodromy_option_info();
 
 struct MonodromyResult {
   Mat18 monodromy = Mat18::Zero();
@@ -23,30 +30,40 @@ struct MonodromyResult {
   std::string message;
   long n_steps = 0;
   long n_jacobian = 0;  // exact Jacobians evaluated for the sensitivity right-hand side
+  int n_segments = 0;   // variational route: integration segments (switching times + 1)
   double wall_time = 0.0;
   Vec18 x_end = Vec18::Zero();  // the state after one period (= x0 on the cycle, x advanced)
 };
 
 namespace detail {
+// t0 finite, T finite and > 0 (std::invalid_argument otherwise).
+void validate_period_span(double t0, double T);
+
 template <class Law>
 int cvodes_sens_rhs(int ns, realtype t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySdot, void* user, N_Vector, N_Vector) {
   auto* d = static_cast<CvodeData<Law>*>(user);
-  const Vec18 x = Eigen::Map<const Vec18>(N_VGetArrayPointer(y));
-  if (diverged(x)) return 1;
-  const Mat18 A = rhs_jacobian(*d->model, *d->law, x, t);  // D(t) of eq. (3.2)
-  ++d->n_jacobian;
-  for (int i = 0; i < ns; ++i)
-    Eigen::Map<Vec18>(N_VGetArrayPointer(ySdot[i])) = A * Eigen::Map<const Vec18>(N_VGetArrayPointer(yS[i]));
-  return 0;
+  return guarded(d, [&]() {
+    const Vec18 x = Eigen::Map<const Vec18>(N_VGetArrayPointer(y));
+    if (diverged(x)) return 1;
+    const Mat18 A = rhs_jacobian(*d->model, *d->law, x, t);  // D(t) of eq. (3.2)
+    ++d->n_jacobian;
+    for (int i = 0; i < ns; ++i)
+      Eigen::Map<Vec18>(N_VGetArrayPointer(ySdot[i])) = A * Eigen::Map<const Vec18>(N_VGetArrayPointer(yS[i]));
+    return 0;
+  });
 }
 }  // namespace detail
 
 // Route (a): Phi over [t0, t0 + T] from x0 (on the cycle), by CVODES forward sensitivities.
+// At each switching time of the law the integration stops there and restarts, the state and
+// the sensitivities carried over: a switch at a fixed time leaves X continuous, but the
+// multistep history must not straddle the jump of the Jacobian.
 template <class Law>
 MonodromyResult monodromy_variational(const Model& model, const Law& law, const Vec18& x0, double t0, double T,
                                       const MonodromyOptions& opt = {}) {
   detail::require_finite(x0, "x0", detail::state_name);
-  if (!(std::isfinite(T) && T > 0)) throw std::invalid_argument("monodromy: period must be finite and > 0");
+  detail::validate_period_span(t0, T);
+  opt.validate();
   const auto wall0 = std::chrono::steady_clock::now();
   MonodromyResult res;
   SimulationOptions no_falls;
@@ -68,15 +85,28 @@ MonodromyResult monodromy_variational(const Model& model, const Law& law, const 
   detail::check_cv(CVodeSensInit(mem, kNx, CV_STAGGERED, detail::cvodes_sens_rhs<Law>, yS), "CVodeSensInit");
   detail::check_cv(CVodeSensEEtolerances(mem), "CVodeSensEEtolerances");
   detail::check_cv(CVodeSetSensErrCon(mem, SUNTRUE), "CVodeSetSensErrCon");
-  detail::check_cv(CVodeSetStopTime(mem, t0 + T), "CVodeSetStopTime");
+  const std::vector<double> stops = detail::stop_times(switching_times(law, t0, t0 + T), t0, t0 + T);
   realtype t = t0;
-  const int flag = CVode(mem, t0 + T, cv.y(), &t, CV_NORMAL);
-  CVodeGetNumSteps(mem, &res.n_steps);
-  res.n_jacobian = data.n_jacobian;
-  if (flag < 0) {
-    res.message = std::string("CVODES failed: ") + CVodeGetReturnFlagName(flag) + (data.error.empty() ? "" : " (" + data.error + ")");
-    return res;
+  for (std::size_t k = 0; k < stops.size(); ++k) {
+    if (k > 0) {
+      detail::check_cv(CVodeGetSens(mem, &t, yS), "CVodeGetSens");
+      detail::check_cv(CVodeReInit(mem, t, cv.y()), "CVodeReInit");
+      detail::check_cv(CVodeSensReInit(mem, CV_STAGGERED, yS), "CVodeSensReInit");
+    }
+    detail::check_cv(CVodeSetStopTime(mem, stops[k]), "CVodeSetStopTime");
+    const int flag = CVode(mem, stops[k], cv.y(), &t, CV_NORMAL);
+    if (data.exception) std::rethrow_exception(data.exception);
+    long steps = 0;
+    CVodeGetNumSteps(mem, &steps);
+    res.n_steps += steps;
+    if (flag < 0) {
+      res.message = std::string("CVODES failed: ") + CVodeGetReturnFlagName(flag) + (data.error.empty() ? "" : " (" + data.error + ")");
+      res.n_jacobian = data.n_jacobian;
+      return res;
+    }
+    ++res.n_segments;
   }
+  res.n_jacobian = data.n_jacobian;
   detail::check_cv(CVodeGetSens(mem, &t, yS), "CVodeGetSens");
   for (int j = 0; j < kNx; ++j) res.monodromy.col(j) = Eigen::Map<const Vec18>(N_VGetArrayPointer(yS[j]));
   res.x_end = cv.state();
@@ -90,6 +120,9 @@ MonodromyResult monodromy_variational(const Model& model, const Law& law, const 
 template <class Law>
 MonodromyResult monodromy_finite_difference(const Model& model, const Law& law, const Vec18& x0, double t0, double T,
                                             const MonodromyOptions& opt = {}) {
+  detail::require_finite(x0, "x0", detail::state_name);
+  detail::validate_period_span(t0, T);
+  opt.validate();
   const auto wall0 = std::chrono::steady_clock::now();
   MonodromyResult res;
   FallCriteria no_falls;

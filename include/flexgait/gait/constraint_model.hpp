@@ -18,10 +18,14 @@ namespace flexgait {
 struct ConstraintModelLaw {
   const Model* model;
   const JointReference* reference;
-  double kp = 1e4;  // 1/s^2, joint-error correction (zero error: no effect)
-  double kd = 200;  // 1/s
+  static constexpr double kDefaultKp = 1e4;  // 1/s^2: a correction 100 times faster than the gait
+  static constexpr double kDefaultKd = 200;  // 1/s: critically damped with kDefaultKp
+  double kp = kDefaultKp;  // joint-error correction (zero error: no effect)
+  double kd = kDefaultKd;
 
   ConstraintModelLaw(const Model& m, const JointReference& r) : model(&m), reference(&r) {}
+
+  double period() const { return reference->period; }
 
   template <class S, class Dx> Vector9<S> torque(const Eigen::MatrixBase<Dx>& x, double t) const {
     Vec9 qr = Vec9::Zero(), qdr = Vec9::Zero(), qddr = Vec9::Zero();

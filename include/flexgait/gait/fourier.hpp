@@ -10,7 +10,7 @@ namespace flexgait {
 
 // y(t) = a0 + sum_{k=1..K} a_k cos(k w t) + b_k sin(k w t),  w = 2 pi / period.
 struct FourierSeries {
-  double period = 1.135;
+  double period = kPaperPeriod;
   double a0 = 0.0;
   std::vector<double> a, b;  // a[k-1], b[k-1] for k = 1..K
 

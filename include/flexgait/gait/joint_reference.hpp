@@ -10,7 +10,7 @@
 namespace flexgait {
 
 struct JointReference {
-  double period = 1.135;
+  double period = kPaperPeriod;
   // In q order: ankle_left, knee_left, hip_left, ankle_right, knee_right, hip_right (q[3..8]).
   FourierSeries joint[6];
   std::string name;

@@ -4,7 +4,10 @@
 // that no Fourier fit of modest order follows (eq. 2.8 then fails by a body weight), while the
 // constraint model itself gives value, rate, acceleration and jerk at every knot. The order is
 // high so that the knots can be few: the second derivative between knots amplifies the knot
-// values' round-off by 1/h^2.
+// values' round-off by 1/h^2 — and so would any mismatch of the last interval's end: a signal
+// periodic only up to its orbit's residual (1e-12) would err by residual / h^2 there if the
+// interval closed on knot 0. So the table keeps a knot at t = period too, the left limit of the
+// same run, and the seam is a jump of the residual's size instead.
 #pragma once
 
 #include <cmath>
@@ -14,18 +17,19 @@ namespace flexgait {
 
 struct PeriodicTable {
   double period = 1.0;
-  std::vector<double> y, dy, ddy, dddy;  // at t_k = k period / n, k = 0..n-1
+  std::vector<double> y, dy, ddy, dddy;  // at t_k = k period / n, k = 0..n (n intervals)
 
-  int size() const { return static_cast<int>(y.size()); }
+  int intervals() const { return static_cast<int>(y.size()) - 1; }
 
   void evaluate(double t, double& v, double& d1, double& d2) const {
-    const int n = size();
+    const int n = intervals();
     const double h = period / n;
     double u = std::fmod(t, period);
     if (u < 0) u += period;
     int i = static_cast<int>(u / h);
     if (i >= n) i = n - 1;
-    const int j = (i + 1 == n) ? 0 : i + 1;
+    if (i < 0) i = 0;
+    const int j = i + 1;
     const double s = u / h - i;
     // p(s) = sum c_k s^k on [0, 1] with value, h y', h^2 y'', h^3 y''' matched at both ends.
     const double y0 = y[i], y1 = y[j], V0 = dy[i] * h, V1 = dy[j] * h, A0 = ddy[i] * h * h, A1 = ddy[j] * h * h,

@@ -10,7 +10,7 @@ namespace flexgait {
 
 struct ReferenceCycle {
   JointReference joints;
-  double period = 1.135;
+  double period = 0.0;   // T (s), the joint reference's
   double speed = 0.0;    // mean forward speed (m/s): x advances by one stride per period
   double x_start = 0.0;  // x at t = 0
   // HAT: theta(t), y(t), and x(t) = x_start + speed t + x_wave(t).
@@ -38,11 +38,12 @@ struct ReferenceCycle {
   }
 };
 
-// Samples the orbit at `samples` knots over one period (CVODE at the orbit's tolerances; the HAT
-// accelerations and jerks from the constraint model at each knot) and tabulates the HAT motion;
-// fit_residual compares the table with the orbit midway between the knots.
-ReferenceCycle make_reference_cycle(const Model& model, const JointReference& ref, const PeriodicOrbit& orbit,
-                                    int samples = 4096, const OrbitOptions& opt = {});
+// Samples the orbit at `samples` intervals over one period (CVODE at the orbit's tolerances; the
+// HAT accelerations and jerks from the constraint model at each knot) and tabulates the HAT
+// motion; fit_residual compares the table with the orbit midway between the knots.
+constexpr int kReferenceSamples = 4096;  // knot intervals per period (docs/gait.md)
+ReferenceCycle reference_cycle(const Model& model, const JointReference& ref, const PeriodicOrbit& orbit,
+                               int samples = kReferenceSamples, const OrbitOptions& opt = {});
 
 // U_ff(t) = J(qbar) qbar'' + H(qbar, qbar'), eq. (2.6), at t (no phase shift).
 inline Vec9 feedforward(const Model& model, const ReferenceCycle& cycle, double t) {

@@ -3,14 +3,16 @@
 // stops (with re-initialisation) at the torque law's switching times.
 #pragma once
 
-#include "flexgait/integrators/fixed_step.hpp"
+#include "flexgait/integrators/detail.hpp"
 
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
+#include <chrono>
 #include <cstring>
+#include <exception>
 #include <memory>
 
 namespace flexgait {
@@ -56,9 +58,9 @@ inline void check_cv(int flag, const char* what) {
   if (flag < 0) throw std::runtime_error(std::string(what) + " failed: " + CVodeGetReturnFlagName(flag));
 }
 
-// Root functions: the four contact heights, then the fall margins (HAT height, tilt both ways,
-// hip and knees), as in FallCriteria.
-constexpr int kContactRoots = 4;
+// Root functions: the contact heights, then the active fall margins (FallCriteria).
+constexpr int kContactRoots = kNumContacts;
+inline int root_count(const FallCriteria& c) { return kContactRoots + active_fall_margins(c); }
 
 template <class Law> struct CvodeData {
   const Model* model;
@@ -66,46 +68,60 @@ template <class Law> struct CvodeData {
   const SimulationOptions* opt;
   std::string error;
   long n_jacobian = 0;  // sensitivity right-hand sides (floquet/monodromy.hpp)
+  // An exception of the torque law (a law written in Python, a check that failed): C++
+  // exceptions must not cross CVODE's C frames, so the callback keeps it and fails, and the
+  // run rethrows it once CVODE has returned.
+  std::exception_ptr exception;
 };
+
+// Runs a callback body, keeping its exception for the caller of CVode (returns -1: fatal).
+template <class Data, class F> int guarded(Data* d, F&& body) {
+  try {
+    return body();
+  } catch (...) {
+    d->exception = std::current_exception();
+    return -1;
+  }
+}
 
 template <class Law> int cvode_rhs(realtype t, N_Vector y, N_Vector ydot, void* user) {
   auto* d = static_cast<CvodeData<Law>*>(user);
-  const Eigen::Map<const Vec18> x(N_VGetArrayPointer(y));
-  Eigen::Map<Vec18> xd(N_VGetArrayPointer(ydot));
-  if (diverged(x)) return 1;  // recoverable: CVODE retries with a smaller step
-  xd = rhs_monitored(*d->model, *d->law, Vec18(x), t, nullptr);
-  for (int i = 0; i < kNx; ++i)
-    if (!std::isfinite(xd(i))) return 1;
-  return 0;
+  return guarded(d, [&]() {
+    const Eigen::Map<const Vec18> x(N_VGetArrayPointer(y));
+    Eigen::Map<Vec18> xd(N_VGetArrayPointer(ydot));
+    if (diverged(x)) return 1;  // recoverable: CVODE retries with a smaller step
+    xd = rhs_monitored(*d->model, *d->law, Vec18(x), t, nullptr);
+    for (int i = 0; i < kNx; ++i)
+      if (!std::isfinite(xd(i))) return 1;
+    return 0;
+  });
 }
 
 template <class Law>
 int cvode_jacobian(realtype t, N_Vector y, N_Vector, SUNMatrix J, void* user, N_Vector, N_Vector, N_Vector) {
   auto* d = static_cast<CvodeData<Law>*>(user);
-  const Eigen::Map<const Vec18> x(N_VGetArrayPointer(y));
-  if (diverged(x)) return 1;
-  const Mat18 A = rhs_jacobian(*d->model, *d->law, Vec18(x), t);
-  std::memcpy(SM_DATA_D(J), A.data(), sizeof(double) * kNx * kNx);  // both column-major
-  return 0;
+  return guarded(d, [&]() {
+    const Eigen::Map<const Vec18> x(N_VGetArrayPointer(y));
+    if (diverged(x)) return 1;
+    const Mat18 A = rhs_jacobian(*d->model, *d->law, Vec18(x), t);
+    std::memcpy(SM_DATA_D(J), A.data(), sizeof(double) * kNx * kNx);  // both column-major
+    return 0;
+  });
 }
 
 template <class Law> int cvode_roots(realtype, N_Vector y, realtype* g, void* user) {
   auto* d = static_cast<CvodeData<Law>*>(user);
-  const Vec18 x = Eigen::Map<const Vec18>(N_VGetArrayPointer(y));
-  const std::array<double, 4> h = contact_heights(*d->model, x);
-  for (int i = 0; i < 4; ++i) g[i] = h[i];
-  const FallCriteria& c = d->opt->fall;
-  if (!c.enabled) return 0;
-  g[4] = x(kY) - c.min_hat_height;
-  g[5] = c.max_tilt - x(kTheta);
-  g[6] = c.max_tilt + x(kTheta);
-  if (c.knee_or_hip_contact) {
-    const BodyPoints<double> b = body_points<double>(*d->model, x.head<kNq>());
-    g[7] = b.hip.y();
-    g[8] = b.knee[0].y();
-    g[9] = b.knee[1].y();
-  }
-  return 0;
+  return guarded(d, [&]() {
+    const Vec18 x = Eigen::Map<const Vec18>(N_VGetArrayPointer(y));
+    const std::array<double, kNumContacts> h = contact_heights(*d->model, x);
+    for (int i = 0; i < kContactRoots; ++i) g[i] = h[i];
+    const FallCriteria& c = d->opt->fall;
+    const int n = active_fall_margins(c);
+    if (n == 0) return 0;
+    const std::array<double, kFallMargins> m = fall_margins(*d->model, x, c);
+    for (int i = 0; i < n; ++i) g[kContactRoots + i] = m[i];
+    return 0;
+  });
 }
 
 inline void cvode_silent_errors(int, const char*, const char*, char* msg, void* user) {
@@ -145,7 +161,7 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
   void* mem = cv.mem();
   detail::cvode_setup(cv, data, t0, opt.rtol, opt.atol, opt.max_steps > 0 ? opt.max_steps : 100000);
   if (opt.max_step > 0) detail::check_cv(CVodeSetMaxStep(mem, opt.max_step), "CVodeSetMaxStep");
-  const int n_roots = !opt.fall.enabled ? 4 : (opt.fall.knee_or_hip_contact ? 10 : 7);
+  const int n_roots = detail::root_count(opt.fall);
   detail::check_cv(CVodeRootInit(mem, n_roots, detail::cvode_roots<Law>), "CVodeRootInit");
   detail::check_cv(CVodeSetNoInactiveRootWarn(mem), "CVodeSetNoInactiveRootWarn");
   detail::check_cv(CVodeSetStopTime(mem, stops[0]), "CVodeSetStopTime");
@@ -170,7 +186,9 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return detail::finish(res, st, std::move(msg), t, x, wall);
   };
-  auto record_fall = [&](double tf, const char* why) { return detail::record_fall(res, tf, t0, opt, why); };
+  const detail::CycleClock clock = detail::cycle_clock(law, opt, t0);
+  auto record_fall = [&](double tf, const char* why) { return detail::record_fall(res, tf, clock, opt.record_events, why); };
+  detail::InterruptPoll interrupted(opt.interrupt, 1);
 
   Monitor mon;
   detail::rhs_monitored(model, law, x0, t0, &mon);
@@ -178,36 +196,47 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
     const std::string msg = record_fall(t0, why);
     return finish(Status::kFall, msg);
   }
-  bool in_contact[4];
-  for (int i = 0; i < 4; ++i) in_contact[i] = mon.force[i].y() > 0.0;
+  bool in_contact[kNumContacts];
+  for (int i = 0; i < kNumContacts; ++i) in_contact[i] = mon.force[i].y() > 0.0;
 
   std::size_t k = 0, stop = 0;
   while (k < samples.size() && samples[k] <= t0) {
     res.t.push_back(samples[k++]);
     res.x.push_back(x0);
   }
-  int roots[10];
+  int roots[detail::kContactRoots + kFallMargins];
+  bool at_root = false;  // the last return was a root, at t
   int grazing_restarts = 0;
+  // With an interrupt to ask, CVODE also returns every kPollInterval of simulated time: an
+  // output only interpolates, so the steps, and the trajectory, are the same.
+  constexpr double kPollInterval = 0.01;  // s
+  const bool poll = static_cast<bool>(opt.interrupt);
   while (t < t1) {
-    const double tout = (k < samples.size() && samples[k] < stops[stop]) ? samples[k] : stops[stop];
+    if (interrupted()) return finish(Status::kInterrupted, detail::interrupted_message());
+    double tout = (k < samples.size() && samples[k] < stops[stop]) ? samples[k] : stops[stop];
+    if (poll) tout = std::min(tout, t + kPollInterval);
     realtype tret = t;
     const int flag = CVode(mem, tout, cv.y(), &tret, CV_NORMAL);
-    if (flag == CV_ILL_INPUT && data.error.find("very near") != std::string::npos && ++grazing_restarts <= 100) {
-      // A contact point grazing the ground (touchdown and liftoff closer than CVODE can
-      // separate): restart from the last returned state, where CVODE sets a root function
-      // that is zero aside until it moves away, and take the contact flags from the forces.
+    if (data.exception) std::rethrow_exception(data.exception);
+    if (flag == CV_ILL_INPUT && at_root && ++grazing_restarts <= 100) {
+      // A contact point grazing the ground: the only ill input CVODE reports on the call after
+      // a root return is its check for close roots (cvRcheck2): a root function zero again at
+      // the root, touchdown and liftoff closer than it can separate. Restart from the root's state, where CVODE sets a root function that
+      // is zero aside until it moves away, and take the contact flags from the forces.
       data.error.clear();
       add_counters();
       cv.state() = x;
       detail::check_cv(CVodeReInit(mem, t, cv.y()), "CVodeReInit");
       detail::check_cv(CVodeSetStopTime(mem, stops[stop]), "CVodeSetStopTime");
       detail::rhs_monitored(model, law, x, t, &mon);
-      for (int i = 0; i < 4; ++i) {
+      for (int i = 0; i < kNumContacts; ++i) {
         const bool now = mon.force[i].y() > 0.0;
-        if (now != in_contact[i]) detail::record_contact_change(in_contact, i, t, t0, opt, res.events);
+        if (now != in_contact[i]) detail::record_contact_change(in_contact, i, t, clock, opt.record_events, res.events);
       }
+      at_root = false;
       continue;
     }
+    at_root = flag == CV_ROOT_RETURN;
     if (flag < 0) {
       // y holds the last successful state; CVODE's message says why it stopped.
       CVodeGetCurrentTime(mem, &tret);
@@ -224,17 +253,14 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
     x = cv.state();
     if (flag == CV_ROOT_RETURN) {
       CVodeGetRootInfo(mem, roots);
-      for (int i = 0; i < 4; ++i) {
+      for (int i = 0; i < detail::kContactRoots; ++i) {
         if (roots[i] == 0) continue;
         const bool touch = roots[i] < 0;  // height decreasing through zero
-        if (touch != in_contact[i]) detail::record_contact_change(in_contact, i, t, t0, opt, res.events);
+        if (touch != in_contact[i]) detail::record_contact_change(in_contact, i, t, clock, opt.record_events, res.events);
       }
       for (int r = detail::kContactRoots; r < n_roots; ++r) {
         if (roots[r] >= 0) continue;  // a fall margin crossing downward
-        static const char* why[] = {"HAT centre of mass below min_hat_height", "HAT tilt beyond max_tilt",
-                                    "HAT tilt beyond max_tilt", "hip touched the ground", "left knee touched the ground",
-                                    "right knee touched the ground"};
-        const std::string msg = record_fall(t, why[r - detail::kContactRoots]);
+        const std::string msg = record_fall(t, fall_margin_name(r - detail::kContactRoots));
         return finish(Status::kFall, msg);
       }
       continue;
@@ -255,14 +281,6 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
     }
   }
   return finish(Status::kSuccess, "reached t_end");
-}
-
-// One call for every method.
-template <class Law>
-SimulationResult simulate(const Model& model, const Law& law, const Vec18& x0, double t0, double t1,
-                          const SimulationOptions& opt = {}) {
-  if (opt.method == Method::kCVODE) return integrate_cvode(model, law, x0, t0, t1, opt);
-  return integrate_fixed_step(model, law, x0, t0, t1, opt);
 }
 
 }  // namespace flexgait

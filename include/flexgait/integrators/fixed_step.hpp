@@ -3,103 +3,14 @@
 // allocates nothing per step; samples, events and falls come from what f computes anyway.
 #pragma once
 
-#include "flexgait/integrators/simulation.hpp"
+#include "flexgait/integrators/detail.hpp"
 
-#include <algorithm>
-#include <array>
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <sstream>
 
 namespace flexgait {
 
-namespace detail {
-
-template <class Law> Vec18 rhs_monitored(const Model& model, const Law& law, const Vec18& x, double t, Monitor* mon) {
-  const Vec9 U = law.template torque<double>(x, t);
-  return state_derivative_unchecked<double>(model, x, U, mon);
-}
-
-// Cubic Hermite interpolant on [t0, t0 + h] from the states and derivatives at both ends.
-inline Vec18 hermite(const Vec18& x0, const Vec18& f0, const Vec18& x1, const Vec18& f1, double h, double s) {
-  const double s2 = s * s, s3 = s2 * s;
-  return (2 * s3 - 3 * s2 + 1) * x0 + (s3 - 2 * s2 + s) * h * f0 + (-2 * s3 + 3 * s2) * x1 + (s3 - s2) * h * f1;
-}
-
-inline std::array<double, 4> contact_heights(const Model& model, const Vec18& x) {
-  const ChainState<double> cs = chain_state<double>(model, x.head<kNq>(), x.tail<kNq>());
-  const ContactKinematics<double> k = contact_kinematics(model, cs);
-  return {k.position[0].y(), k.position[1].y(), k.position[2].y(), k.position[3].y()};
-}
-
-// Signed distance to the nearest fall criterion (negative once one holds), continuous in x.
-inline double fall_margin(const Model& model, const Vec18& x, const FallCriteria& c) {
-  double m = std::min(x(kY) - c.min_hat_height, c.max_tilt - std::abs(x(kTheta)));
-  if (c.knee_or_hip_contact) {
-    const BodyPoints<double> b = body_points<double>(model, x.head<kNq>());
-    m = std::min({m, b.hip.y(), b.knee[0].y(), b.knee[1].y()});
-  }
-  return m;
-}
-
-// Root of g(interp(s)) with a sign change on [0, 1], by bisection on the Hermite interpolant.
-template <class G> double locate(G&& g, double g0) {
-  double lo = 0.0, hi = 1.0;
-  for (int it = 0; it < 60 && hi - lo > 1e-13; ++it) {
-    const double mid = 0.5 * (lo + hi);
-    const double gm = g(mid);
-    if ((gm < 0.0) == (g0 < 0.0)) lo = mid;
-    else hi = mid;
-  }
-  return 0.5 * (lo + hi);
-}
-
-// Records touchdown/liftoff of each point and foot strike/off of each foot between two steps.
-struct ContactTracker {
-  bool in_contact[4] = {false, false, false, false};
-
-  void reset(const Monitor& m) {
-    for (int i = 0; i < 4; ++i) in_contact[i] = m.force[i].y() > 0.0;
-  }
-
-  template <class Interp>
-  void update(const Model& model, const Monitor& m, double t, double h, const Interp& interp, double t0,
-              const SimulationOptions& opt, std::vector<Event>& events) {
-    bool now[4];
-    bool any_change = false;
-    for (int i = 0; i < 4; ++i) {
-      now[i] = m.force[i].y() > 0.0;
-      any_change |= now[i] != in_contact[i];
-    }
-    if (!any_change) return;
-    const std::array<double, 4> y0 = contact_heights(model, interp(0.0));
-    struct Hit { double t; int point; };
-    Hit hits[4];
-    int n = 0;
-    for (int i = 0; i < 4; ++i) {
-      if (now[i] == in_contact[i]) continue;
-      const double g0 = y0[i] == 0.0 ? (now[i] ? 1e-300 : -1e-300) : y0[i];
-      const double s = locate([&](double s) { return contact_heights(model, interp(s))[i]; }, g0);
-      hits[n++] = {t + s * h, i};
-    }
-    std::sort(hits, hits + n, [](const Hit& a, const Hit& b) { return a.t < b.t; });
-    for (int k = 0; k < n; ++k) record_contact_change(in_contact, hits[k].point, hits[k].t, t0, opt, events);
-  }
-};
-
-inline std::string divergence_message(const Vec18& x, double t) {
-  std::ostringstream s;
-  for (int i = 0; i < kNx; ++i) {
-    if (!std::isfinite(x(i)) || (i >= kNq && std::abs(x(i)) > kDivergenceSpeed)) {
-      s << "the simulation diverged at t = " << t << " s: " << state_name(i) << " = " << x(i);
-      return s.str();
-    }
-  }
-  return "the simulation diverged";
-}
-
-}  // namespace detail
 
 template <class Law>
 SimulationResult integrate_fixed_step(const Model& model, const Law& law, const Vec18& x0, double t0, double t1,
@@ -125,7 +36,9 @@ SimulationResult integrate_fixed_step(const Model& model, const Law& law, const 
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - wall0).count();
     return detail::finish(res, st, std::move(msg), t, x, wall);
   };
-  auto record_fall = [&](double tf, const char* why) { return detail::record_fall(res, tf, t0, opt, why); };
+  const detail::CycleClock clock = detail::cycle_clock(law, opt, t0);
+  auto record_fall = [&](double tf, const char* why) { return detail::record_fall(res, tf, clock, opt.record_events, why); };
+  detail::InterruptPoll interrupted(opt.interrupt, 256);
   if (const char* why = detail::fall_reason(x, mon, opt.fall)) {
     const std::string msg = record_fall(t, why);
     return finish(Status::kFall, msg);
@@ -146,6 +59,7 @@ SimulationResult integrate_fixed_step(const Model& model, const Law& law, const 
       s << "max_steps (" << opt.max_steps << ") reached at t = " << t << " s";
       return finish(Status::kSolverFailure, s.str());
     }
+    if (interrupted()) return finish(Status::kInterrupted, detail::interrupted_message());
     const double next_stop = stops[stop];
     const bool landing = next_stop - t <= h_nominal * (1.0 + 1e-9);
     const double t_new = landing ? next_stop : seg_start + (seg_steps + 1) * h_nominal;
@@ -185,7 +99,7 @@ SimulationResult integrate_fixed_step(const Model& model, const Law& law, const 
       ++k;
     }
     const std::size_t n_events = res.events.size();
-    contacts.update(model, mon_new, t, h, interp, t0, opt, res.events);
+    contacts.update(model, mon_new, t, h, interp, clock, opt.record_events, res.events);
     if (why) {
       res.events.erase(std::remove_if(res.events.begin() + static_cast<long>(n_events), res.events.end(),
                                       [&](const Event& e) { return e.t > t_cut; }),

@@ -3,6 +3,8 @@
 
 #include "flexgait/model/state_derivative.hpp"
 
+#include <array>
+#include <functional>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -10,12 +12,15 @@
 namespace flexgait {
 
 enum class Method { kEuler, kRK4, kCVODE };
+const char* method_name(Method m);
+Method method_from_name(const std::string& name);  // "euler", "rk4", "cvode"; else invalid_argument
 
 enum class Status : int {
   kSuccess = 0,        // reached t_end
   kFall = 1,           // a fall criterion was met (see FallCriteria); the run stops there
   kDiverged = 2,       // the state became non-finite or left the bounds of a physical motion
   kSolverFailure = 3,  // CVODE gave up (too many steps, repeated test failures, ...)
+  kInterrupted = 4,    // SimulationOptions::interrupt asked to stop (Ctrl-C from Python)
 };
 
 const char* status_name(Status s);
@@ -27,6 +32,17 @@ struct FallCriteria {
   bool knee_or_hip_contact = true;  // a knee or the hip at or below the ground
   bool enabled = true;
 };
+
+// Every fall criterion as a margin, positive while the body has not fallen by it and crossing
+// zero downward at the fall: the fixed-step integrators locate that crossing, CVODE's root
+// functions are these margins, the messages are their names.
+constexpr int kFallMargins = 6;
+// Margins in use: the first 3 (HAT height, tilt forward, tilt backward), all 6 with the hip and
+// knee contacts, none when disabled.
+int active_fall_margins(const FallCriteria& c);
+const char* fall_margin_name(int i);
+// hip_y, knee_y: heights of the hip and of the left and right knee (m).
+std::array<double, kFallMargins> fall_margins(const Vec18& x, double hip_y, const double knee_y[2], const FallCriteria& c);
 
 // Numerical divergence: a state entry non-finite, or a speed beyond any motion of the body.
 constexpr double kDivergenceSpeed = 1e3;  // |omega_i| in m/s or rad/s
@@ -46,26 +62,54 @@ struct Event {
   EventKind kind;
   int point;  // contact point (kHeelLeft..kToeRight) for contact events; -1 for a fall
   int foot;   // kLeft / kRight for contact events; -1 for a fall
-  int cycle;  // gait-cycle index floor(phase0 + (t - t_start) / cycle_period)
+  int cycle;  // gait-cycle index floor(phase0 + (t - t_start) / T); -1 when there is no T
   std::string detail;  // for a fall: which criterion
 };
 
+// The scalar options, X(type, name, default, unit, rule, description): one list drives the
+// fields, their validation, the Python class and keyword arguments, and the docs. rule:
+// positive (finite, > 0), nonnegative (finite, >= 0), finite, any.
+#define FLEXGAIT_SIMULATION_OPTION_LIST(X)                                                                    \
+  X(double, dt, 1e-5, "s", positive, "fixed step of euler and rk4 (the paper's 1e-5 s)")                      \
+  X(double, rtol, 1e-8, "1", positive, "CVODE relative tolerance")                                            \
+  X(double, atol, 1e-10, "1", positive, "CVODE absolute tolerance")                                           \
+  X(long, max_steps, 0, "1", nonnegative, "euler/rk4: stop after this many steps (0: no limit); cvode: internal steps between outputs (0: 100000)") \
+  X(double, max_step, 0.0, "s", nonnegative, "CVODE largest step (0: unlimited)")                             \
+  X(double, sample_dt, 1e-3, "s", finite, "without t_eval: a sample every sample_dt from t_start (<= 0: none; t_final/x_final are always set)") \
+  X(bool, record_events, true, "-", any, "record contact events and the fall")                                \
+  X(double, cycle_period, 0.0, "s", nonnegative, "gait period T for the cycle index of events (0: the torque law's own period; a law without one gives -1)") \
+  X(double, phase0, 0.0, "cycles", finite, "phase of t_start, for the cycle index floor(phase0 + (t - t_start) / T)")
+
+#define FLEXGAIT_DECLARE_OPTION(type, name, def, unit, rule, doc) type name = def;
+
 struct SimulationOptions {
   Method method = Method::kEuler;
-  double dt = 1e-5;        // fixed step (s), the paper's value
-  double rtol = 1e-8;      // CVODE relative tolerance
-  double atol = 1e-10;     // CVODE absolute tolerance
-  long max_steps = 0;      // 0: no limit for fixed step; CVODE: internal steps per output (0 -> 100000)
-  double max_step = 0.0;   // CVODE largest step (s), 0: unlimited
-  // Sample times, sorted, within [t_start, t_end]. Empty and sample_dt > 0: every sample_dt from
-  // t_start. Empty and sample_dt <= 0: no samples (t_final/x_final are always returned).
+  FLEXGAIT_SIMULATION_OPTION_LIST(FLEXGAIT_DECLARE_OPTION)
+  // Sample times, sorted, within [t_start, t_end]; empty: every sample_dt.
   std::vector<double> t_eval;
-  double sample_dt = 1e-3;
-  bool record_events = true;
   FallCriteria fall;
-  double cycle_period = 1.135;  // T of the paper (s), for cycle indices
-  double phase0 = 0.0;          // phase of t_start in cycles (phi_0)
+  // Asked about every ~10 ms of wall time; returning true stops the run with kInterrupted
+  // (Python: Ctrl-C). Empty: never asked.
+  std::function<bool()> interrupt;
 };
+
+// Name, type, unit, rule, description and default of each scalar option, in list order.
+struct OptionInfo {
+  const char* name;
+  const char* type;
+  const char* unit;
+  const char* rule;
+  const char* description;
+  double default_value;
+};
+
+namespace detail {
+// Throws std::invalid_argument "NAME must be finite and > 0, got V" (etc.) unless v obeys rule.
+void check_option(const char* name, double v, const char* rule);
+}  // namespace detail
+#define FLEXGAIT_OPTION_INFO(type, name, def, unit, rule, doc) {#name, #type, unit, #rule, doc, static_cast<double>(def)},
+#define FLEXGAIT_CHECK_OPTION(type, name, def, unit, rule, doc) ::flexgait::detail::check_option(#name, static_cast<double>(o.name), #rule);
+const std::vector<OptionInfo>& simulation_option_info();
 
 struct SimulationResult {
   std::vector<double> t;   // sample times
@@ -97,25 +141,59 @@ template <class Law> std::vector<double> switching_times(const Law& law, double 
   else return {};
 }
 
+// A torque law that follows a gait cycle gives its period T (s): cycle indices then count its
+// cycles.
+template <class Law, class = void> struct has_period : std::false_type {};
+template <class Law>
+struct has_period<Law, std::void_t<decltype(std::declval<const Law&>().period())>> : std::true_type {};
+
+template <class Law> double law_period(const Law& law) {
+  if constexpr (has_period<Law>::value) return law.period();
+  else return 0.0;
+}
+
 namespace detail {
+// Gait-cycle index of a time: floor(phase0 + (t - t0) / period); -1 without a period.
+struct CycleClock {
+  double t0 = 0.0, period = 0.0, phase0 = 0.0;
+  int index(double t) const;
+};
+// The clock of a run: the options' cycle_period, else the law's.
+template <class Law> CycleClock cycle_clock(const Law& law, const SimulationOptions& opt, double t0) {
+  return {t0, opt.cycle_period > 0.0 ? opt.cycle_period : law_period(law), opt.phase0};
+}
+
 void validate_simulation(const Vec18& x0, double t0, double t1, const SimulationOptions& opt);
 std::vector<double> sample_times(double t0, double t1, const SimulationOptions& opt);
-int cycle_index(double t, double t0, const SimulationOptions& opt);
-// Returns the name of the fall criterion met by x (with the monitor's knee/hip heights), or nullptr.
+// The first fall criterion met by x (with the monitor's knee/hip heights), or nullptr.
 const char* fall_reason(const Vec18& x, const Monitor& m, const FallCriteria& c);
 bool diverged(const Vec18& x);
 // The switching times inside (t0, t1), sorted, then t1: where an integrator must land.
 std::vector<double> stop_times(std::vector<double> switches, double t0, double t1);
 // Records the fall (event, cycle) in res and returns its message.
-std::string record_fall(SimulationResult& res, double t, double t_start, const SimulationOptions& opt, const char* why);
+std::string record_fall(SimulationResult& res, double t, const CycleClock& clock, bool record_events, const char* why);
 // Toggles point's contact state at time t and records touchdown/liftoff and, when the foot's
 // state changes with it, foot strike/off.
-void record_contact_change(bool* in_contact, int point, double t, double t_start, const SimulationOptions& opt,
+void record_contact_change(bool* in_contact, int point, double t, const CycleClock& clock, bool record_events,
                            std::vector<Event>& events);
 // Ends a run: status, message, the last time and state reached, wall time since wall0.
 SimulationResult finish(SimulationResult& res, Status st, std::string msg, double t, const Vec18& x, double wall_seconds);
 // CVODE options of a quiet inner run (no samples, no events, given tolerances).
 SimulationOptions quiet_cvode(double rtol, double atol, const FallCriteria& fall);
+
+// Asks opt.interrupt at most every ~10 ms of wall time, reading the clock every `every`-th call
+// (a power of two: cheap enough for a loop of sub-microsecond steps).
+class InterruptPoll {
+ public:
+  InterruptPoll(const std::function<bool()>& f, unsigned every) : f_(f), mask_(every - 1) {}
+  bool operator()();
+
+ private:
+  const std::function<bool()>& f_;
+  unsigned mask_;
+  unsigned calls_ = 0;
+  double next_ = 0.0;
+};
 }  // namespace detail
 
 }  // namespace flexgait

@@ -14,6 +14,10 @@ constexpr int kNq = 9;   // generalized coordinates q
 constexpr int kNx = 18;  // state x = (q, omega)
 constexpr int kNumContacts = 4;
 
+// The period of the paper's gait T (s): the default wherever a period must be chosen before a
+// gait gives one (a new joint reference, the knee bends, the designer, fit_gait).
+constexpr double kPaperPeriod = 1.135;
+
 template <class S> using Vector9 = Eigen::Matrix<S, 9, 1>;
 template <class S> using Vector18 = Eigen::Matrix<S, 18, 1>;
 template <class S> using Matrix9 = Eigen::Matrix<S, 9, 9>;
