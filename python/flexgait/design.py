@@ -28,22 +28,58 @@ come out of inverse kinematics; swing, where it is easy to state, in joint space
 Positions in m, angles of the design in degrees (as written in the docs), phases as fractions
 of the cycle, everything else SI. ``design_gait`` returns the designed motion;
 ``design_reference`` the fitted JointReference and the HAT state at phase 0 for the
-constraint model's orbit search.
+constraint model's orbit search. The walking measures of any gait are in flexgait.measures;
+the command (``python -m flexgait.design``) in flexgait.design_command.
 """
 
 from __future__ import annotations
 
 import json
-import sys
 from dataclasses import asdict, dataclass, fields
 
 import numpy as np
 
 from . import _core
 
-__all__ = ["GaitDesign", "DesignedGait", "design_gait", "design_reference", "WalkingMeasures", "measure_walking"]
+__all__ = ["GaitDesign", "DesignedGait", "design_gait", "design_reference"]
 
 _DEG = np.pi / 180.0
+
+# Numerical choices of the designer (none is a design input; changing any changes the shipped
+# coefficients, which test_design.py pins to 1e-9).
+# exponent of the mid-swing ankle bump s^a (1 - s)^b: with a >= 3 it leaves the swing ankle's
+# quintic with value, rate and acceleration unchanged at toe-off and heel contact
+_BUMP_EXPONENT = 3.0
+# samples of a stance foot's phase [0, toe_off] on which its point loads and depths are solved:
+# several times the design's 1024 per cycle, so the depths interpolated at the design samples
+# follow the load transfer of double support (0.1 cycle) smoothly
+_DEPTH_GRID = 4000
+# difference step for the depths' one-sided rates, in depth-grid intervals: wider than one so
+# the second difference sees the depth's curvature, not the kinks of the linear interpolation
+_DEPTH_RATE_INTERVALS = 2.0
+# Newton on the contact law k x^3 (1 + c (x - prev)/dt) = F per sample: it converges in a few
+# steps from above the root; the tolerance (m) is rounding level on depths of mm
+_DEPTH_NEWTON_ITERATIONS = 50
+_DEPTH_NEWTON_TOL = 1e-15
+# least knee flexion (deg) with which the swing leg (of the previous pass) must reach its ankle
+# when the hip height is set: keeps the swing knee off the straight-leg singularity of the
+# inverse kinematics, where its angle and rate jump
+_SWING_MIN_KNEE_DEG = 2.0
+# phase at which the first guess of the hip's path is over the stance ankle (the heel lands at
+# x = 0, the ankle heel_offset ahead): mid-stance, between foot flat (0.12) and heel-off (0.40)
+_HIP_OVER_ANKLE_PHASE = 0.3
+# largest ZMP error (m) corrected in one iteration: the first guess's error is large and the
+# cart-table model is linear, so an unclipped first step could move the hip beyond the legs' reach
+_ZMP_ERROR_CLIP = 0.05
+# share of the cart-table correction applied per iteration: the cart-table (linear inverted
+# pendulum) model only approximates the seven-link ZMP, so full steps can overshoot
+_ZMP_RELAXATION = 0.6
+# height (m) by which the body is lifted for the inverse dynamics of the ZMP: clear of the
+# ground (the designed depths are mm), so no contact force enters
+_ZMP_LIFT = 0.1
+# phase step of the central differences that match the swing's ends to the stance motion
+# (value and rate at toe-off and heel contact); the stance motion is smooth across them
+_JUNCTION_STEP = 1e-4
 
 
 @dataclass(frozen=True)
@@ -80,16 +116,22 @@ class GaitDesign:
                 raise ValueError(f"GaitDesign.{f.name} must be a finite number, got {v!r}")
         d = self.double_support
         if not (self.period > 0 and self.step_length > 0 and 0 < d < 0.25):
-            raise ValueError("GaitDesign: need period > 0, step_length > 0 and 0 < double_support < 0.25")
+            raise ValueError("GaitDesign: need period > 0, step_length > 0 and 0 < double_support < 0.25; got "
+                             + self._given("period", "step_length", "double_support"))
         # heel_off < 0.5: the heel rises before the other heel lands, so that at most two points
         # are loaded at once and the lever rule fixes their loads
         if not (d <= self.foot_flat < self.heel_off < 0.5 < 0.5 + d < self.swing_lift_phase < 1.0):
             raise ValueError("GaitDesign: phases must satisfy double_support <= foot_flat < heel_off "
-                             "< 0.5 < 0.5 + double_support < swing_lift_phase < 1")
+                             "< 0.5 < 0.5 + double_support < swing_lift_phase < 1; got "
+                             + self._given("double_support", "foot_flat", "heel_off", "swing_lift_phase"))
         if self.order < 1 or self.samples < 4 * self.order + 4 or self.iterations < 1 or self.load_passes < 0 \
                 or self.load_harmonics < 0:
             raise ValueError("GaitDesign: need order >= 1, samples >= 4 order + 4, iterations >= 1, "
-                             "load_passes >= 0, load_harmonics >= 0")
+                             "load_passes >= 0, load_harmonics >= 0; got "
+                             + self._given("order", "samples", "iterations", "load_passes", "load_harmonics"))
+
+    def _given(self, *names) -> str:
+        return ", ".join(f"{n}={getattr(self, n)!r}" for n in names)
 
     @classmethod
     def from_dict(cls, data: dict) -> "GaitDesign":
@@ -125,7 +167,7 @@ def _quintic(t, t0, t1, y0, v0, y1, v1, a0=0.0, a1=0.0):
 
 def _bump(s, peak):
     """s^a (1 - s)^b on [0, 1], zero with two derivatives at both ends, 1 at s = peak."""
-    a = 3.0
+    a = _BUMP_EXPONENT
     b = a * (1.0 - peak) / peak
     s = np.clip(s, 0.0, 1.0)
     return (s / peak) ** a * ((1.0 - s) / (1.0 - peak)) ** b
@@ -145,7 +187,7 @@ class _Depths:
     between the (at most two) loaded points; the depth solves F = k d^3 (1 + c d') (the contact
     law on a still point)."""
 
-    def __init__(self, design, model, force_total, grid: int = 4000):
+    def __init__(self, design, model, force_total, grid: int = _DEPTH_GRID):
         p = model.parameters
         T = design.period
         L = p.heel_offset + model.toe_forward
@@ -188,7 +230,7 @@ class _Depths:
 
     def rates(self, point: int, phase: float, side: int):
         """(value, first, second derivative per cycle) of a depth at a phase, one-sided."""
-        h = 2.0 * self.du
+        h = _DEPTH_RATE_INTERVALS * self.du
         x = phase + side * h * np.arange(3.0)
         y = self.at(point, x)
         return y[0], side * (-3 * y[0] + 4 * y[1] - y[2]) / (2 * h), (y[0] - 2 * y[1] + y[2]) / (h * h)
@@ -209,12 +251,12 @@ def _depth_under(F, dt, k, c):
         # g(x) = k x^3 (1 + c (x - prev) / dt) - F: increasing for x >= prev * 3/4; start above
         # its root.
         x = max(prev, np.cbrt(F[i] / k))
-        for _ in range(50):
+        for _ in range(_DEPTH_NEWTON_ITERATIONS):
             g = k * x ** 3 * (1 + c * (x - prev) / dt) - F[i]
             dg = 3 * k * x ** 2 * (1 + c * (x - prev) / dt) + k * x ** 3 * c / dt
             step = g / dg
             x -= step
-            if abs(step) < 1e-15:
+            if abs(step) < _DEPTH_NEWTON_TOL:
                 break
         prev = x
         d[i] = x
@@ -318,7 +360,7 @@ def _swing(design: GaitDesign, model, leg, depths, xh, yh, per_x, lean):
     stance motion at toe-off and heel contact in value and rate. The ankle joint itself goes
     by a quintic in joint space to ``swing_ankle_deg`` at mid-swing."""
     T, s, v, to, shift = design.period, design.step_length, design.speed, design.toe_off, leg["shift"]
-    dlt = 1e-4
+    dlt = _JUNCTION_STEP
     ends = {}
     for key, uj in (("to", to), ("hs", 1.0)):
         us = uj + dlt * np.array([-1.0, 0.0, 1.0])
@@ -388,7 +430,7 @@ def _zmp(model, q, qd, qdd):
     the equations depends on the height."""
     out, fy = np.empty(len(q)), np.empty(len(q))
     up = np.zeros(9)
-    up[2] = 0.1
+    up[2] = _ZMP_LIFT
     for i in range(len(q)):
         U = _core.inverse_dynamics(model, q[i] + up, qd[i], qdd[i])
         # theta turns the whole body clockwise about the HAT CoM c: a force F at (p, 0) gives
@@ -411,7 +453,7 @@ def design_gait(model, design: GaitDesign | None = None, verbose: bool = False) 
     l0 = p.com_hat
     L3, L2 = p.length_thigh, p.length_shank
     reach = np.sqrt(L3 ** 2 + L2 ** 2 + 2 * L3 * L2 * np.cos(design.min_stance_knee_deg * _DEG))
-    swing_reach = np.sqrt(L3 ** 2 + L2 ** 2 + 2 * L3 * L2 * np.cos(2.0 * _DEG))
+    swing_reach = np.sqrt(L3 ** 2 + L2 ** 2 + 2 * L3 * L2 * np.cos(_SWING_MIN_KNEE_DEG * _DEG))
     g = p.gravity
     k = np.arange(n // 2 + 1)
     Omega = 2 * np.pi / T
@@ -424,7 +466,7 @@ def design_gait(model, design: GaitDesign | None = None, verbose: bool = False) 
         u = (phase - shift) % 1.0
         off = np.where(phase >= shift, shift * 2 * s, shift * 2 * s - 2 * s)
         legs.append(dict(u=u, off=off, stance=u < to, shift=shift))
-    xh = v * (t - 0.3 * T) + p.heel_offset  # start: over mid-foot at mid-stance
+    xh = v * (t - _HIP_OVER_ANKLE_PHASE * T) + p.heel_offset
     bob = -design.hip_bob * np.cos(4 * np.pi * (phase - design.hip_low_phase))
     fy = np.full(n, model.body_weight)
     # Inner loop: the HAT path for the ZMP, with the loads (and so the depths of the stance
@@ -480,9 +522,9 @@ def design_gait(model, design: GaitDesign | None = None, verbose: bool = False) 
             break
         # The ZMP fixes the load shared by the two feet in double support (the depths above):
         # aim at the design there too.
-        e = np.clip(zd - zmp, -0.05, 0.05)
+        e = np.clip(zd - zmp, -_ZMP_ERROR_CLIP, _ZMP_ERROR_CLIP)
         h = np.mean(q[:, 2])
-        xh = xh + 0.6 * np.fft.irfft(np.fft.rfft(e) / (1 + (h / g) * (k * Omega) ** 2), n=n)
+        xh = xh + _ZMP_RELAXATION * np.fft.irfft(np.fft.rfft(e) / (1 + (h / g) * (k * Omega) ** 2), n=n)
     return DesignedGait(design, phase, q, qd, qdd, zd, zmp, {"left": legs[0]["stance"], "right": legs[1]["stance"]},
                         zerr, depths.u, depths.force, tuple(depths.depth))
 
@@ -500,161 +542,7 @@ def design_reference(model, design: GaitDesign | None = None, name: str = "", so
     return ref, hat, g
 
 
-@dataclass
-class WalkingMeasures:
-    """What the default-gait criteria ask of a walking reference, measured on one period of
-    its constraint-model orbit (docs/default_gait.md). Phases in cycles, lengths in m."""
+if __name__ == "__main__":  # python -m flexgait.design: the command lives in flexgait.design_command
+    from flexgait.design_command import main
 
-    speed: float  # m/s
-    stride: float  # m
-    left_heel_contact_phase: float  # of the touchdown nearest phase 0 (want 0)
-    double_support: float  # share of the cycle per step with both feet loaded
-    min_swing_clearance: float  # lowest heel or toe over the middle 80 % of the left swing
-    stance_slip: float  # largest horizontal travel of a loaded left contact point
-    grf_peaks: tuple  # (first peak, valley, second peak) of the vertical GRF of the left foot / BW
-    max_grf: float  # largest total vertical GRF / BW
-    rms_vs_normative_deg: dict = None  # per joint, if normative curves were given
-    constraint_multipliers: tuple = ()
-
-    def lines(self) -> list[str]:
-        p = self.grf_peaks
-        out = [f"speed {self.speed:.3f} m/s (stride {self.stride:.3f} m)",
-               f"left heel contact at phase {self.left_heel_contact_phase:+.4f}",
-               f"double support {100 * self.double_support:.1f} % of the cycle per step",
-               f"swing clearance (middle 80 % of swing) {1e3 * self.min_swing_clearance:.1f} mm",
-               f"stance slip (largest travel of a loaded point) {1e3 * self.stance_slip:.1f} mm",
-               f"vertical GRF of the stance foot: peaks {p[0]:.2f} and {p[2]:.2f} BW, valley {p[1]:.2f} BW; "
-               f"largest total {self.max_grf:.2f} BW"]
-        if self.rms_vs_normative_deg:
-            out.append("RMS from the normative curves: " + ", ".join(
-                f"{k} {v:.1f} deg" for k, v in self.rms_vs_normative_deg.items()))
-        if self.constraint_multipliers:
-            out.append("constraint-model |multipliers|: " + ", ".join(f"{m:.3g}" for m in self.constraint_multipliers))
-        return out
-
-
-def measure_walking(model, reference, orbit, normative: str | None = None, samples: int = 2000) -> WalkingMeasures:
-    """Measures a walking reference on its constraint-model orbit (``orbit`` from
-    flexgait.gait.constraint_orbit); ``normative``: path of the shared normative CSV."""
-    from . import simulate
-    from .gait import ConstraintModelLaw, read_normative_csv
-
-    if not orbit.converged:
-        raise ValueError(f"measure_walking needs a converged orbit: {orbit.message}")
-    T = reference.period
-    t = np.linspace(0.0, T, samples, endpoint=False)
-    r = simulate(model, orbit.x0, (0.0, T), ConstraintModelLaw(model, reference), "cvode", rtol=1e-10, atol=1e-12,
-                 t_eval=t)
-    if r.status != "success":
-        raise RuntimeError(f"the constraint model did not complete its period: {r.message}")
-    F = np.array([_core.contact_forces(model, x[:9], x[9:]) for x in r.x])[:, :, 1]  # (N, 4) vertical
-    pts = np.array([_core.contact_points(model, x[:9], x[9:])[0] for x in r.x])  # (N, 4, 2)
-    bw = model.body_weight
-    loaded = F > 1e-3 * bw
-    left, right = loaded[:, :2].any(axis=1), loaded[:, 2:].any(axis=1)
-    ds = float(np.mean(left & right)) / 2.0
-    hs = r.event_times("touchdown", point="heel_left")
-    ph = ((hs / T + 0.5) % 1.0) - 0.5
-    heel_phase = float(ph[np.argmin(np.abs(ph))]) if len(ph) else float("nan")
-    # Left swing: the longest run (around the cycle) of samples where the left foot carries
-    # nothing; its middle 80 %.
-    clearance = float("nan")
-    free = ~left
-    if free.any() and not free.all():
-        k0 = int(np.argmax(~free))  # a loaded sample: start the scan there, so no run wraps
-        roll = np.roll(free, -k0)
-        edges = np.flatnonzero(np.diff(np.r_[0, roll.astype(int), 0]))
-        starts, ends = edges[::2], edges[1::2]
-        j = int(np.argmax(ends - starts))
-        lo = starts[j] + int(0.1 * (ends[j] - starts[j]))
-        hi = starts[j] + int(0.9 * (ends[j] - starts[j]))
-        idx = (np.arange(lo, hi) + k0) % samples
-        clearance = float(pts[idx][:, :2, 1].min())
-    slip = 0.0
-    for i in range(2):
-        on = loaded[:, i]
-        if on.any():
-            # each loaded run's horizontal travel of the point
-            runs = np.split(np.flatnonzero(on), np.flatnonzero(np.diff(np.flatnonzero(on)) > 1) + 1)
-            for run in runs:
-                slip = max(slip, float(np.ptp(pts[run, i, 0])))
-    fl = F[:, :2].sum(axis=1) / bw
-    u = t / T
-    first, second = fl[u < 0.25].max(), fl[(u >= 0.25) & (u < 0.6)].max()
-    i1, i2 = np.argmax(np.where(u < 0.25, fl, -1)), np.argmax(np.where((u >= 0.25) & (u < 0.6), fl, -1))
-    valley = fl[min(i1, i2):max(i1, i2) + 1].min()
-    rms = None
-    if normative:
-        phase, ang = read_normative_csv(normative)
-        q, _, _ = reference.evaluate(phase * T)
-        rms = {j: float(np.sqrt(np.mean((q[:, k] - ang[j]) ** 2)) / _DEG)
-               for k, j in enumerate(("ankle_left", "knee_left", "hip_left"))}
-    mult = tuple(sorted((abs(m) for m in orbit.multipliers), reverse=True))
-    return WalkingMeasures(float(orbit.speed), float(orbit.stride), heel_phase, ds, clearance, slip,
-                           (float(first), float(valley), float(second)), float(F.sum(axis=1).max() / bw), rms, mult)
-
-
-def main(argv=None) -> int:
-    """python -m flexgait.design [-o gait.json] [--normative CSV] [--set key=value ...] [--param key=value ...]:
-    designs the gait of GaitDesign (with overrides), finds its constraint-model orbit, prints
-    the walking measures and writes the gait file."""
-    import argparse
-
-    from . import make_model
-    from .gait import OrbitOptions, constraint_orbit
-
-    ap = argparse.ArgumentParser(prog="python -m flexgait.design", description=main.__doc__)
-    ap.add_argument("-o", "--output", help="gait file to write (JSON)")
-    ap.add_argument("--normative", help="normative curves (CSV) to report the RMS deviation from")
-    ap.add_argument("--floquet", type=float, nargs="*", metavar="P",
-                    help="also the full model's Floquet multipliers at these P gains (D = 10; default 1500 700)")
-    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE", help="override a GaitDesign field")
-    ap.add_argument("--param", action="append", default=[], metavar="KEY=VALUE",
-                    help="override a model parameter (docs/model.md), e.g. contact_damping=10")
-    a = ap.parse_args(argv)
-    over = {}
-    try:
-        for kv in a.set:
-            k, _, v = kv.partition("=")
-            over[k] = int(v) if k in ("order", "samples", "iterations", "load_passes", "load_harmonics") else float(v)
-        design = GaitDesign.from_dict({**GaitDesign().to_dict(), **over})
-        params = {}
-        for kv in a.param:
-            k, _, v = kv.partition("=")
-            params[k] = float(v)
-        model = make_model(**params)
-    except ValueError as err:
-        print(f"error: {err}", file=sys.stderr)
-        return 2
-    ref, hat, g = design_reference(model, design, name="flexgait walking (ground-frame design)")
-    print(f"design: largest ZMP error {1e3 * g.zmp_error:.4f} mm")
-    opt = OrbitOptions()
-    opt.transient_cycles = 0
-    orbit = constraint_orbit(model, ref, hat_guess=hat, options=opt)
-    print(f"constraint-model orbit: {orbit.message}")
-    if orbit.converged:
-        for line in measure_walking(model, ref, orbit, a.normative).lines():
-            print("  " + line)
-    if orbit.converged and a.floquet is not None:
-        from .floquet import floquet
-        from .gait import reference_cycle
-
-        cycle = reference_cycle(model, ref, orbit)
-        for P in a.floquet or (1500.0, 700.0):
-            f = floquet(model, cycle, P, 10.0)
-            top = ", ".join(f"{z.real:.4g}{z.imag:+.3g}i" if abs(z.imag) > 1e-9 else f"{z.real:.4g}"
-                            for z in f.multipliers[:4])
-            print(f"  full model, P = {P:g}, D = 10: max |multiplier| {f.max_multiplier:.4g} "
-                  f"({'stable' if f.stable else 'unstable'}); largest: {top}")
-    if a.output:
-        if not orbit.converged:
-            print("error: no orbit, no gait file written", file=sys.stderr)
-            return 1
-        ref.hat_start = np.asarray(orbit.x0)[[0, 1, 2, 9, 10, 11]]
-        ref.save(a.output)
-        print(f"wrote {a.output}")
-    return 0 if orbit.converged else 1
-
-
-if __name__ == "__main__":
     raise SystemExit(main())

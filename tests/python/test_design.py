@@ -1,15 +1,19 @@
-"""The ground-frame gait design (flexgait.design), its walking measures, and the shipped default
-gait: every criterion of its acceptance (docs/default_gait.md) checked on the file itself."""
+"""The ground-frame gait design (flexgait.design), its command (flexgait.design_command), the
+walking measures (flexgait.measures), and the shipped default gait: every criterion of its
+acceptance (docs/default_gait.md) checked on the file itself."""
 
 import json
 import pathlib
+import subprocess
+import sys
 
 import numpy as np
 import pytest
 
 import flexgait as fg
 from flexgait import design as D
-from flexgait import gait
+from flexgait import design_command, gait
+from flexgait.measures import measure_walking
 from flexgait.floquet import analyze_monodromy, monodromy_affine, variational_grid
 
 NORMATIVE = pathlib.Path(__file__).resolve().parents[2].parent / "shared" / "data" / "normative-sagittal-gait.csv"
@@ -104,16 +108,52 @@ def test_regeneration_reproduces_the_shipped_default(designed):
 
 def test_design_command_writes_a_gait_with_its_orbit(tmp_path, capsys):
     out = tmp_path / "g.json"
-    assert D.main(["-o", str(out), "--floquet", "1500"]) == 0
+    assert design_command.main(["-o", str(out), "--floquet", "1500"]) == 0
     text = capsys.readouterr().out
     assert "full model, P = 1500, D = 10" in text and "stable" in text
     ref = gait.load_gait(out)
     np.testing.assert_allclose(ref.hat_start, gait.default_gait().hat_start, atol=1e-7)
-    assert D.main(["--set", "no_such_key=1"]) == 2
-    assert D.main(["--set", "step_length=abc"]) == 2
-    assert D.main(["--param", "contact_dampign=3"]) == 2
-    err = capsys.readouterr().err
-    assert "unknown GaitDesign key(s) ['no_such_key']" in err and "contact_dampign" in err
+
+
+@pytest.mark.parametrize("args, message", [
+    (["--set", "order=abc"], "--set order=abc: order must be an integer, got 'abc'"),
+    (["--set", "order=8.5"], "--set order=8.5: order must be an integer, got '8.5'"),
+    (["--set", "step_length=abc"], "--set step_length=abc: step_length must be a number, got 'abc'"),
+    (["--set", "step_length"], "--set 'step_length': expected KEY=VALUE"),
+    (["--set", "no_such_key=1"], "--set no_such_key=1: unknown GaitDesign key 'no_such_key'; known: "),
+    (["--set", "double_support=0.3"], "--set double_support=0.3: GaitDesign: need"),
+    (["--set", "step_length=0.6", "--set", "heel_off=0.55"], "--set heel_off=0.55: GaitDesign: phases must satisfy"),
+    (["--param", "contact_damping=abc"], "--param contact_damping=abc: contact_damping must be a number, got 'abc'"),
+    (["--param", "contact_dampign=3"], "--param contact_dampign=3: unknown model parameter 'contact_dampign'"),
+    (["--param", "contact_damping=-1"], "--param contact_damping=-1.0: parameter 'contact_damping' must be finite and >= 0"),
+])
+def test_design_command_names_the_bad_key_and_value(capsys, args, message):
+    """Bad overrides stop before any design work, with exit code 2 and one line naming them."""
+    assert design_command.main(args) == 2
+    cap = capsys.readouterr()
+    assert cap.out == ""
+    lines = cap.err.splitlines()
+    assert len(lines) == 1 and lines[0].startswith("error: " + message), cap.err
+
+
+def test_python_m_flexgait_design_runs_the_command():
+    """scripts/main.sh and the docs call ``python -m flexgait.design``."""
+    r = subprocess.run([sys.executable, "-m", "flexgait.design", "--set", "order=abc"], capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 2, r.stderr
+    assert r.stderr.strip() == "error: --set order=abc: order must be an integer, got 'abc'"
+    r = subprocess.run([sys.executable, "-m", "flexgait.design", "--help"], capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 0 and "usage: python -m flexgait.design" in r.stdout and "--set KEY=VALUE" in r.stdout
+
+
+def test_measures_do_not_depend_on_the_designer():
+    """flexgait.measures measures any gait: importing it must not load the designer."""
+    code = ("import sys, flexgait.measures; "
+            "bad = [m for m in ('flexgait.design', 'flexgait.design_command') if m in sys.modules]; "
+            "print(bad); sys.exit(1 if bad else 0)")
+    r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stdout + r.stderr
 
 
 def test_default_gait_meets_the_walking_criteria(model, default):
@@ -122,7 +162,7 @@ def test_default_gait_meets_the_walking_criteria(model, default):
     assert orbit.newton_iterations <= 1
     # no shuffling: the orbit's stride is the designed one within 2 % (slip would shorten it)
     assert orbit.stride == pytest.approx(2 * D.GaitDesign().step_length, rel=0.02)
-    m = D.measure_walking(model, ref, orbit, str(NORMATIVE) if NORMATIVE.exists() else None)
+    m = measure_walking(model, ref, orbit, str(NORMATIVE) if NORMATIVE.exists() else None)
     assert 1.1 <= m.speed <= 1.4
     assert abs(m.left_heel_contact_phase) < 0.01  # the paper's phase origin
     assert 0.07 < m.double_support < 0.13  # ~10 % per step
@@ -170,4 +210,4 @@ def test_measure_walking_refuses_an_unconverged_orbit(model, designed):
     fallen = gait.constraint_orbit(model, ref, hat_guess=hat + np.r_[0.0, 0.0, -0.3, 0.0, 0.0, 0.0])
     assert not fallen.converged
     with pytest.raises(ValueError, match="converged orbit"):
-        D.measure_walking(model, ref, fallen)
+        measure_walking(model, ref, fallen)
