@@ -13,7 +13,8 @@ from ._core import FloquetAnalysis, VariationalGrid, analyze_monodromy, impedanc
 
 __all__ = ["Floquet", "floquet", "monodromy", "analyze_monodromy", "impedance_split", "FloquetAnalysis",
            "VariationalGrid", "variational_grid", "monodromy_affine", "StabilityMap", "stability_map", "RootLocus",
-           "root_locus", "CycleGrowth", "growth_along_cycle", "eigenvector_phase_scan", "coefficient_traces"]
+           "root_locus", "LEG_SWAP", "leg_swap_matrix", "symmetry_shift", "classify_unit_crossing", "CycleGrowth",
+           "growth_along_cycle", "eigenvector_phase_scan", "coefficient_traces"]
 
 
 def monodromy(model, law, x0, t0: float, period: float, method: str = "variational", rtol: float = 1e-10,
@@ -118,7 +119,10 @@ class RootLocus:
     gains: np.ndarray         # (n, 3) (Pa, Pk, Ph) at each p
     multipliers: np.ndarray   # (n, 18) complex; column j follows one multiplier
     unit_column: int
-    events: list              # dicts: p, gains, kind ("neimark_sacker", "fold", "flip", "collision"), detail
+    # dicts: p, gains, kind ("neimark_sacker", "transcritical", "pitchfork", "flip", "collision"),
+    # detail; a +1 crossing also has "parity" (its mode's multiplier under the left-right
+    # symmetry, see root_locus; None for a gait without that symmetry) and "mode" (in words)
+    events: list
 
     def max_multiplier(self) -> np.ndarray:
         m = np.abs(self.multipliers).copy()
@@ -137,12 +141,74 @@ def _track(prev: np.ndarray, new: np.ndarray) -> np.ndarray:
     return out
 
 
+# The left-right swap of the state: (theta, x, y) and their rates stay, the three joints of the
+# left limb (q[3:6]) trade places with the right's (q[6:9]), and likewise their rates.
+LEG_SWAP = np.array([0, 1, 2, 6, 7, 8, 3, 4, 5, 9, 10, 11, 15, 16, 17, 12, 13, 14])
+_X = 1  # the state index of the HAT's horizontal position: the flow is translation-invariant in it
+
+
+def leg_swap_matrix() -> np.ndarray:
+    """S, the (18, 18) permutation of LEG_SWAP (S x swaps the legs of x; S = S^T = S^-1)."""
+    return np.eye(18)[LEG_SWAP]
+
+
+def symmetry_shift(cycle, phi0: float = 0.0, samples: int = 64, tol: float = 1e-6):
+    """The time shift tau of the cycle's left-right symmetry, x_r(t + tau) = S x_r(t) up to a
+    translation in x (x itself is not compared; tol in rad, m, rad/s, m/s): T/2 for a walking
+    gait whose right limb is the left one half a period later, 0 for a motion with both limbs
+    alike (the knee-bend reference), None for a cycle with neither. T/2 is tried first."""
+    T = cycle.period
+    t = np.arange(samples) * T / samples
+    keep = np.arange(18) != _X
+    for tau in (0.5 * T, 0.0):
+        err = max(np.abs((cycle.state(ti + tau, phi0) - cycle.state(ti, phi0)[LEG_SWAP])[keep]).max() for ti in t)
+        if err <= tol:
+            return tau
+    return None
+
+
+def classify_unit_crossing(monodromy, symmetry_map, multiplier: complex = 1.0):
+    """Kind of a real multiplier crossing +1 of a cycle that persists through it (x_r solves the
+    full model at every gain set, eq. 2.8, so a +1 crossing is never a fold).
+
+    ``monodromy`` is Phi_T; ``symmetry_map`` is the linearised symmetry over its time shift tau:
+    G = S Phi(t0 + tau, t0) (for tau = T/2, the half-period map composed with the leg swap, so
+    that Phi_T = G^2; for tau = 0, G = S, which then commutes with Phi_T). The critical Floquet
+    vector v (Phi_T v = lambda v, lambda the multiplier nearest ``multiplier`` apart from the x
+    translation) is also an eigenvector of G, G v = mu v, with mu = +1 or -1 at the crossing
+    (mu^2 = lambda for tau = T/2): the symmetry maps the perturbation after tau to itself
+    (mu = +1, a symmetric mode: the cycles that branch off are themselves symmetric, the
+    crossing is transcritical) or to its negative (mu = -1, an antisymmetric mode: the branches
+    x_r + e v and x_r - e v are each other's mirror images, a symmetry-breaking pitchfork; for
+    tau = T/2 a period doubling of the half-period map).
+
+    Returns (kind, mu, residual), kind "pitchfork" if Re mu < 0 else "transcritical";
+    residual = |G v - mu v| / |v| says how well v is an eigenvector of G (~1e-6 and below
+    unless lambda is nearly degenerate). x is left out: x translates, and nothing depends on it."""
+    keep = np.arange(18) != _X
+    Phi = np.asarray(monodromy)[np.ix_(keep, keep)]
+    G = np.asarray(symmetry_map)[np.ix_(keep, keep)]
+    w, V = np.linalg.eig(Phi)
+    v = V[:, np.argmin(np.abs(w - multiplier))]
+    Gv = G @ v
+    mu = complex(np.vdot(v, Gv) / np.vdot(v, v))
+    residual = float(np.linalg.norm(Gv - mu * v) / np.linalg.norm(v))
+    return ("pitchfork" if mu.real < 0 else "transcritical"), mu, residual
+
+
 def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0, 1.0), p=None, D: float = 10.0,
                phi0: float = 0.0, steps: int = 2000, grid: VariationalGrid | None = None) -> RootLocus:
     """Multipliers along gains = start - p * direction (the paper's P = 1500 - p(1, 1, 1)),
-    tracked by continuity, with where stability is lost or regained (a complex pair through the
-    unit circle: Neimark-Sacker; a real multiplier through +1: fold, through -1: flip) and where
-    a complex pair collides into two real multipliers."""
+    tracked by continuity, with where stability is lost or regained and where a complex pair
+    collides into two real multipliers.
+
+    Crossing kinds: a complex pair through the unit circle, "neimark_sacker"; a real multiplier
+    through -1, "flip"; through +1, "transcritical" or "pitchfork". x_r is the same cycle at
+    every gain set (eq. 2.8), so it cannot vanish at a +1 crossing (no fold): with no left-right
+    symmetry the crossing is transcritical; for a symmetric cycle (symmetry_shift) its mode is
+    classified by classify_unit_crossing at the first gain set past the crossing — symmetric
+    (transcritical) or antisymmetric (pitchfork: symmetry-breaking). For a walking gait (shift
+    T/2) that takes the half-period map by the variational route (CVODES, ~2 s per crossing)."""
     grid = grid or variational_grid(model, cycle, phi0, steps)
     p = np.linspace(0.0, 1500.0, 151) if p is None else np.asarray(p, float)
     start, direction = np.asarray(start, float), np.asarray(direction, float)
@@ -165,23 +231,51 @@ def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0
     M = np.array(rows)
     events = []
     others = [j for j in range(M.shape[1]) if j != unit]
+    tau = "unknown"
     for i in range(1, len(p)):
         for j in others:
             a, b = M[i - 1, j], M[i, j]
             if (abs(a) - 1) * (abs(b) - 1) < 0:
                 s = (1 - abs(a)) / (abs(b) - abs(a))
                 pc = p[i - 1] + s * (p[i] - p[i - 1])
+                gc = start - pc * direction
+                detail = "leaves the unit circle" if abs(b) > 1 else "returns inside"
+                event = {"p": pc, "gains": gc, "kind": None, "detail": detail}
                 if abs(b.imag) > 1e-6 or abs(a.imag) > 1e-6:
-                    kind = "neimark_sacker"
+                    event["kind"] = "neimark_sacker"
+                elif b.real < 0:
+                    event["kind"] = "flip"
                 else:
-                    kind = "fold" if b.real > 0 else "flip"
-                events.append({"p": pc, "gains": start - pc * direction, "kind": kind,
-                               "detail": "leaves the unit circle" if abs(b) > 1 else "returns inside"})
+                    if tau == "unknown":
+                        tau = symmetry_shift(cycle, phi0)
+                    # at the sample past the crossing, where b is a multiplier (at the
+                    # interpolated gains the tracked one may have jumped between branches)
+                    event.update(_unit_crossing(model, cycle, grid, tuple(gains[i]), b, D, phi0, tau))
+                events.append(event)
             if abs(a.imag) > 1e-9 and abs(b.imag) <= 1e-9 and a.imag > 0 and abs(b) > 0.05:
                 events.append({"p": p[i], "gains": gains[i], "kind": "collision",
                                "detail": f"complex pair turns real near {b.real:+.3f}"})
     events.sort(key=lambda e: e["p"])
     return RootLocus(p, gains, M, unit, events)
+
+
+def _unit_crossing(model, cycle, grid, gains, multiplier, D, phi0, tau) -> dict:
+    """kind, parity and detail of the real +1 crossing of ``multiplier``, a multiplier at
+    ``gains`` (classify_unit_crossing)."""
+    if tau is None:
+        return {"kind": "transcritical", "parity": None, "mode": "no left-right symmetry"}
+    S = leg_swap_matrix()
+    if tau == 0.0:
+        Phi, G = monodromy_affine(grid, gains, D), S
+    else:
+        law = _core.TrackingLaw(model, cycle, gains, D, phi0)
+        half, _ = monodromy(model, law, cycle.state(0.0, phi0), 0.0, tau)
+        G = S @ half
+        Phi = G @ G
+    kind, mu, residual = classify_unit_crossing(Phi, G, multiplier)
+    mode = "antisymmetric" if kind == "pitchfork" else "symmetric"
+    shift = "leg swap" if tau == 0.0 else "leg swap + half-period shift"
+    return {"kind": kind, "parity": mu, "mode": f"{mode} mode ({shift}: {mu.real:+.3f}, residual {residual:.1e})"}
 
 
 @dataclass

@@ -45,7 +45,8 @@ def main(argv=None) -> int:
     print(f"root locus along (1500, 1500, 1500) - p (1, 1, 1), p in [-1500, 1500], 301 gain sets in "
           f"{time.time() - t0:.1f} s:")
     for e in locus.events:
-        print(f"  P = {e['gains'][0]:7.1f}: {e['kind']}, {e['detail']}")
+        mode = f"; {e['mode']}" if "mode" in e else ""
+        print(f"  P = {e['gains'][0]:7.1f}: {e['kind']}, {e['detail']}{mode}")
     stable = locus.max_multiplier() < 1.0
     if stable.any():
         P = locus.gains[:, 0]

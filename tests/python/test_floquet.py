@@ -74,3 +74,126 @@ def test_fast_path_map_and_locus(model, cycle, tmp_path):
     t, c, strobe, fl = floquet.coefficient_traces(model, cycle, 1500.0, cycles=2)
     assert c.shape == (len(t), 18) and abs(c[strobe[-1], 0]) < abs(c[0, :3]).max() + 1e-3
     plots.coefficient_trace_plot(t, c, strobe).savefig(tmp_path / "c.png")
+
+
+# --- kinds of a real +1 crossing: transcritical or symmetry-breaking pitchfork ---------------
+
+S = floquet.leg_swap_matrix()
+X = 1  # x: the translation; the flow does not depend on it
+
+
+def _embed_x(G_rest, rng):
+    """An (18, 18) linear map that leaves x alone as the full model's maps do: column x is e_x
+    (a shift in x stays a shift), row x is arbitrary (the other states move x)."""
+    keep = np.arange(18) != X
+    G = np.zeros((18, 18))
+    G[np.ix_(keep, keep)] = G_rest
+    G[X, X] = 1.0
+    G[X, keep] = rng.normal(size=17)
+    return G
+
+
+def _half_period_case(mu_critical, rng):
+    """(Phi_T, S Phi_{T/2}) of a cycle with the walking symmetry (swap legs, shift T/2):
+    Phi_T = (S Phi_{T/2})^2, the critical mode of S Phi_{T/2} has multiplier mu_critical."""
+    mus = np.r_[mu_critical, rng.uniform(-0.8, 0.8, 16)]
+    W = rng.normal(size=(17, 17))
+    G = _embed_x(W @ np.diag(mus) @ np.linalg.inv(W), rng)
+    half = S @ G  # the half-period map itself
+    return G @ G, S @ half
+
+
+def _equivariant_case(critical_antisymmetric, rng):
+    """(Phi_T, S) of a cycle with both limbs alike (swap legs, no shift): S Phi_T S = Phi_T,
+    every Floquet vector symmetric (S v = v) or antisymmetric (S v = -v)."""
+    sym, anti = [], []
+    for i in range(18):
+        j = floquet.LEG_SWAP[i]
+        if j == i:
+            sym.append(np.eye(18)[i])
+        elif j > i:
+            sym.append(np.eye(18)[i] + np.eye(18)[j])
+            anti.append(np.eye(18)[i] - np.eye(18)[j])
+    sym, anti = np.array(sym).T, np.array(anti).T  # 12 and 6 columns
+    V = np.c_[np.eye(18)[X], sym @ rng.normal(size=(12, 11)), anti @ rng.normal(size=(6, 6))]
+    lam = np.r_[1.0, rng.uniform(-0.8, 0.8, 17)]
+    lam[12 if critical_antisymmetric else 1] = 1.03  # column 12: the first antisymmetric vector
+    return V @ np.diag(lam) @ np.linalg.inv(V), S
+
+
+@pytest.mark.parametrize("mu, kind", [(1.02, "transcritical"), (-1.02, "pitchfork")])
+def test_half_period_parity_decides_the_kind(mu, kind):
+    """The period-T map alone cannot tell the two apart: both cases have lambda = mu^2 = 1.0404
+    with the same spectrum; the half-period map's sign can."""
+    Phi, G = _half_period_case(mu, np.random.default_rng(3))
+    got, parity, residual = floquet.classify_unit_crossing(Phi, G, 1.0404)
+    assert got == kind and parity.real == pytest.approx(mu, abs=1e-9) and residual < 1e-8
+    other, _ = _half_period_case(-mu, np.random.default_rng(3))
+    np.testing.assert_allclose(np.sort_complex(np.linalg.eigvals(Phi)), np.sort_complex(np.linalg.eigvals(other)),
+                               atol=1e-9)
+
+
+@pytest.mark.parametrize("antisymmetric, kind", [(False, "transcritical"), (True, "pitchfork")])
+def test_equivariant_parity_decides_the_kind(antisymmetric, kind):
+    Phi, G = _equivariant_case(antisymmetric, np.random.default_rng(4))
+    assert np.abs(S @ Phi @ S - Phi).max() < 1e-9 * np.abs(Phi).max()
+    got, parity, residual = floquet.classify_unit_crossing(Phi, G, 1.03)
+    assert got == kind and parity.real == pytest.approx(-1.0 if antisymmetric else 1.0, abs=1e-9)
+    assert residual < 1e-8
+
+
+class _Cycle:
+    """A stand-in with a cycle's period and state(t, phi0): left joints sin(w t), right joints
+    given by ``right``, HAT tilt twice per cycle, x advancing."""
+
+    period = 1.0
+
+    def __init__(self, right):
+        self.right = right
+
+    def state(self, t, phi0=0.0):
+        w = 2 * np.pi
+        x = np.zeros(18)
+        x[0], x[1], x[2] = 0.01 * np.cos(2 * w * t), 1.1 * t, 0.9
+        x[3:6] = np.sin(w * t + np.array([0.0, 1.0, 2.0]))
+        x[6:9] = self.right(t)
+        x[12:15] = w * np.cos(w * t + np.array([0.0, 1.0, 2.0]))
+        x[15:18] = (self.right(t + 1e-7) - self.right(t - 1e-7)) / 2e-7
+        return x
+
+
+def test_symmetry_shift():
+    left = lambda t: np.sin(2 * np.pi * t + np.array([0.0, 1.0, 2.0]))  # noqa: E731
+    assert floquet.symmetry_shift(_Cycle(lambda t: left(t - 0.5))) == 0.5
+    assert floquet.symmetry_shift(_Cycle(left)) == 0.0
+    assert floquet.symmetry_shift(_Cycle(lambda t: left(t - 0.45))) is None
+
+
+@pytest.fixture(scope="module")
+def walking(model):
+    ref = gait.default_gait()
+    cycle = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
+    return cycle, floquet.variational_grid(model, cycle, 0.0, 2000)
+
+
+def test_default_gait_loses_stability_by_a_symmetric_transcritical_crossing(model, walking):
+    """From P = 1500 down to 300 (D = 10) the one real +1 crossing, near P = 336, has a mode
+    that the leg swap + half-period shift maps to itself (mu = +1 of S Phi_{T/2}): the cycles
+    that branch off x_r are left-right symmetric, the crossing transcritical, not a
+    symmetry-breaking pitchfork. The default gait is symmetric with shift T/2."""
+    cycle, grid = walking
+    assert floquet.symmetry_shift(cycle) == pytest.approx(cycle.period / 2)
+    locus = floquet.root_locus(model, cycle, p=np.linspace(0.0, 1200.0, 121), grid=grid)
+    real = [e for e in locus.events if e["kind"] in ("transcritical", "pitchfork")]
+    assert len(real) == 1 and "fold" not in {e["kind"] for e in locus.events}
+    e = real[0]
+    assert e["gains"][0] == pytest.approx(336.0, abs=5.0) and e["detail"] == "leaves the unit circle"
+    assert e["kind"] == "transcritical" and e["parity"].real > 1.0  # past the crossing: mu = sqrt(lambda) > 1
+    assert e["mode"].startswith("symmetric mode (leg swap + half-period shift")
+    # the structure classify_unit_crossing relies on: Phi_T = (S Phi_{T/2})^2 on the cycle
+    law = gait.TrackingLaw(model, cycle, 330.0, 10.0)
+    half, _ = floquet.monodromy(model, law, cycle.state(0.0), 0.0, cycle.period / 2)
+    full = floquet.monodromy_affine(grid, 330.0, 10.0)
+    G = S @ half
+    assert np.abs(G @ G - full).max() < 1e-5 * np.abs(full).max()
+    assert np.abs(half[:, X] - np.eye(18)[X]).max() < 1e-9  # a shift in x stays a shift
