@@ -1,0 +1,152 @@
+"""What the full model does just below the stability edge (docs/floquet.md, "Below the edge"):
+from the paper's start, x_r(0) with the HAT tilted 0.001 rad more (§4), under U_ff + PD
+feedback at gains where x_r is unstable, it either falls or settles onto another cycle. For each
+P this reports which, when, and for a settled run how far that cycle is from x_r, whether it is
+itself left-right symmetric and how its HAT tilt differs at heel contact.
+
+    python -m flexgait.below_edge [--gait FILE] [--P 320 300 ...] [--D 10] [--cycles 30] [--dtheta 0.001]
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from dataclasses import dataclass
+
+import numpy as np
+
+from . import floquet, gait, simulate
+from ._cli import add_reference_arguments, reference_orbit
+
+__all__ = ["BelowEdgeRun", "below_edge_run", "main"]
+
+DEFAULT_GAINS = (320.0, 300.0, 280.0, 250.0, 220.0, 200.0, 180.0, 150.0)
+# samples per cycle of the run: the symmetry check pairs samples half a cycle apart, so even
+_SAMPLES_PER_CYCLE = 200
+# largest change between consecutive stroboscopic samples (x excluded; rad, m, rad/s, m/s) for
+# the run to count as settled on a period-T cycle: 1e-4 is ~1/500 of the distances found
+_SETTLED_STEP = 1e-4
+# settled: the steps stay below _SETTLED_STEP over at least this many final cycles
+_SETTLED_CYCLES = 3
+_KEEP = np.arange(18) != 1  # every state but x, which translates
+
+
+@dataclass
+class BelowEdgeRun:
+    """One run from x_r(0) + dtheta on theta at gains P, D (N m/rad, N m s/rad).
+
+    ``outcome``: "fall", "settled" (onto a period-T cycle), or "moving" (neither by the end).
+    ``fall_cycle``: t_final / T of a fall (the fall is in cycle ceil of it), else None.
+    ``strobe_distance``: |x(kT) - x_r(0)| (x excluded) at every stroboscopic sample k = 0, 1, ...
+    ``settled_cycle``: first k from which the steps |x(kT) - x((k-1)T)| stay below
+    _SETTLED_STEP. For a settled run: ``distance``, the last stroboscopic distance from x_r;
+    ``asymmetry``, the largest |x(t + T/2) - S x(t)| (x excluded, S the leg swap) over the last
+    cycle, against ``offset_range``, the largest |x(t) - x_r(t)| there (a symmetric cycle has
+    an asymmetry far below it); ``heel_contact_phase``, the phase (cycles) of its last left
+    heel touchdown, ``tilt_offset`` theta - theta_r there (rad)."""
+
+    P: float
+    D: float
+    dtheta: float
+    cycles: int
+    outcome: str
+    fall_cycle: float | None
+    message: str
+    strobe_distance: np.ndarray
+    settled_cycle: int | None = None
+    distance: float | None = None
+    asymmetry: float | None = None
+    offset_range: float | None = None
+    heel_contact_phase: float | None = None
+    tilt_offset: float | None = None
+
+    def line(self) -> str:
+        head = f"P = {self.P:g}: "
+        if self.outcome == "fall":
+            reason = self.message.rsplit(": ", 1)[-1]  # the message starts with its own (0-based) cycle index
+            return head + f"falls at t = {self.fall_cycle:.2f} T, in cycle {int(np.ceil(self.fall_cycle))} ({reason})"
+        if self.outcome == "moving":
+            return head + (f"neither falls nor settles in {self.cycles} cycles; last stroboscopic distance "
+                           f"{self.strobe_distance[-1]:.4f}, last step "
+                           f"{abs(self.strobe_distance[-1] - self.strobe_distance[-2]):.2e}")
+        return head + (f"settles by cycle {self.settled_cycle} onto a period-T cycle {self.distance:.4f} from x_r "
+                       f"(x excluded); asymmetry {self.asymmetry:.1e} against {self.offset_range:.4f} off x_r "
+                       f"({'symmetric' if self.symmetric else 'not symmetric'}); at its left heel contact (phase "
+                       f"{self.heel_contact_phase:+.4f}) the HAT tilt is {self.tilt_offset:+.5f} rad off x_r")
+
+    @property
+    def symmetric(self) -> bool | None:
+        """Left-right symmetric (swap legs + shift T/2) to 1e-3 of its distance from x_r."""
+        if self.asymmetry is None:
+            return None
+        return self.asymmetry <= 1e-3 * self.offset_range
+
+
+def below_edge_run(model, cycle, P, D: float = 10.0, cycles: int = 30, dtheta: float = 0.001) -> BelowEdgeRun:
+    """Simulates (CVODE) ``cycles`` periods from x_r(0) + dtheta on theta under
+    gait.TrackingLaw(model, cycle, P, D) and classifies the outcome (BelowEdgeRun)."""
+    T = cycle.period
+    n = _SAMPLES_PER_CYCLE
+    law = gait.TrackingLaw(model, cycle, P, D)
+    x0 = cycle.state(0.0)
+    x0[0] += dtheta
+    t_eval = np.linspace(0.0, cycles * T, cycles * n + 1)
+    r = simulate(model, x0, (0.0, cycles * T), law, "cvode", t_eval=t_eval)
+    strobe = np.arange(0, len(r.t), n)
+    dist = np.linalg.norm((r.x[strobe] - cycle.state(r.t[strobe]))[:, _KEEP], axis=1)
+    P_ = float(np.atleast_1d(P)[0]) if np.ndim(P) else float(P)
+    out = BelowEdgeRun(P_, float(D), float(dtheta), int(cycles), "moving", None, r.message, dist)
+    if r.status == "fall":
+        out.outcome, out.fall_cycle = "fall", float(r.t_final / T)
+        return out
+    if r.status != "success":
+        raise RuntimeError(f"below_edge_run at P = {P}: the simulation stopped: {r.message}")
+    steps = np.linalg.norm(np.diff(r.x[strobe][:, _KEEP], axis=0), axis=1)
+    big = np.flatnonzero(steps >= _SETTLED_STEP)
+    first = int(big[-1]) + 2 if len(big) else 1  # steps[k-1] is the step into sample k
+    if cycles - first + 1 < _SETTLED_CYCLES:
+        return out
+    out.outcome, out.settled_cycle, out.distance = "settled", first, float(dist[-1])
+    last = slice(len(r.t) - 1 - n, len(r.t))  # the last cycle, both ends
+    x, t = r.x[last], r.t[last]
+    half = n // 2
+    out.asymmetry = float(np.abs((x[half:] - x[:half + 1][:, floquet.LEG_SWAP])[:, _KEEP]).max())
+    out.offset_range = float(np.abs((x - cycle.state(t))[:, _KEEP]).max())
+    hc = np.asarray(r.event_times("touchdown", point="heel_left"))
+    hc = hc[hc >= t[0] - 0.25 * T]
+    if len(hc):
+        th = hc[-1]
+        k = int(np.argmin(np.abs(r.t - th)))
+        # theta of the run at the touchdown, by the sample's rate (samples are T/200 apart)
+        theta = r.x[k, 0] + r.x[k, 9] * (th - r.t[k])
+        out.heel_contact_phase = float(((th / T + 0.5) % 1.0) - 0.5)
+        out.tilt_offset = float(theta - cycle.state(th)[0])
+    return out
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="python -m flexgait.below_edge", description=__doc__.split("\n\n")[0])
+    add_reference_arguments(ap)
+    ap.add_argument("--P", type=float, nargs="+", default=list(DEFAULT_GAINS), help="P gains (N m/rad), every joint")
+    ap.add_argument("--D", type=float, default=10.0, help="D gain (N m s/rad), every joint")
+    ap.add_argument("--cycles", type=int, default=30)
+    ap.add_argument("--dtheta", type=float, default=0.001, help="initial HAT tilt added to x_r(0) (rad)")
+    args = ap.parse_args(argv)
+    if args.cycles < 2 * _SETTLED_CYCLES:
+        print(f"error: --cycles {args.cycles}: need at least {2 * _SETTLED_CYCLES}", file=sys.stderr)
+        return 2
+    found = reference_orbit(args)
+    if isinstance(found, int):
+        return found
+    model, ref, orbit = found
+    cycle = gait.reference_cycle(model, ref, orbit)
+    print(f"from x_r(0) + {args.dtheta:g} rad on theta, D = {args.D:g}, {args.cycles} cycles (CVODE), "
+          f"T = {cycle.period:g} s; distances: |x - x_r| at t = kT, x excluded")
+    for P in args.P:
+        run = below_edge_run(model, cycle, P, args.D, args.cycles, args.dtheta)
+        print("  " + run.line())
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

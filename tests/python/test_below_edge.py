@@ -1,0 +1,36 @@
+"""flexgait.below_edge: the full model from the paper's start just below the stability edge
+(docs/floquet.md, "Below the edge")."""
+
+import numpy as np
+import pytest
+
+from flexgait import gait
+from flexgait.below_edge import below_edge_run, main
+
+
+@pytest.fixture(scope="module")
+def cycle(model):
+    ref = gait.default_gait()
+    return gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
+
+
+def test_settles_onto_a_symmetric_cycle_just_below_the_edge(model, cycle):
+    """P = 300 (x_r unstable, multiplier 2.31): the run leaves x_r and settles within 16 cycles
+    onto another period-T cycle, 0.0455 from x_r, itself left-right symmetric, the HAT tilted
+    back by 0.0053 rad at heel contact (docs/floquet.md)."""
+    run = below_edge_run(model, cycle, 300.0, cycles=16)
+    assert run.outcome == "settled" and run.settled_cycle <= 13
+    assert run.distance == pytest.approx(0.0455, abs=1e-3)
+    assert run.strobe_distance[0] == pytest.approx(0.001, rel=1e-9)  # the start: x_r(0) + 0.001 on theta
+    assert run.symmetric and run.asymmetry < 1e-4 < run.offset_range
+    assert run.tilt_offset == pytest.approx(-0.00525, abs=3e-4)
+    assert 0.0 < run.heel_contact_phase < 0.05  # later than x_r's (+0.0007)
+
+
+def test_falls_further_below(model, cycle, capsys):
+    run = below_edge_run(model, cycle, 150.0, cycles=6)
+    assert run.outcome == "fall" and 3.0 < run.fall_cycle < 4.0
+    assert run.distance is None and run.symmetric is None
+    assert main(["--P", "150", "--cycles", "6"]) == 0
+    assert "P = 150: falls at t = 3.41 T, in cycle 4 (HAT tilt beyond max_tilt)" in capsys.readouterr().out
+    assert main(["--cycles", "3"]) == 2
