@@ -58,8 +58,9 @@ PARAMETER_SETS = {
     },
 }
 
-# max relative error per (parameter set, quantity), printed at the end
+# max relative error per (parameter set, quantity) and its tolerance, checked and printed at the end
 ERRORS: dict = {}
+TOLERANCES: dict = {}
 
 
 def rel_err(actual, expected):
@@ -70,15 +71,17 @@ def rel_err(actual, expected):
     return float(np.max(np.abs(actual - expected)) / scale)
 
 
-def record(pset, name, err):
+def record(pset, name, err, rtol):
     key = (pset, name)
-    ERRORS[key] = max(ERRORS.get(key, 0.0), err)
+    # a NaN must stick (max(0.0, nan) would drop it)
+    ERRORS[key] = err if np.isnan(err) else max(ERRORS.get(key, 0.0), err)
+    TOLERANCES[key] = rtol
 
 
 def check(pset, name, actual, expected, rtol=RTOL, state=None):
     err = rel_err(actual, expected)
-    record(pset, name, err)
-    if err > rtol:
+    record(pset, name, err, rtol)
+    if not err <= rtol:  # NaN fails too
         a = np.asarray(actual, float)
         e = np.asarray(expected, float)
         scale = max(np.max(np.abs(e)), 1e-300)
@@ -311,7 +314,7 @@ def test_library_standing_state(fg, model, ref, pset):
     assert np.all(qd == 0)
     weight = ref.gravity(q)[2]
     vertical = ref.gravity(q)[2] + ref.ground_reaction(q, qd)[2]
-    record(pset, "standing K_y+G_y / weight", abs(vertical) / weight)
+    record(pset, "standing K_y+G_y / weight", abs(vertical) / weight, 1e-6)
     assert abs(vertical) < 1e-6 * weight
 
 
@@ -379,9 +382,16 @@ def test_library_forward_dynamics(fg, model, ref, pset):
 
 
 def test_zz_report_errors():
-    """Print the table of maximum relative errors (visible with -s)."""
+    """The table of maximum relative errors (visible with -s), run after the comparisons: every
+    parameter set that ran has every quantity compared, each error finite and within its
+    tolerance (a quantity a comparison skipped, or a NaN, fails here)."""
     if not ERRORS:
         pytest.skip("no library comparisons were run")
     print("\nmax relative error (library vs SymPy reference):")
     for (pset, name), err in sorted(ERRORS.items()):
-        print(f"  {pset:12s} {name:24s} {err:.3e}")
+        print(f"  {pset:12s} {name:24s} {err:.3e}  (tolerance {TOLERANCES[(pset, name)]:.0e})")
+    psets, names = {k[0] for k in ERRORS}, {k[1] for k in ERRORS}
+    missing = sorted((p, n) for p in psets for n in names if (p, n) not in ERRORS)
+    assert not missing, f"quantities not compared: {missing}"
+    over = {k: e for k, e in ERRORS.items() if not e <= TOLERANCES[k]}
+    assert not over, f"errors above tolerance (or NaN): {over}"

@@ -1,6 +1,8 @@
 """flexgait.simulate: the solve_ivp-like result, events, falls and errors from Python."""
 
+import sys
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -60,7 +62,8 @@ def test_fall_status_and_cycle(model):
     assert r.t[-1] <= r.t_final
     # Criteria can be loosened: with no HAT-height criterion it goes on until a knee lands.
     r2 = fg.simulate(model, x0, (0, 5), limp, "cvode", fall=fg.FallCriteria(min_hat_height=-10.0))
-    assert r2.status == "fall" and r2.t_final > r.t_final and "knee" in r2.message or "hip" in r2.message
+    assert r2.status == "fall" and r2.t_final > r.t_final
+    assert "knee touched the ground" in r2.message or "hip touched the ground" in r2.message, r2.message
 
 
 def test_divergence_is_a_status(model, drop):
@@ -92,20 +95,51 @@ def test_bad_input(model, drop):
         fg.simulate(model, bad, (0, 1), law)
 
 
-def test_gil_is_released(model, drop):
-    x0, law = drop
-    ticks = []
+def _progress_during(call):
+    """(ticks of a Python counting thread while ``call`` runs, ticks it makes in as long a time
+    while this thread sleeps). Only ticks stamped strictly inside the call count: a call that
+    holds the GIL leaves the counter none (it cannot run Python code at all), one that releases
+    it lets the counter run on the other core at about its idle rate."""
+    stamps = []
     done = threading.Event()
 
     def count():
+        clock = time.perf_counter
         while not done.is_set():
-            ticks.append(1)
+            stamps.append(clock())
 
     th = threading.Thread(target=count)
     th.start()
     try:
-        fg.simulate(model, x0, (0, 2.0), law, "euler", sample_dt=0)  # 2e5 steps
+        time.sleep(0.05)  # the counter is running
+        t0 = time.perf_counter()
+        call()
+        t1 = time.perf_counter()
+        time.sleep(t1 - t0)  # idle: the counter alone
+        t2 = time.perf_counter()
     finally:
         done.set()
         th.join()
-    assert len(ticks) > 100
+    # Leave out the ends of the call: between the stamp and the call (and between the call's
+    # return and the next stamp) the interpreter may hand the GIL to the counter for a switch
+    # interval or two.
+    trim = 10 * sys.getswitchinterval()
+    assert t1 - t0 > 4 * trim, f"the call took {t1 - t0:.3f} s: too short to probe"
+    st = np.asarray(stamps)
+    n_during = np.count_nonzero((st > t0 + trim) & (st < t1 - trim))
+    n_idle = np.count_nonzero((st > t1 + trim) & (st < t2 - trim))
+    return int(n_during), int(n_idle)
+
+
+def test_gil_is_released(model, drop):
+    x0, law = drop
+    during, idle = _progress_during(lambda: fg.simulate(model, x0, (0, 8.0), law, "euler", sample_dt=0))  # 8e5 steps
+    assert idle > 1000
+    # with two cores the counter keeps most of its idle pace; held, it would make none
+    assert during > 0.2 * idle, (during, idle)
+
+
+def test_gil_probe_sees_a_held_gil():
+    """The probe itself: sum over a range runs in C without ever releasing the GIL."""
+    during, idle = _progress_during(lambda: sum(range(20_000_000)))
+    assert idle > 1000 and during < 0.02 * idle, (during, idle)
