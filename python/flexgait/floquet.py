@@ -231,7 +231,7 @@ def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0
     M = np.array(rows)
     events = []
     others = [j for j in range(M.shape[1]) if j != unit]
-    tau = "unknown"
+    tau, tau_known = None, False  # the cycle's symmetry, looked up at the first +1 crossing
     for i in range(1, len(p)):
         for j in others:
             a, b = M[i - 1, j], M[i, j]
@@ -246,8 +246,8 @@ def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0
                 elif b.real < 0:
                     event["kind"] = "flip"
                 else:
-                    if tau == "unknown":
-                        tau = symmetry_shift(cycle, phi0)
+                    if not tau_known:
+                        tau, tau_known = symmetry_shift(cycle, phi0), True
                     # at the sample past the crossing, where b is a multiplier (at the
                     # interpolated gains the tracked one may have jumped between branches)
                     event.update(_unit_crossing(model, cycle, grid, tuple(gains[i]), b, D, phi0, tau))
@@ -275,7 +275,10 @@ def _unit_crossing(model, cycle, grid, gains, multiplier, D, phi0, tau) -> dict:
     kind, mu, residual = classify_unit_crossing(Phi, G, multiplier)
     mode = "antisymmetric" if kind == "pitchfork" else "symmetric"
     shift = "leg swap" if tau == 0.0 else "leg swap + half-period shift"
-    return {"kind": kind, "parity": mu, "mode": f"{mode} mode ({shift}: {mu.real:+.3f}, residual {residual:.1e})"}
+    at = ", ".join(f"{g:g}" for g in gains)
+    return {"kind": kind, "parity": mu,
+            "mode": f"{mode} mode ({shift}: mu = {mu.real:+.3f}; lambda = {complex(multiplier).real:.3f} at P = ({at}); "
+                    f"residual {residual:.1e})"}
 
 
 @dataclass
