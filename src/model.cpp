@@ -35,8 +35,6 @@ Model::Model(const Parameters& p) : p_(p) {
   I_[0] = p.inertia_thigh;
   I_[1] = p.inertia_shank;
   I_[2] = p.inertia_foot;
-  seg_len_[0] = p.length_thigh;
-  seg_len_[1] = p.length_shank;
 
   // Foot frame: sole direction e = u(phi + pi/2), downward normal u(phi). Toe at
   // (toe_forward, -foot_height), heel at (-heel_offset, -foot_height) in (along-sole, up).

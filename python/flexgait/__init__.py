@@ -210,8 +210,6 @@ def simulate(model: Model, x0, t_span, law, method: str | None = None, *, option
     if method is not None:
         option_values["method"] = method
     for key, value in option_values.items():
-        if key in ("t_eval", "fall") and value is None:
-            continue
         if key not in _SIMULATION_OPTION_NAMES:
             raise TypeError(f"simulate: unknown option '{key}'; options are {', '.join(sorted(_SIMULATION_OPTION_NAMES))}")
         setattr(opt, key, value)

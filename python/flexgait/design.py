@@ -40,6 +40,7 @@ from dataclasses import asdict, dataclass, fields
 import numpy as np
 
 from . import _core
+from ._core import PAPER_PERIOD
 
 __all__ = ["GaitDesign", "DesignedGait", "design_gait", "design_reference"]
 
@@ -87,7 +88,7 @@ class GaitDesign:
     """The documented inputs of a gait design (lengths m, angles degrees, phases in cycles,
     phase 0 = left heel contact)."""
 
-    period: float = 1.135  # s, the paper's
+    period: float = PAPER_PERIOD  # s, the paper's
     step_length: float = 0.63  # m, heel to heel; stride = 2 steps, speed = stride / period
     double_support: float = 0.10  # of the cycle, per step
     heel_strike_pitch_deg: float = 20.0  # sole to ground at heel contact, toe up

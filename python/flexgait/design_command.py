@@ -16,6 +16,7 @@ from dataclasses import fields
 
 import numpy as np
 
+from ._core import PAPER_D
 from .design import GaitDesign, design_reference
 
 __all__ = ["main"]
@@ -120,7 +121,7 @@ def main(argv=None) -> int:
 
         cycle = reference_cycle(model, ref, orbit)
         for P in a.floquet or (1500.0, 700.0):
-            f = floquet(model, cycle, P, 10.0)
+            f = floquet(model, cycle, P, PAPER_D)
             top = ", ".join(f"{z.real:.4g}{z.imag:+.3g}i" if abs(z.imag) > 1e-9 else f"{z.real:.4g}"
                             for z in f.multipliers[:4])
             print(f"  full model, P = {P:g}, D = 10: max |multiplier| {f.max_multiplier:.4g} "

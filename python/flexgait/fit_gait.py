@@ -1,6 +1,6 @@
 """Fit a gait file from sampled joint angles.
 
-    python -m flexgait.fit_gait SAMPLES.csv -o GAIT.json [--order 8] [--period 1.135] [--normative]
+    python -m flexgait.fit_gait SAMPLES.csv -o GAIT.json [--order 8] [--period T] [--normative]
 
 SAMPLES.csv has a ``phase`` (0-1) or ``percent_cycle`` (0-100) column and joint columns
 ``<joint>_deg`` / ``<joint>_rad`` (joints ankle_left, knee_left, hip_left and optionally the
@@ -16,6 +16,7 @@ import sys
 import numpy as np
 
 from . import gait
+from ._core import PAPER_PERIOD
 
 
 def main(argv=None) -> int:
@@ -23,7 +24,7 @@ def main(argv=None) -> int:
     ap.add_argument("samples")
     ap.add_argument("-o", "--output", required=True)
     ap.add_argument("--order", type=int, default=8)
-    ap.add_argument("--period", type=float, default=1.135, help="gait period T in s (default 1.135, the paper's)")
+    ap.add_argument("--period", type=float, default=PAPER_PERIOD, help=f"gait period T in s (default {PAPER_PERIOD}, the paper's)")
     ap.add_argument("--normative", action="store_true", help="input in the layout of the shared normative data")
     ap.add_argument("--name", default="")
     args = ap.parse_args(argv)

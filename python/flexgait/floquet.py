@@ -9,10 +9,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import _core
-from ._core import (FloquetAnalysis, MonodromyOptions, VariationalGrid, analyze_monodromy, impedance_split, monodromy_affine,
-                    variational_grid)
+from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, MonodromyOptions, VariationalGrid, impedance_split, monodromy_affine, variational_grid
 
-__all__ = ["Floquet", "floquet", "monodromy", "analyze_monodromy", "impedance_split", "FloquetAnalysis",
+__all__ = ["floquet", "monodromy", "analyze_monodromy", "impedance_split", "FloquetAnalysis",
            "VariationalGrid", "variational_grid", "monodromy_affine", "StabilityMap", "stability_map", "RootLocus",
            "root_locus", "LEG_SWAP", "leg_swap_matrix", "symmetry_shift", "classify_unit_crossing", "CycleGrowth",
            "growth_along_cycle", "eigenvector_phase_scan", "coefficient_traces"]
@@ -40,49 +39,86 @@ def _monodromy_options(options, values) -> MonodromyOptions:
     return opt
 
 
-@dataclass
-class Floquet:
-    """Monodromy and its Floquet decomposition for one gain set and phase."""
+class FloquetAnalysis:
+    """Floquet multipliers and vectors of a monodromy matrix (paper §3.1, §4.1, eq. 4.1-4.7): the
+    C++ ``flexgait::FloquetAnalysis`` with the monodromy it decomposes and, from ``floquet``, the
+    gains (N m/rad, N m s/rad), the phase and the integration's counters (``info``)."""
 
-    monodromy: np.ndarray
-    analysis: FloquetAnalysis
-    P: np.ndarray
-    D: np.ndarray
-    phi0: float
-    info: dict
+    def __init__(self, monodromy, P=None, D=None, phi0: float | None = None, info: dict | None = None):
+        self.monodromy = np.asarray(monodromy, float)
+        self._core = _core.analyze_monodromy(self.monodromy)
+        self.P = None if P is None else np.asarray(P, float)
+        self.D = None if D is None else np.asarray(D, float)
+        self.phi0 = phi0
+        self.info = info or {}
 
     @property
     def multipliers(self) -> np.ndarray:
-        """All 18 multipliers, by decreasing modulus."""
-        return np.asarray(self.analysis.multipliers)
+        """All 18 multipliers, by decreasing modulus (complex pairs adjacent)."""
+        return np.asarray(self._core.multipliers)
+
+    @property
+    def vectors(self) -> np.ndarray:
+        """Eigenvector of each multiplier (columns, unit 2-norm)."""
+        return np.asarray(self._core.vectors)
+
+    @property
+    def left_vectors(self) -> np.ndarray:
+        """Left eigenvectors (of Phi^T), for the coefficients of eq. (4.5)."""
+        return np.asarray(self._core.left_vectors)
+
+    @property
+    def unit_index(self) -> int:
+        """Index of the unit multiplier of the x translation."""
+        return self._core.unit_index
 
     @property
     def max_multiplier(self) -> float:
         """Largest |lambda| apart from the unit multiplier of the x translation (paper §4)."""
-        return self.analysis.max_multiplier
+        return self._core.max_multiplier
+
+    @property
+    def n_unstable(self) -> int:
+        """Multipliers (the unit one aside) with modulus > 1."""
+        return self._core.n_unstable
+
+    @property
+    def basis(self) -> np.ndarray:
+        """Real Jordan basis (eq. 4.3): columns; (Im v, Re v) for a complex pair."""
+        return np.asarray(self._core.basis)
+
+    @property
+    def block(self) -> np.ndarray:
+        """Real Jordan form: basis @ block @ inv(basis) = monodromy."""
+        return np.asarray(self._core.block)
 
     @property
     def stable(self) -> bool:
-        return self.analysis.stable
-
-    @property
-    def vectors(self) -> np.ndarray:
-        return np.asarray(self.analysis.vectors)
+        return self._core.stable
 
     def coefficients(self, x_err) -> np.ndarray:
         """c of eq. (4.5): x_err on the real Jordan basis (Im v, Re v for complex pairs)."""
-        return self.analysis.coefficients(np.asarray(x_err, float))
+        return self._core.coefficients(np.asarray(x_err, float))
+
+    def __repr__(self) -> str:
+        return (f"FloquetAnalysis(max_multiplier={self.max_multiplier:.6g}, stable={self.stable}, "
+                f"n_unstable={self.n_unstable})")
 
 
-def floquet(model, cycle, P, D=10.0, phi0: float = 0.0, method: str = "variational",
-            options: MonodromyOptions | None = None, **option_values) -> Floquet:
+def analyze_monodromy(monodromy) -> FloquetAnalysis:
+    """The Floquet decomposition of a monodromy matrix (18, 18)."""
+    return FloquetAnalysis(monodromy)
+
+
+def floquet(model, cycle, P, D=PAPER_D, phi0: float = 0.0, method: str = "variational",
+            options: MonodromyOptions | None = None, **option_values) -> FloquetAnalysis:
     """Floquet analysis of x_r(t; phi0) of ``cycle`` (a flexgait.gait.ReferenceCycle) under
     U_ff + PD feedback with gains ``P`` (N m/rad) and ``D`` (N m s/rad): a number, (ankle, knee,
     hip), or a 9-vector diagonal. ``method``, ``options`` and keywords as for monodromy."""
     law = _core.TrackingLaw(model, cycle, P, D, phi0)
     x0 = cycle.state(0.0, phi0)
     Phi, info = monodromy(model, law, x0, 0.0, cycle.period, method, options, **option_values)
-    return Floquet(Phi, analyze_monodromy(Phi), np.asarray(law.P), np.asarray(law.D), phi0, info)
+    return FloquetAnalysis(Phi, law.P, law.D, phi0, info)
 
 
 @dataclass
@@ -115,7 +151,7 @@ class StabilityMap:
         return cls(z["Pa"], z["Pk"], z["Ph"], z["max_multiplier"], float(z["D"]), float(z["phi0"]))
 
 
-def stability_map(model, cycle, Pa, Pk, Ph, D: float = 10.0, phi0: float = 0.0, steps: int = 2000,
+def stability_map(model, cycle, Pa, Pk, Ph, D: float = PAPER_D, phi0: float = 0.0, steps: int = VARIATIONAL_GRID_STEPS,
                   threads: int = 0, grid: VariationalGrid | None = None) -> StabilityMap:
     """The maximum multiplier over the grid of gains (N m/rad), in parallel over the cores,
     by the gain-affine fast path (docs/floquet.md)."""
@@ -210,8 +246,8 @@ def classify_unit_crossing(monodromy, symmetry_map, multiplier: complex = 1.0):
     return ("pitchfork" if mu.real < 0 else "transcritical"), mu, residual
 
 
-def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0, 1.0), p=None, D: float = 10.0,
-               phi0: float = 0.0, steps: int = 2000, grid: VariationalGrid | None = None) -> RootLocus:
+def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0, 1.0), p=None, D: float = PAPER_D,
+               phi0: float = 0.0, steps: int = VARIATIONAL_GRID_STEPS, grid: VariationalGrid | None = None) -> RootLocus:
     """Multipliers along gains = start - p * direction (the paper's P = 1500 - p(1, 1, 1)),
     tracked by continuity, with where stability is lost or regained and where a complex pair
     collides into two real multipliers.
@@ -308,7 +344,7 @@ class CycleGrowth:
     multiplier: complex
 
 
-def growth_along_cycle(model, cycle, P, D=10.0, pieces: int = 40, mode: int = 0, phi0: float = 0.0) -> CycleGrowth:
+def growth_along_cycle(model, cycle, P, D=PAPER_D, pieces: int = 40, mode: int = 0, phi0: float = 0.0) -> CycleGrowth:
     """Splits one period into ``pieces`` and follows the Floquet vector of the ``mode``-th largest
     multiplier (unit one excluded; real part of a complex vector) through each piece's
     transition matrix (variational route): the pieces with the large factors are where the
@@ -316,7 +352,7 @@ def growth_along_cycle(model, cycle, P, D=10.0, pieces: int = 40, mode: int = 0,
     law = _core.TrackingLaw(model, cycle, P, D, phi0)
     T = cycle.period
     f = floquet(model, cycle, P, D, phi0)
-    order = [i for i in np.argsort(-np.abs(f.multipliers)) if i != f.analysis.unit_index]
+    order = [i for i in np.argsort(-np.abs(f.multipliers)) if i != f.unit_index]
     lam = f.multipliers[order[mode]]
     w, V = np.linalg.eig(f.monodromy)
     v = V[:, np.argmin(np.abs(w - lam))].real
@@ -332,7 +368,7 @@ def growth_along_cycle(model, cycle, P, D=10.0, pieces: int = 40, mode: int = 0,
     return CycleGrowth(phase, growth, stretch, complex(lam))
 
 
-def eigenvector_phase_scan(model, cycle, P, D=10.0, phases=None, n_modes: int = 3, steps: int = 2000):
+def eigenvector_phase_scan(model, cycle, P, D=PAPER_D, phases=None, n_modes: int = 3, steps: int = VARIATIONAL_GRID_STEPS):
     """Real Jordan basis vectors of the dominant (non-unit) multipliers against phi0 (figure 5):
     returns (phases, vectors (len(phases), n_modes, 18), multipliers at phi0 = 0)."""
     phases = np.linspace(0.0, 1.0, 41, endpoint=False) if phases is None else np.asarray(phases, float)
@@ -352,7 +388,7 @@ def eigenvector_phase_scan(model, cycle, P, D=10.0, phases=None, n_modes: int = 
     return phases, np.array(out), mult
 
 
-def coefficient_traces(model, cycle, P, D=10.0, perturbation=None, cycles: int = 6, method: str = "cvode"):
+def coefficient_traces(model, cycle, P, D=PAPER_D, perturbation=None, cycles: int = 6, method: str = "cvode"):
     """c-coefficients of the error of a perturbed run on the basis of the dominant multipliers
     (figure 6): simulates from x_r(0) + perturbation (default: theta + 0.001 rad, the paper's
     §4), returns (t, c (len(t), 18), stroboscopic indices every T, the Floquet object)."""

@@ -36,9 +36,9 @@ def main(argv=None) -> int:
     print("D = 10 N m s/rad on every joint")
     for P in (1500.0, 700.0):
         fl = floquet.floquet(model, cycle, P)
-        dom = [m for i, m in enumerate(fl.multipliers) if i != fl.analysis.unit_index][:4]
+        dom = [m for i, m in enumerate(fl.multipliers) if i != fl.unit_index][:4]
         print(f"P = {P:g}: {'stable' if fl.stable else 'unstable'}, max |multiplier| {fl.max_multiplier:.4f}, "
-              f"{fl.analysis.n_unstable} unstable; dominant " + ", ".join(f"{m:.4f}" for m in dom))
+              f"{fl.n_unstable} unstable; dominant " + ", ".join(f"{m:.4f}" for m in dom))
     grid = floquet.variational_grid(model, cycle, 0.0, args.steps)
     t0 = time.time()
     locus = floquet.root_locus(model, cycle, p=np.linspace(-1500.0, 1500.0, 301), grid=grid)
@@ -54,7 +54,7 @@ def main(argv=None) -> int:
               f"{abs(P[1] - P[0]):g}); most stable at P = {P[np.argmin(locus.max_multiplier())]:g}")
     dims = []
     for P in (300.0, 100.0, 0.0):
-        a = floquet.analyze_monodromy(floquet.monodromy_affine(grid, P, 10.0))
+        a = floquet.analyze_monodromy(floquet.monodromy_affine(grid, P, floquet.PAPER_D))
         dims.append(f"P = {P:g}: {a.n_unstable}")
     print("  unstable multipliers (dimension of the unstable manifold): " + ", ".join(dims))
     axis = np.linspace(0.0, 1500.0, args.grid)

@@ -224,7 +224,7 @@ def check_reference(model, cycle: ReferenceCycle, orbit: PeriodicOrbit, gains=(1
     uff = cycle.feedforward(model, t)
     max_hat = np.abs(uff[:, :3]).max() / model.body_weight
     x = cycle.state(t)
-    law = TrackingLaw(model, cycle, 1500.0, 10.0)
+    law = TrackingLaw(model, cycle, 1500.0, _core.PAPER_D)
     q, qd, qdd = cycle.evaluate(t)
     xdot = np.hstack([qd, qdd])
     f = np.array([_core.rhs(model, law, xi, ti) for xi, ti in zip(x, t)])
@@ -233,7 +233,7 @@ def check_reference(model, cycle: ReferenceCycle, orbit: PeriodicOrbit, gains=(1
     x0 = cycle.state(np.array(0.0))
     t_eval = np.linspace(0.0, cycles * T, cycles * 100 + 1)
     for P in gains:
-        law = TrackingLaw(model, cycle, P, 10.0)
+        law = TrackingLaw(model, cycle, P, _core.PAPER_D)
         r = simulate(model, x0, (0.0, cycles * T), law, "cvode", rtol=1e-10, atol=1e-12, t_eval=t_eval)
         n = len(r.t)
         checks.on_cycle_deviation[P] = float(np.abs(r.x - cycle.state(r.t)).max()) if n else float("nan")

@@ -213,6 +213,10 @@ PYBIND11_MODULE(_core, mod) {
       .def_readwrite("max_tilt", &FallCriteria::max_tilt, "|theta| beyond which the body has fallen [rad]")
       .def_readwrite("knee_or_hip_contact", &FallCriteria::knee_or_hip_contact, "a knee or the hip at the ground is a fall")
       .def_readwrite("enabled", &FallCriteria::enabled)
+      .def(py::pickle([](const FallCriteria& c) { return py::make_tuple(c.min_hat_height, c.max_tilt, c.knee_or_hip_contact, c.enabled); },
+                      [](const py::tuple& t) {
+                        return FallCriteria{t[0].cast<double>(), t[1].cast<double>(), t[2].cast<bool>(), t[3].cast<bool>()};
+                      }))
       .def("__repr__", [](const FallCriteria& c) {
         std::ostringstream s;
         s << "FallCriteria(min_hat_height=" << c.min_hat_height << ", max_tilt=" << c.max_tilt
@@ -289,7 +293,7 @@ PYBIND11_MODULE(_core, mod) {
   mod.def("variational_grid", [](const Model& m, const ReferenceCycle& c, double phi0, int steps) {
     py::gil_scoped_release release;
     return variational_grid(m, c, phi0, steps);
-  }, py::arg("model"), py::arg("cycle"), py::arg("phi0") = 0.0, py::arg("steps") = 2000);
+  }, py::arg("model"), py::arg("cycle"), py::arg("phi0") = 0.0, py::arg("steps") = kVariationalGridSteps);
   mod.def("monodromy_affine", [](const VariationalGrid& g, const py::object& P, const py::object& D) {
     const Vec9 p = gains_arg(P, "P"), d = gains_arg(D, "D");
     py::gil_scoped_release release;
@@ -308,7 +312,7 @@ PYBIND11_MODULE(_core, mod) {
     Array a = new_array({static_cast<py::ssize_t>(Pa.size()), static_cast<py::ssize_t>(Pk.size()), static_cast<py::ssize_t>(Ph.size())});
     std::copy(out.begin(), out.end(), a.mutable_data());
     return a;
-  }, py::arg("grid"), py::arg("Pa"), py::arg("Pk"), py::arg("Ph"), py::arg("D") = 10.0, py::arg("threads") = 0);
+  }, py::arg("grid"), py::arg("Pa"), py::arg("Pk"), py::arg("Ph"), py::arg("D") = kPaperD, py::arg("threads") = 0);
   bind_law<PDControl>(mod);
 
   py::class_<PythonLaw>(mod, "PythonLaw",
@@ -327,6 +331,8 @@ PYBIND11_MODULE(_core, mod) {
   bind_law<PythonLaw>(mod);
 
   mod.attr("PAPER_PERIOD") = kPaperPeriod;
+  mod.attr("PAPER_D") = kPaperD;
+  mod.attr("VARIATIONAL_GRID_STEPS") = kVariationalGridSteps;
   bind_options(mod);
   bind_gait(mod);
 }

@@ -26,7 +26,7 @@ TEST_CASE("contact law: zero above ground, pushes up only, friction opposes slip
   CHECK(contact_force<double>(p, -d, 0.0, -0.1).y() > contact_force<double>(p, -d, 0.0, 0.1).y());
 }
 
-TEST_CASE("contact law is C1 at touchdown", "[contact]") {
+TEST_CASE("contact law is C2 at touchdown", "[contact]") {
   const Parameters p;
   // Force and both partial derivatives go to zero as the penetration does, from either side.
   for (double vy : {-1.0, 0.0, 0.5}) {
@@ -40,10 +40,23 @@ TEST_CASE("contact law is C1 at touchdown", "[contact]") {
       CHECK(g.y().derivatives().cwiseAbs().maxCoeff() == 0.0);
     }
   }
-  // One-sided slopes of Fy(y) at y = 0 agree (both zero); the second derivative too (cubic).
+  // One-sided slopes of Fy(y) at y = 0 agree (both zero).
   const double h = 1e-7;
   const double slope_in = (contact_force<double>(p, 0.0, 0, 0).y() - contact_force<double>(p, -h, 0, 0).y()) / h;
   CHECK(std::abs(slope_in) < 1e-3);
+  // The second derivative: from inside, the cubic's 6 k d s(1), which vanishes linearly as d
+  // does (halving d halves it); from outside, zero. So Fy'' is continuous through touchdown.
+  const double s1 = 0.5 * (1.0 + std::sqrt(1.0 + p.contact_smoothing * p.contact_smoothing));
+  auto second_inside = [&](double d) {
+    const double f0 = contact_force<double>(p, 0.0, 0, 0).y(), f1 = contact_force<double>(p, -d, 0, 0).y(),
+                 f2 = contact_force<double>(p, -2 * d, 0, 0).y();
+    return (f2 - 2 * f1 + f0) / (d * d);
+  };
+  for (double d : {1e-4, 5e-5, 2.5e-5}) CHECK(second_inside(d) == Approx(6 * p.contact_stiffness * d * s1).epsilon(1e-6));
+  CHECK(second_inside(5e-5) / second_inside(1e-4) == Approx(0.5).epsilon(1e-6));
+  const double above = (contact_force<double>(p, 2 * h, 0, 0).y() - 2 * contact_force<double>(p, h, 0, 0).y() +
+                        contact_force<double>(p, 0.0, 0, 0).y()) / (h * h);
+  CHECK(above == 0.0);
 }
 
 TEST_CASE("quiet standing: forces carry the body weight, penetration under 1 cm", "[contact]") {
@@ -58,9 +71,15 @@ TEST_CASE("quiet standing: forces carry the body weight, penetration under 1 cm"
   contact_points<double>(m, q, w, pos, vel);
   CHECK(pos.col(1).maxCoeff() < 0.0);
   CHECK(-pos.col(1).minCoeff() < 0.01);
-  // Heavier contact load on one foot still under ~1 cm: whole weight on one heel.
-  const double d_heel = std::cbrt(m.body_weight() / m.parameters().contact_stiffness);
-  CHECK(d_heel < 0.0095);
+  // The whole weight on one heel still sinks it less than 1 cm: the law's own depth for that
+  // load, by bisection on the force.
+  double lo = 0.0, hi = 0.05;
+  for (int it = 0; it < 200; ++it) {
+    const double mid = 0.5 * (lo + hi);
+    (contact_force<double>(m.parameters(), -mid, 0.0, 0.0).y() < m.body_weight() ? lo : hi) = mid;
+  }
+  CHECK(lo > 0.008);  // not a stiff ground either: the cubic law's 1e9 N/m^3 (docs/model.md)
+  CHECK(lo < 0.0095);
 }
 
 TEST_CASE("the model is invariant under a shift of x", "[contact][dynamics]") {

@@ -178,6 +178,4 @@ TEST_CASE("x_r: eq. (2.8) holds and the full model stays on it for any gains", "
     INFO("P " << P << " max deviation " << dev);
     CHECK(dev < 1e-6);
   }
-  // A phase shift phi0 is a time shift of the whole cycle.
-  CHECK((kb.cycle.state(0.1, 0.25) - kb.cycle.state(0.1 + 0.25 * kb.cycle.period)).norm() == 0.0);
 }

@@ -20,7 +20,7 @@ def test_routes_agree_and_unit_multiplier(model, cycle):
     assert np.abs(A - B).max() <= 1e-5 * np.abs(B).max()
     assert info["n_steps"] > 0 and info["n_jacobian"] > 0
     f = floquet.floquet(model, cycle, 1500.0)
-    u = f.analysis.unit_index
+    u = f.unit_index
     assert abs(f.multipliers[u] - 1) < 1e-8
     assert abs(f.vectors[1, u]) == pytest.approx(1.0, abs=1e-8)
     assert f.stable and f.max_multiplier < 0.97
@@ -29,7 +29,7 @@ def test_routes_agree_and_unit_multiplier(model, cycle):
 
 def test_classification_and_phase_independence(model, cycle):
     weak = floquet.floquet(model, cycle, 50.0)
-    assert not weak.stable and weak.analysis.n_unstable >= 1
+    assert not weak.stable and weak.n_unstable >= 1
     a = floquet.floquet(model, cycle, (1500.0, 1200.0, 1500.0), phi0=0.0)
     b = floquet.floquet(model, cycle, (1500.0, 1200.0, 1500.0), phi0=0.6)
     np.testing.assert_allclose(np.abs(a.multipliers[:4]), np.abs(b.multipliers[:4]), atol=1e-6)

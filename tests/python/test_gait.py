@@ -130,7 +130,7 @@ def test_knee_bend_orbit_and_reference_checks(model, knee_bend):
 
 
 def test_constraint_model_topples_on_the_normative_curves(model):
-    # As the default-gait issue reports: textbook curves are not consistent with this body.
+    # Textbook curves are not consistent with this body (docs/default_gait.md).
     if not NORMATIVE.exists():
         pytest.skip("shared/data not beside the repository")
     phase, angles = gait.read_normative_csv(NORMATIVE)

@@ -5,6 +5,9 @@
 
 namespace flexgait {
 
+// The paper's D on every joint (N m s/rad), held fixed while P is swept (§3).
+constexpr double kPaperD = 10.0;
+
 // Gains per joint (ankle, knee, hip), the same on both legs as in the paper: P in N m/rad,
 // D in N m s/rad.
 struct JointGains {

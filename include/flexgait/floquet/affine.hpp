@@ -19,7 +19,10 @@ struct VariationalGrid {
 };
 
 // Grid along x_r(t; phi0) of `cycle`, `steps` intervals over one period.
-VariationalGrid variational_grid(const Model& model, const ReferenceCycle& cycle, double phi0 = 0.0, int steps = 2000);
+// 2000 steps: the fast path agrees with the CVODES route to 1e-5 on a walking cycle (docs/floquet.md).
+constexpr int kVariationalGridSteps = 2000;
+VariationalGrid variational_grid(const Model& model, const ReferenceCycle& cycle, double phi0 = 0.0,
+                                 int steps = kVariationalGridSteps);
 
 // Monodromy for gains P, D (9-vector diagonals, zero on the HAT rows).
 Mat18 monodromy_affine(const VariationalGrid& grid, const Vec9& P, const Vec9& D);
@@ -27,6 +30,6 @@ Mat18 monodromy_affine(const VariationalGrid& grid, const Vec9& P, const Vec9& D
 // Largest multiplier modulus (unit one excluded) over a grid of (Pa, Pk, Ph), D the same on
 // every joint; values[(ia * nk + ik) * nh + ih]. Runs on `threads` threads (0: all cores).
 std::vector<double> max_multiplier_map(const VariationalGrid& grid, const std::vector<double>& Pa, const std::vector<double>& Pk,
-                                       const std::vector<double>& Ph, double D, int threads = 0);
+                                       const std::vector<double>& Ph, double D = kPaperD, int threads = 0);
 
 }  // namespace flexgait

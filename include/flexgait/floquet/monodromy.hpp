@@ -68,7 +68,7 @@ MonodromyResult monodromy_variational(const Model& model, const Law& law, const 
   MonodromyResult res;
   SimulationOptions no_falls;
   no_falls.fall.enabled = false;
-  detail::CvodeData<Law> data{&model, &law, &no_falls, {}};
+  detail::CvodeData<Law> data{&model, &law, &no_falls, {}, 0, nullptr};
   detail::CvodeSession cv;
   cv.state() = x0;
   void* mem = cv.mem();

@@ -1,5 +1,5 @@
-// A provisional reference for exercising the gait machinery before flexgait has its default
-// walking gait (the default-gait issue): rhythmic knee bends with both feet planted.
+// A provisional reference for exercising the gait machinery, older than flexgait's default
+// walking gait: rhythmic knee bends with both feet planted (the smooth, fast case of the tests).
 #pragma once
 
 #include "flexgait/gait/joint_reference.hpp"

@@ -155,7 +155,7 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
   res.x.reserve(samples.size());
   const std::vector<double> stops = detail::stop_times(switching_times(law, t0, t1), t0, t1);
 
-  detail::CvodeData<Law> data{&model, &law, &opt, {}};
+  detail::CvodeData<Law> data{&model, &law, &opt, {}, 0, nullptr};
   detail::CvodeSession cv;
   cv.state() = x0;
   void* mem = cv.mem();

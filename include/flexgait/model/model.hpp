@@ -23,7 +23,6 @@ class Model {
   double C_hat_, D_hat_hat_;   // hip offset l0 times the two legs' mass (and l0^2 times it)
   double C_[3], D_[3][3], D_hat_[3];
   double I_hat_, I_[3];
-  double seg_len_[2];          // L3, L2 (hip->knee, knee->ankle)
   // Foot: psi_foot = phi_foot + foot_com_angle_ is the direction of the ankle-toe line
   // (phi_foot = sole angle, 0 = sole perpendicular to the shank at neutral ankle).
   double foot_com_angle_;
