@@ -35,6 +35,7 @@ add_library(flexgait
   src/affine.cpp
   src/floquet.cpp
   src/fourier.cpp
+  src/intermittent.cpp
   src/joint_reference.cpp
   src/model.cpp
   src/monodromy.cpp
@@ -91,7 +92,7 @@ endif()
 if(FLEXGAIT_BUILD_PYTHON)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_core MODULE python/src/bindings.cpp python/src/bind_gait.cpp python/src/bind_options.cpp)
+  pybind11_add_module(_core MODULE python/src/bindings.cpp python/src/bind_gait.cpp python/src/bind_options.cpp python/src/bind_intermittent.cpp)
   target_link_libraries(_core PRIVATE flexgait::flexgait)
   install(TARGETS _core LIBRARY DESTINATION flexgait)
 endif()

@@ -16,6 +16,7 @@ VariationalGrid variational_grid(const Model& model, const ReferenceCycle& cycle
   VariationalGrid g;
   g.t0 = 0.0;
   g.period = cycle.period;
+  g.phi0 = phi0;
   g.steps = steps;
   g.D0.resize(steps + 1);
   g.J_inv.resize(steps + 1);

@@ -8,6 +8,7 @@
 #include "flexgait/floquet/analysis.hpp"
 #include "flexgait/floquet/monodromy.hpp"
 #include "flexgait/gait/constraint_model.hpp"
+#include "flexgait/intermittent/intermittent.hpp"
 #include "flexgait/gait/fourier.hpp"
 #include "flexgait/gait/joint_reference.hpp"
 #include "flexgait/gait/periodic_orbit.hpp"

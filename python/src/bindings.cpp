@@ -266,6 +266,7 @@ PYBIND11_MODULE(_core, mod) {
       .def_readonly("n_jacobian", &SimulationResult::n_jacobian)
       .def_readonly("n_error_test_failures", &SimulationResult::n_error_test_failures)
       .def_readonly("n_nonlinear_iterations", &SimulationResult::n_nonlinear_iterations)
+      .def_readonly("n_switches", &SimulationResult::n_switches, "switching times of the law landed on")
       .def_readonly("wall_time", &SimulationResult::wall_time)
       .def_property_readonly("success", &SimulationResult::success);
 
@@ -289,6 +290,7 @@ PYBIND11_MODULE(_core, mod) {
   }, py::arg("jacobian"), py::arg("mass_matrix"));
   py::class_<VariationalGrid>(mod, "VariationalGrid")
       .def_readonly("period", &VariationalGrid::period)
+      .def_readonly("phi0", &VariationalGrid::phi0)
       .def_readonly("steps", &VariationalGrid::steps);
   mod.def("variational_grid", [](const Model& m, const ReferenceCycle& c, double phi0, int steps) {
     py::gil_scoped_release release;
@@ -335,4 +337,5 @@ PYBIND11_MODULE(_core, mod) {
   mod.attr("VARIATIONAL_GRID_STEPS") = kVariationalGridSteps;
   bind_options(mod);
   bind_gait(mod);
+  bind_intermittent(mod);
 }

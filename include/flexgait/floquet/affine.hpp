@@ -13,6 +13,7 @@ namespace flexgait {
 
 struct VariationalGrid {
   double t0 = 0.0, period = 0.0;
+  double phi0 = 0.0;         // phase of x_r at t0
   int steps = 0;             // even; the coarse pass uses every other point
   std::vector<Mat18> D0;     // df/dx at zero gains, at t0 + k period / steps
   std::vector<Mat9> J_inv;   // inverse mass matrix along x_r

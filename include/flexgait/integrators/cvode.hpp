@@ -274,6 +274,7 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
       t = stops[stop];
       if (++stop < stops.size()) {
         // The torque law is discontinuous here: restart the multistep history from this state.
+        ++res.n_switches;
         add_counters();
         detail::check_cv(CVodeReInit(mem, t, cv.y()), "CVodeReInit");
         detail::check_cv(CVodeSetStopTime(mem, stops[stop]), "CVodeSetStopTime");

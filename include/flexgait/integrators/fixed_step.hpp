@@ -113,6 +113,7 @@ SimulationResult integrate_fixed_step(const Model& model, const Law& law, const 
     f = f_new;
     t = t_new;
     if (landing) {
+      if (at_switch) ++res.n_switches;
       ++stop;
       seg_start = t;
       seg_steps = 0;

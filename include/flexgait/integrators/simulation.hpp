@@ -125,6 +125,7 @@ struct SimulationResult {
   long n_jacobian = 0;     // evaluations of df/dx
   long n_error_test_failures = 0;
   long n_nonlinear_iterations = 0;
+  long n_switches = 0;     // switching times of the law landed on (and, CVODE, restarted at)
   double wall_time = 0.0;  // s
   bool success() const { return status == Status::kSuccess; }
 };

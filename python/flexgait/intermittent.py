@@ -1,0 +1,172 @@
+"""Intermittent control (paper §5): a PD feedback that acts for w seconds from phase phi_on and
+again from phi_on + 1/2 (once per step, eq. 5.5), on top of U_ff + continuous PD (eq. 2.6-2.7).
+
+- SMC (eq. 5.1-5.4) steers the state to the stable manifold of the (unstable) reference cycle:
+  the target is x_r plus the current error with its unstable Floquet modes removed.
+- LCC (eq. 5.6) steers it to the cycle itself.
+
+Both are ordinary torque laws (flexgait.simulate, flexgait.floquet.monodromy, rhs, rhs_jacobian).
+Beyond the paper, ``linear_monodromy`` gives the monodromy of the intermittently controlled cycle
+linearised about x_r, which predicts the simulations' verdict in milliseconds.
+
+Gains: a number, (ankle, knee, hip) or a 9-vector diagonal (zero on the HAT rows); P in N m/rad,
+D in N m s/rad; phi_on in cycles of the desired trajectory's phase, w in seconds.
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _core
+from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, IntermittentLaw, TrackingLaw
+
+_trapezoid = getattr(np, "trapezoid", None) or getattr(np, "trapz")  # renamed in NumPy 2
+
+__all__ = ["SMC", "LCC", "IntermittentLaw", "linear_monodromy", "IntermittentRun", "run", "WindowMap", "window_map",
+           "PAPER_SETTINGS"]
+
+# The paper's settings of figures 8-11: P+ = 500, D+ = 10 on every joint, onset right after heel
+# contact, windows of 0.10 s.
+PAPER_SETTINGS = {"P_plus": 500.0, "D_plus": 10.0, "phi_on": 0.003, "w": 0.10}
+
+
+def SMC(model, cycle, P, D, P_plus, D_plus, phi_on: float, w: float, basis: str = "onset", phi0: float = 0.0,
+        sub_windows: int = 8, steps: int = VARIATIONAL_GRID_STEPS) -> IntermittentLaw:
+    """The stable-manifold controller. ``basis="onset"``: the paper's Floquet basis frozen at the
+    window's onset phase for the whole window (eq. 5.1); ``"phase"``: the basis at the phase of
+    each of ``sub_windows`` pieces of the window (the eigenvectors jump at heel contact and
+    toe-off, figure 5, and a window of 0.1 s straddles them). The projectors come from the
+    continuous-PD cycle's monodromy (fast path, ``steps`` grid steps) at those phases; a cycle
+    with no unstable mode there is refused (ValueError)."""
+    base = TrackingLaw(model, cycle, P, D, phi0)
+    return _core.smc(model, base, P_plus, D_plus, phi_on, w, basis, sub_windows, steps)
+
+
+def LCC(model, cycle, P, D, P_plus, D_plus, phi_on: float, w: float, phi0: float = 0.0) -> IntermittentLaw:
+    """The limit-cycle controller: in the windows, P + P+ and D + D+ toward x_r (eq. 5.6)."""
+    return _core.lcc(TrackingLaw(model, cycle, P, D, phi0), P_plus, D_plus, phi_on, w)
+
+
+def linear_monodromy(model, cycle, law: IntermittentLaw, method: str = "fast", grid=None, **monodromy_options):
+    """Floquet analysis of the intermittently controlled cycle linearised about x_r: the product
+    of the on- and off-window transition matrices. ``method="fast"``: the gain-affine grid
+    (``grid``, or one built along the law's phase) split at the switching times; ``"variational"``:
+    CVODES sensitivities through the switched law. Returns a flexgait.floquet.FloquetAnalysis."""
+    from .floquet import FloquetAnalysis, monodromy
+
+    if method == "fast":
+        grid = grid if grid is not None else _core.variational_grid(model, cycle, law.base.phi0, VARIATIONAL_GRID_STEPS)
+        return FloquetAnalysis(_core.monodromy_intermittent(grid, law), law.base.P, law.base.D, law.base.phi0)
+    if method != "variational":
+        raise ValueError(f"method must be 'fast' or 'variational', got {method!r}")
+    x0 = cycle.state(0.0, law.base.phi0)
+    Phi, info = monodromy(model, law, x0, 0.0, cycle.period, "variational", **monodromy_options)
+    return FloquetAnalysis(Phi, law.base.P, law.base.D, law.base.phi0, info)
+
+
+@dataclass
+class IntermittentRun:
+    """A run from the paper's start (theta + 0.001 rad on x_r(0; phi0)) for ``cycles`` cycles.
+
+    ``n_fall``: cycles completed before the fall, ``cycles`` if it walks on (the paper's N_fall);
+    ``dist``: (1/T) int ||x - x_r|| dt over the last cycle, x excluded (the translation settles
+    anywhere), NaN if it fell; ``effort``: int ||U_fb + U_int||^2 dt over the last cycle
+    (N^2 m^2 s); ``power``: mean absolute joint power over it, (1/T) int sum |U_j qdot_j| dt (W)."""
+
+    result: object
+    cycles: int
+    n_fall: int
+    dist: float
+    effort: float
+    power: float
+
+    @property
+    def survived(self) -> bool:
+        return self.n_fall >= self.cycles
+
+
+def run(model, cycle, law, cycles: int = 100, method: str = "cvode", perturbation=None, samples_per_cycle: int = 200,
+        **simulate_options) -> IntermittentRun:
+    """Simulates ``law`` (any torque law following ``cycle``) from x_r(0; phi0) + perturbation
+    (default theta + 0.001 rad, the paper's) and measures the last cycle."""
+    from . import simulate
+
+    if not (isinstance(cycles, (int, np.integer)) and not isinstance(cycles, bool) and cycles >= 1):
+        raise ValueError(f"cycles must be an integer >= 1, got {cycles!r}")
+    phi0 = float(getattr(law, "phi0", None) if hasattr(law, "phi0") else law.base.phi0)
+    T = cycle.period
+    x0 = cycle.state(0.0, phi0)
+    if perturbation is None:
+        x0[0] += 0.001
+    else:
+        x0 = x0 + np.asarray(perturbation, float)
+    t_eval = np.linspace((cycles - 1) * T, cycles * T, samples_per_cycle + 1)
+    r = simulate(model, x0, (0.0, cycles * T), law, method, t_eval=t_eval, **simulate_options)
+    if r.status != "success":
+        if r.status != "fall":
+            raise RuntimeError(f"intermittent run: {r.message}")
+        return IntermittentRun(r, cycles, int(np.floor(r.t_final / T)), float("nan"), float("nan"), float("nan"))
+    err = r.x - cycle.state(r.t, phi0)
+    err[:, 1] = 0.0
+    dist = float(_trapezoid(np.linalg.norm(err, axis=1), r.t) / T)
+    U = np.array([_core.torque(law, x, t) for x, t in zip(r.x, r.t)])
+    uff = cycle.feedforward(model, r.t + T * phi0)
+    fb = (U - uff)[:, 3:]
+    effort = float(_trapezoid((fb ** 2).sum(axis=1), r.t))
+    power = float(_trapezoid(np.abs(U[:, 3:] * r.x[:, 12:]).sum(axis=1), r.t) / T)
+    return IntermittentRun(r, cycles, cycles, dist, effort, power)
+
+
+@dataclass
+class WindowMap:
+    """N_fall / cycles over (phi_on, w) for each controller (figure 10), with the linear
+    prediction (max multiplier of the linearised controlled cycle) in the same layout."""
+
+    phi_on: np.ndarray
+    w: np.ndarray
+    ratio: dict = field(default_factory=dict)        # controller -> (len(phi_on), len(w))
+    predicted: dict = field(default_factory=dict)    # controller -> max multiplier, same shape
+    settings: dict = field(default_factory=dict)
+
+    def min_stabilizing_w(self, controller: str) -> float:
+        """The smallest w (s) at which some phi_on survives every cycle (NaN if none)."""
+        ok = np.where((self.ratio[controller] >= 1.0).any(axis=0))[0]
+        return float(self.w[ok[0]]) if len(ok) else float("nan")
+
+
+def window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=("SMC", "LCC"), cycles: int = 100,
+               P_plus=PAPER_SETTINGS["P_plus"], D_plus=PAPER_SETTINGS["D_plus"], basis: str = "onset",
+               method: str = "cvode", workers: int = 2, predict: bool = True) -> WindowMap:
+    """Figure 10: for each (phi_on, w) and controller, one run of ``cycles`` cycles from the
+    paper's single perturbed start (as the paper does), N_fall / cycles; runs in ``workers``
+    threads (the simulations release the GIL). Default grid: phi_on over the whole cycle (20),
+    w from 0.01 T to 0.15 T (20)."""
+    T = cycle.period
+    phi_on = np.linspace(0.0, 1.0, 20, endpoint=False) if phi_on is None else np.asarray(phi_on, float)
+    w = np.linspace(0.01 * T, 0.15 * T, 20) if w is None else np.asarray(w, float)
+    if phi_on.ndim != 1 or w.ndim != 1 or not len(phi_on) or not len(w):
+        raise ValueError("phi_on and w must be non-empty 1-D grids")
+    grid = _core.variational_grid(model, cycle, 0.0, VARIATIONAL_GRID_STEPS) if predict else None
+    out = WindowMap(phi_on, w, settings={"P": P, "D": D, "P_plus": P_plus, "D_plus": D_plus, "cycles": cycles,
+                                         "basis": basis, "method": method})
+    for name in controllers:
+        laws = [[_make(name, model, cycle, P, D, P_plus, D_plus, p, ww, basis) for ww in w] for p in phi_on]
+        flat = [law for row in laws for law in row]
+        with ThreadPoolExecutor(max_workers=max(1, int(workers))) as pool:
+            runs = list(pool.map(lambda law: run(model, cycle, law, cycles, method), flat))
+        out.ratio[name] = np.array([r.n_fall / cycles for r in runs]).reshape(len(phi_on), len(w))
+        if predict:
+            out.predicted[name] = np.array([linear_monodromy(model, cycle, law, grid=grid).max_multiplier
+                                            for law in flat]).reshape(len(phi_on), len(w))
+    return out
+
+
+def _make(name, model, cycle, P, D, P_plus, D_plus, phi_on, w, basis):
+    if name == "SMC":
+        return SMC(model, cycle, P, D, P_plus, D_plus, phi_on, w, basis)
+    if name == "LCC":
+        return LCC(model, cycle, P, D, P_plus, D_plus, phi_on, w)
+    raise ValueError(f"controller must be 'SMC' or 'LCC', got {name!r}")

@@ -1,0 +1,73 @@
+// Bindings of the intermittent controllers (SMC, LCC; paper §5) and the linearised monodromy
+// of the intermittently controlled cycle.
+#include "common.hpp"
+
+namespace flexgait_py {
+
+namespace {
+
+IntermittentBasis basis_arg(const std::string& b) {
+  if (b == "onset") return IntermittentBasis::kOnset;
+  if (b == "phase") return IntermittentBasis::kPhase;
+  throw py::value_error("basis must be 'onset' (the paper's eq. 5.1) or 'phase', got '" + b + "'");
+}
+
+}  // namespace
+
+void bind_intermittent(py::module_& mod) {
+  py::class_<IntermittentLaw>(mod, "IntermittentLaw",
+                              "U_ff + PD (TrackingLaw) + the intermittent U_int of eq. (5.5): build with smc() or lcc().")
+      .def_property_readonly("base", [](const IntermittentLaw& l) { return l.base; })
+      .def_readonly("P_plus", &IntermittentLaw::P_plus, "P+ diagonal [N m/rad]")
+      .def_readonly("D_plus", &IntermittentLaw::D_plus, "D+ diagonal [N m s/rad]")
+      .def_readonly("phi_on", &IntermittentLaw::phi_on, "onset phase of the first window [cycles]")
+      .def_readonly("w", &IntermittentLaw::w, "window length [s]")
+      .def_property_readonly("target", [](const IntermittentLaw& l) {
+        return std::string(l.target == IntermittentTarget::kStableManifold ? "stable_manifold" : "limit_cycle");
+      })
+      .def_property_readonly("basis", [](const IntermittentLaw& l) { return std::string(l.basis == IntermittentBasis::kOnset ? "onset" : "phase"); })
+      .def_readonly("sub_windows", &IntermittentLaw::sub_windows)
+      .def_readonly("projector", &IntermittentLaw::projector, "SMC: Pi_u of each piece, window 0 then window 1")
+      .def_readonly("n_unstable", &IntermittentLaw::n_unstable)
+      .def_readonly("max_multiplier", &IntermittentLaw::max_multiplier)
+      .def_property_readonly("period", &IntermittentLaw::period, "T [s]")
+      .def("switching_times", &IntermittentLaw::switching_times, py::arg("t0"), py::arg("t1"))
+      .def("in_window", [](const IntermittentLaw& l, const Array& t) {
+        const Array tt = t;
+        py::array_t<bool> out(tt.size());
+        for (py::ssize_t i = 0; i < tt.size(); ++i) {
+          int h = 0, piece = 0;
+          out.mutable_data()[i] = l.active() && l.locate(tt.data()[i], h, piece);
+        }
+        return out;
+      }, py::arg("t"), "whether U_int acts at each time t [s]");
+  mod.def("smc", [](const Model& m, const TrackingLaw& base, const py::object& P_plus, const py::object& D_plus, double phi_on, double w,
+                    const std::string& basis, int sub_windows, int steps) {
+    const Vec9 pp = gains_arg(P_plus, "P_plus"), dp = gains_arg(D_plus, "D_plus");
+    const IntermittentBasis b = basis_arg(basis);
+    py::gil_scoped_release release;
+    return smc(m, base, pp, dp, phi_on, w, b, sub_windows, steps);
+  }, py::arg("model"), py::arg("base"), py::arg("P_plus"), py::arg("D_plus"), py::arg("phi_on"), py::arg("w"),
+     py::arg("basis") = "onset", py::arg("sub_windows") = 8, py::arg("steps") = kVariationalGridSteps, py::keep_alive<0, 1>(),
+     py::keep_alive<0, 2>());
+  mod.def("lcc", [](const TrackingLaw& base, const py::object& P_plus, const py::object& D_plus, double phi_on, double w) {
+    return lcc(base, gains_arg(P_plus, "P_plus"), gains_arg(D_plus, "D_plus"), phi_on, w);
+  }, py::arg("base"), py::arg("P_plus"), py::arg("D_plus"), py::arg("phi_on"), py::arg("w"), py::keep_alive<0, 1>());
+  mod.def("unstable_projector", [](const Model& m, const TrackingLaw& base, double phase, int steps) {
+    int n = 0;
+    double mm = 0.0;
+    Mat18 Pi;
+    {
+      py::gil_scoped_release release;
+      Pi = unstable_projector(m, base, phase, steps, &n, &mm);
+    }
+    return py::make_tuple(Pi, n, mm);
+  }, py::arg("model"), py::arg("base"), py::arg("phase"), py::arg("steps") = kVariationalGridSteps);
+  mod.def("monodromy_intermittent", [](const VariationalGrid& g, const IntermittentLaw& law) {
+    py::gil_scoped_release release;
+    return monodromy_intermittent(g, law);
+  }, py::arg("grid"), py::arg("law"));
+  bind_law<IntermittentLaw>(mod);
+}
+
+}  // namespace flexgait_py
