@@ -73,8 +73,9 @@ class IntermittentRun:
 
     ``n_fall``: cycles completed before the fall, ``cycles`` if it walks on (the paper's N_fall);
     ``dist``: (1/T) int ||x - x_r|| dt over the last cycle, x excluded (the translation settles
-    anywhere), NaN if it fell; ``effort``: int ||U_fb + U_int||^2 dt over the last cycle
-    (N^2 m^2 s); ``power``: mean absolute joint power over it, (1/T) int sum |U_j qdot_j| dt (W)."""
+    anywhere), NaN if it fell; ``effort``: int ||U_fb + U_int||^2 dt per cycle over the run up
+    to its end or fall (N^2 m^2 s), the cost of rejecting the perturbation; ``power``: mean
+    absolute joint power over the same span, (1/T_run) int sum_j |U_j qdot_j| dt (W)."""
 
     result: object
     cycles: int
@@ -90,33 +91,37 @@ class IntermittentRun:
 
 def run(model, cycle, law, cycles: int = 100, method: str = "cvode", perturbation=None, samples_per_cycle: int = 200,
         **simulate_options) -> IntermittentRun:
-    """Simulates ``law`` (any torque law following ``cycle``) from x_r(0; phi0) + perturbation
-    (default theta + 0.001 rad, the paper's) and measures the last cycle."""
+    """Simulates ``law`` (any torque law following ``cycle``: TrackingLaw, SMC, LCC) from
+    x_r(0; phi0) + perturbation (default theta + 0.001 rad, the paper's) for ``cycles`` cycles,
+    sampled ``samples_per_cycle`` times a cycle, and measures it (IntermittentRun)."""
     from . import simulate
 
-    if not (isinstance(cycles, (int, np.integer)) and not isinstance(cycles, bool) and cycles >= 1):
-        raise ValueError(f"cycles must be an integer >= 1, got {cycles!r}")
-    phi0 = float(getattr(law, "phi0", None) if hasattr(law, "phi0") else law.base.phi0)
+    for name, v, low in (("cycles", cycles, 1), ("samples_per_cycle", samples_per_cycle, 2)):
+        if not (isinstance(v, (int, np.integer)) and not isinstance(v, bool) and v >= low):
+            raise ValueError(f"{name} must be an integer >= {low}, got {v!r}")
+    phi0 = float(law.phi0 if hasattr(law, "phi0") else law.base.phi0)
     T = cycle.period
     x0 = cycle.state(0.0, phi0)
     if perturbation is None:
         x0[0] += 0.001
     else:
         x0 = x0 + np.asarray(perturbation, float)
-    t_eval = np.linspace((cycles - 1) * T, cycles * T, samples_per_cycle + 1)
+    t_eval = np.linspace(0.0, cycles * T, cycles * samples_per_cycle + 1)
     r = simulate(model, x0, (0.0, cycles * T), law, method, t_eval=t_eval, **simulate_options)
-    if r.status != "success":
-        if r.status != "fall":
-            raise RuntimeError(f"intermittent run: {r.message}")
-        return IntermittentRun(r, cycles, int(np.floor(r.t_final / T)), float("nan"), float("nan"), float("nan"))
-    err = r.x - cycle.state(r.t, phi0)
+    if r.status not in ("success", "fall"):
+        raise RuntimeError(f"intermittent run: {r.message}")
+    t, x = r.t, r.x
+    U = np.array([_core.torque(law, xi, ti) for xi, ti in zip(x, t)])
+    fb = (U - cycle.feedforward(model, t + T * phi0))[:, 3:]
+    span = max(t[-1] - t[0], 1e-300) if len(t) > 1 else 1e-300
+    effort = float(_trapezoid((fb ** 2).sum(axis=1), t) / (span / T)) if len(t) > 1 else float("nan")
+    power = float(_trapezoid(np.abs(U[:, 3:] * x[:, 12:]).sum(axis=1), t) / span) if len(t) > 1 else float("nan")
+    if r.status == "fall":
+        return IntermittentRun(r, cycles, int(np.floor(r.t_final / T)), float("nan"), effort, power)
+    last = t >= (cycles - 1) * T - 1e-12
+    err = x[last] - cycle.state(t[last], phi0)
     err[:, 1] = 0.0
-    dist = float(_trapezoid(np.linalg.norm(err, axis=1), r.t) / T)
-    U = np.array([_core.torque(law, x, t) for x, t in zip(r.x, r.t)])
-    uff = cycle.feedforward(model, r.t + T * phi0)
-    fb = (U - uff)[:, 3:]
-    effort = float(_trapezoid((fb ** 2).sum(axis=1), r.t))
-    power = float(_trapezoid(np.abs(U[:, 3:] * r.x[:, 12:]).sum(axis=1), r.t) / T)
+    dist = float(_trapezoid(np.linalg.norm(err, axis=1), t[last]) / T)
     return IntermittentRun(r, cycles, cycles, dist, effort, power)
 
 

@@ -204,6 +204,17 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
     res.t.push_back(samples[k++]);
     res.x.push_back(x0);
   }
+  // At a stop: the torque law is discontinuous here, restart the multistep history from this
+  // state (the last stop is t1 itself).
+  auto land_on_stop = [&]() {
+    t = stops[stop];
+    if (++stop < stops.size()) {
+      ++res.n_switches;
+      add_counters();
+      detail::check_cv(CVodeReInit(mem, t, cv.y()), "CVodeReInit");
+      detail::check_cv(CVodeSetStopTime(mem, stops[stop]), "CVodeSetStopTime");
+    }
+  };
   int roots[detail::kContactRoots + kFallMargins];
   bool at_root = false;  // the last return was a root, at t
   int grazing_restarts = 0;
@@ -215,6 +226,17 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
     if (interrupted()) return finish(Status::kInterrupted, detail::interrupted_message());
     double tout = (k < samples.size() && samples[k] < stops[stop]) ? samples[k] : stops[stop];
     if (poll) tout = std::min(tout, t + kPollInterval);
+    if (tout - t <= 1e-12 * std::max(1.0, std::abs(t))) {
+      // A sample or switch within round-off of t (a sample grid through a switching time):
+      // closer than CVODE can step (CV_TOO_CLOSE); it is here.
+      if (tout < stops[stop]) {
+        res.t.push_back(samples[k++]);
+        res.x.push_back(x);
+      } else {
+        land_on_stop();
+      }
+      continue;
+    }
     realtype tret = t;
     const int flag = CVode(mem, tout, cv.y(), &tret, CV_NORMAL);
     if (data.exception) std::rethrow_exception(data.exception);
@@ -270,16 +292,7 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
       res.t.push_back(samples[k++]);
       res.x.push_back(x);
     }
-    if (t >= stops[stop]) {
-      t = stops[stop];
-      if (++stop < stops.size()) {
-        // The torque law is discontinuous here: restart the multistep history from this state.
-        ++res.n_switches;
-        add_counters();
-        detail::check_cv(CVodeReInit(mem, t, cv.y()), "CVodeReInit");
-        detail::check_cv(CVodeSetStopTime(mem, stops[stop]), "CVodeSetStopTime");
-      }
-    }
+    if (t >= stops[stop]) land_on_stop();
   }
   return finish(Status::kSuccess, "reached t_end");
 }
