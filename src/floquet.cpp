@@ -95,6 +95,7 @@ FloquetAnalysis analyze_monodromy(const Mat18& Phi) {
 }
 
 Vec18 floquet_coefficients(const FloquetAnalysis& a, const Vec18& x_err) {
+  detail::require_finite(x_err, "x_err", detail::state_name);
   // Oblique projection on each eigenvector with the left eigenvectors (bi-orthogonal to the
   // right ones), so each coefficient is well defined even where the full basis is nearly
   // singular (the many tiny multipliers of the stiff, damped modes).
@@ -126,6 +127,8 @@ Vec18 floquet_coefficients(const FloquetAnalysis& a, const Vec18& x_err) {
 }
 
 void impedance_split(const Mat18& D, const Mat9& J, Mat9& K_total, Mat9& B_total) {
+  detail::require_finite(D.reshaped(), "jacobian");
+  detail::require_finite(J.reshaped(), "mass_matrix");
   K_total = -J * D.bottomLeftCorner<9, 9>();
   B_total = -J * D.bottomRightCorner<9, 9>();
 }

@@ -1,5 +1,6 @@
 #include "flexgait/gait/joint_reference.hpp"
 
+#include "json_text.hpp"
 #include "text_file.hpp"
 
 #include <nlohmann/json.hpp>
@@ -57,12 +58,7 @@ void JointReference::validate() const {
 }
 
 JointReference gait_from_json(const std::string& text, const std::string& origin) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    bad(origin, std::string("not valid JSON: ") + e.what());
-  }
+  nlohmann::json j = detail::parse_json_strictly(text, origin);
   if (!j.is_object()) bad(origin, "expected a JSON object");
   static const std::set<std::string> top = {"flexgait_gait", "name", "source", "notes", "period", "angle_unit", "joints", "hat_start"};
   for (auto it = j.begin(); it != j.end(); ++it)
@@ -79,6 +75,10 @@ JointReference gait_from_json(const std::string& text, const std::string& origin
     else if (u == "deg") scale = M_PI / 180.0;
     else bad(origin, "'angle_unit' must be \"rad\" or \"deg\", got " + u.dump());
   }
+  for (const char* key : {"name", "source", "notes"})
+    if (j.contains(key) && !j[key].is_string()) bad(origin, std::string("'") + key + "' must be a string, got " + j[key].dump());
+  if (j.contains("flexgait_gait") && !j["flexgait_gait"].is_number())
+    bad(origin, "'flexgait_gait' (the format version) must be a number, got " + j["flexgait_gait"].dump());
   if (j.contains("name")) r.name = j["name"].get<std::string>();
   if (j.contains("source")) r.source = j["source"].get<std::string>();
   if (j.contains("hat_start")) {

@@ -1,11 +1,13 @@
 #include "flexgait/model/parameters.hpp"
 
+#include "json_text.hpp"
 #include "text_file.hpp"
 
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 
@@ -98,32 +100,31 @@ const std::vector<ParameterInfo>& parameter_info() {
   return info;
 }
 
-Parameters parameters_from_json(const std::string& json_text, const std::string& origin) {
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(json_text);
-  } catch (const nlohmann::json::parse_error& e) {
-    throw std::invalid_argument(origin + ": not valid JSON: " + e.what());
-  }
-  if (!j.is_object()) throw std::invalid_argument(origin + ": expected a JSON object of {parameter: number}");
+Parameters parameters_from_values(const std::vector<std::pair<std::string, double>>& values, const std::string& origin) {
   Parameters p;
-  for (auto it = j.begin(); it != j.end(); ++it) {
-    const Entry* entry = nullptr;
-    try {
-      entry = &find(it.key());
-    } catch (const std::invalid_argument& e) {
-      throw std::invalid_argument(origin + ": " + e.what());
-    }
-    if (!it.value().is_number())
-      throw std::invalid_argument(origin + ": parameter '" + it.key() + "' must be a number, got " + it.value().dump());
-    p.*(entry->field) = it.value().get<double>();
-  }
+  std::set<std::string> seen;
   try {
+    for (const auto& [key, value] : values) {
+      if (!seen.insert(key).second) throw std::invalid_argument("parameter '" + key + "' is given twice");
+      p.*(find(key).field) = value;
+    }
     p.validate();
   } catch (const std::invalid_argument& e) {
     throw std::invalid_argument(origin + ": " + e.what());
   }
   return p;
+}
+
+Parameters parameters_from_json(const std::string& json_text, const std::string& origin) {
+  const nlohmann::json j = detail::parse_json_strictly(json_text, origin);
+  if (!j.is_object()) throw std::invalid_argument(origin + ": expected a JSON object of {parameter: number}");
+  std::vector<std::pair<std::string, double>> values;
+  for (auto it = j.begin(); it != j.end(); ++it) {
+    if (!it.value().is_number())
+      throw std::invalid_argument(origin + ": parameter '" + it.key() + "' must be a number, got " + it.value().dump());
+    values.emplace_back(it.key(), it.value().get<double>());
+  }
+  return parameters_from_values(values, origin);
 }
 
 Parameters load_parameters(const std::string& path) {

@@ -39,13 +39,15 @@ Eigen::Matrix<double, 6, 1> default_hat_guess(const Model& model, const JointRef
   Vec9 q = Vec9::Zero(), qd = q, qdd = q;
   ref.evaluate(0.0, q, qd, qdd);
   Eigen::Matrix<double, 6, 1> guess;
-  guess << 0, 0, standing_state(model, q)(kY), 0, speed, 0;
+  guess << 0, 0, standing_height(model, q), 0, speed, 0;
   return guess;
 }
 
 PeriodicOrbit find_periodic_orbit(const Model& model, const JointReference& ref, const Eigen::Matrix<double, 6, 1>& hat_guess,
                                   const OrbitOptions& opt) {
   ref.validate();
+  opt.validate();
+  detail::require_finite(hat_guess, "hat_guess");
   PeriodicOrbit orbit;
   Vec18 x = on_reference(ref, hat_guess);
   auto period_map = [&](const Vec18& xs, Vec18& out) {

@@ -9,7 +9,7 @@ namespace flexgait {
 ReferenceCycle make_reference_cycle(const Model& model, const JointReference& ref, const PeriodicOrbit& orbit, int samples,
                                     const OrbitOptions& opt) {
   if (!orbit.converged) throw std::invalid_argument("make_reference_cycle: the periodic orbit did not converge: " + orbit.message);
-  if (samples < 16) throw std::invalid_argument("make_reference_cycle: samples must be >= 16");
+  detail::require_table_samples(samples);
   const double T = ref.period;
   const ConstraintModelLaw law(model, ref);
   // Knots and the midpoints between them in one run.

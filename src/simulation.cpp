@@ -44,14 +44,8 @@ void validate_simulation(const Vec18& x0, double t0, double t1, const Simulation
     fail(s.str());
   }
   if (opt.method == Method::kCVODE) {
-    if (!(std::isfinite(opt.rtol) && opt.rtol > 0.0)) {
-      s << "rtol must be finite and > 0, got " << opt.rtol;
-      fail(s.str());
-    }
-    if (!(std::isfinite(opt.atol) && opt.atol > 0.0)) {
-      s << "atol must be finite and > 0, got " << opt.atol;
-      fail(s.str());
-    }
+    require_positive(opt.rtol, "rtol");
+    require_positive(opt.atol, "atol");
     if (!(std::isfinite(opt.max_step) && opt.max_step >= 0.0)) fail("max_step must be finite and >= 0");
   }
   if (opt.max_steps < 0) fail("max_steps must be >= 0");

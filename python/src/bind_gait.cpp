@@ -90,7 +90,7 @@ void bind_gait(py::module_& mod) {
           [](JointReference& r, const py::object& v) {
             r.hat_start.clear();
             if (v.is_none()) return;
-            const Eigen::Matrix<double, 6, 1> h = vec<6>(py::cast<Array>(v), "hat_start");
+            const Eigen::Matrix<double, 6, 1> h = vec<6>(array_arg(v, "hat_start"), "hat_start");
             detail::require_finite(h, "hat_start");
             r.hat_start.assign(h.data(), h.data() + 6);
           },
@@ -102,7 +102,9 @@ void bind_gait(py::module_& mod) {
       .def("to_json", &gait_to_json)
       .def("save", [](const JointReference& r, const std::string& path) { save_gait(path, r); }, py::arg("path"))
       .def_static("from_json_text", &gait_from_json, py::arg("text"), py::arg("origin") = "<string>")
-      .def_static("load", &load_gait, py::arg("path"));
+      .def_static("load", &load_gait, py::arg("path"))
+      .def(py::pickle([](const JointReference& r) { return gait_to_json(r); },
+                      [](const std::string& s) { return gait_from_json(s, "<pickle>"); }));
   mod.def("knee_bend_reference", &knee_bend_reference, py::arg("model"), py::arg("period") = 1.135,
           py::arg("mean_knee") = 0.35, py::arg("amplitude") = 0.15, py::arg("order") = 8);
 
@@ -111,6 +113,7 @@ void bind_gait(py::module_& mod) {
              ConstraintModelLaw law(m, r);
              law.kp = kp;
              law.kd = kd;
+             law.validate();
              return law;
            }),
            py::arg("model"), py::arg("reference"), py::arg("kp") = 1e4, py::arg("kd") = 200.0, py::keep_alive<1, 2>(),
@@ -127,7 +130,10 @@ void bind_gait(py::module_& mod) {
              o.rtol = rtol;
              o.atol = atol;
              o.fd_step = fd_step;
+             if (!fall.is_none() && !py::isinstance<FallCriteria>(fall))
+               throw py::type_error("fall must be a FallCriteria or None, got " + type_name(fall));
              if (!fall.is_none()) o.fall = py::cast<FallCriteria>(fall);
+             o.validate();
              return o;
            }),
            py::arg("transient_cycles") = 10, py::arg("max_newton_iterations") = 20, py::arg("tolerance") = 1e-10,
@@ -169,13 +175,45 @@ void bind_gait(py::module_& mod) {
         return eval_many(t, 9, [&](double ti, Vec9& a, Vec9& b, Vec9& d) { c.evaluate(ti, a, b, d); });
       }, py::arg("t"))
       .def("state", [](const ReferenceCycle& c, const Array& t, double phi0) {
-        const py::tuple r = eval_many(t, 9, [&](double ti, Vec9& a, Vec9& b, Vec9& d) { c.evaluate(ti + c.period * phi0, a, b, d); });
+        const py::tuple r = eval_many(t, 9, [&](double ti, Vec9& a, Vec9& b, Vec9&) {
+          const Vec18 x = c.state(ti, phi0);
+          a = x.head<9>();
+          b = x.tail<9>();
+        });
         return py::object(py::module_::import("numpy").attr("concatenate")(py::make_tuple(r[0], r[1]), -1));
       }, py::arg("t"), py::arg("phi0") = 0.0)
       .def("feedforward", [](const ReferenceCycle& c, const Model& m, const Array& t) {
         const py::tuple r = eval_many(t, 9, [&](double ti, Vec9& a, Vec9&, Vec9&) { a = feedforward(m, c, ti); });
         return py::object(r[0]);
-      }, py::arg("model"), py::arg("t"));
+      }, py::arg("model"), py::arg("t"))
+      .def(py::pickle(
+          [](const ReferenceCycle& c) {
+            auto table = [](const PeriodicTable& p) { return py::make_tuple(p.period, p.y, p.dy, p.ddy, p.dddy); };
+            return py::make_tuple(gait_to_json(c.joints), c.period, c.speed, c.x_start,
+                                  py::make_tuple(c.fit_residual[0], c.fit_residual[1], c.fit_residual[2]), table(c.theta),
+                                  table(c.y), table(c.x_wave));
+          },
+          [](const py::tuple& s) {
+            if (s.size() != 8) throw py::value_error("ReferenceCycle: bad pickle state");
+            ReferenceCycle c;
+            c.joints = gait_from_json(s[0].cast<std::string>(), "<pickle>");
+            c.period = s[1].cast<double>();
+            c.speed = s[2].cast<double>();
+            c.x_start = s[3].cast<double>();
+            const py::tuple res = s[4].cast<py::tuple>();
+            for (int k = 0; k < 3; ++k) c.fit_residual[k] = res[k].cast<double>();
+            PeriodicTable* tab[3] = {&c.theta, &c.y, &c.x_wave};
+            for (int k = 0; k < 3; ++k) {
+              const py::tuple t = s[5 + k].cast<py::tuple>();
+              tab[k]->period = t[0].cast<double>();
+              tab[k]->y = t[1].cast<std::vector<double>>();
+              tab[k]->dy = t[2].cast<std::vector<double>>();
+              tab[k]->ddy = t[3].cast<std::vector<double>>();
+              tab[k]->dddy = t[4].cast<std::vector<double>>();
+            }
+            c.validate();
+            return c;
+          }));
   mod.def("make_reference_cycle", [](const Model& m, const JointReference& r, const PeriodicOrbit& o, int samples,
                                      const OrbitOptions& opt) {
     py::gil_scoped_release release;
@@ -184,12 +222,7 @@ void bind_gait(py::module_& mod) {
 
   py::class_<TrackingLaw>(mod, "TrackingLaw")
       .def(py::init([](const Model& m, const ReferenceCycle& c, const py::object& P, const py::object& D, double phi0) {
-             TrackingLaw law(m, c, {}, {}, phi0);
-             law.P = gains_arg(P, "P");
-             law.D = gains_arg(D, "D");
-             if (law.P.head<3>().any() || law.D.head<3>().any())
-               throw py::value_error("TrackingLaw: the HAT is unactuated (eq. 2.7): the first three entries of P and D must be 0");
-             return law;
+             return TrackingLaw::from_diagonals(m, c, gains_arg(P, "P"), gains_arg(D, "D"), phi0);
            }),
            py::arg("model"), py::arg("cycle"), py::arg("P"), py::arg("D"), py::arg("phi0") = 0.0, py::keep_alive<1, 2>(),
            py::keep_alive<1, 3>())

@@ -7,9 +7,23 @@ namespace {
 
 Parameters parameters_from_kwargs(const Parameters& base, const py::kwargs& kw) {
   Parameters p = base;
-  for (auto item : kw) p.set(py::cast<std::string>(item.first), py::cast<double>(item.second));
+  for (auto item : kw) {
+    const std::string name = py::cast<std::string>(item.first);
+    p.get(name);  // an unknown name first (with the closest known one)
+    p.set(name, number_arg(item.second, name));
+  }
   p.validate();
   return p;
+}
+
+py::tuple event_state(const Event& e) { return py::make_tuple(e.t, static_cast<int>(e.kind), e.point, e.foot, e.cycle, e.detail); }
+
+Event event_from(const py::tuple& t) {
+  if (t.size() != 6) throw py::value_error("Event: bad pickle state");
+  const int kind = t[1].cast<int>();
+  if (kind < 0 || kind > static_cast<int>(EventKind::kFall)) throw py::value_error("Event: bad pickle state (kind)");
+  return Event{t[0].cast<double>(), static_cast<EventKind>(kind), t[2].cast<int>(), t[3].cast<int>(), t[4].cast<int>(),
+               t[5].cast<std::string>()};
 }
 
 
@@ -26,7 +40,6 @@ py::dict body_points_dict(const Model& m, const Array& q_in) {
     out.push_back(n == 0 ? new_array({2}) : new_array({n, 2}));
     ptr.push_back(out.back().mutable_data());
   }
-  for (py::ssize_t i = 0; i < rows; ++i) detail::require_finite(row<9>(q_in, i), "q", coordinate_name);
   {
     py::gil_scoped_release release;
     for (py::ssize_t i = 0; i < rows; ++i) {
@@ -61,16 +74,16 @@ PYBIND11_MODULE(_core, mod) {
   params.def(py::init([](const py::kwargs& kw) { return parameters_from_kwargs(Parameters{}, kw); }))
       .def("validate", &Parameters::validate)
       .def("get", &Parameters::get, py::arg("name"))
-      .def("set", &Parameters::set, py::arg("name"), py::arg("value"))
+      .def("set", [](Parameters& p, const std::string& name, const py::handle& v) {
+        p.get(name);  // an unknown name first (with the closest known one)
+        p.set(name, number_arg(v, name));
+      }, py::arg("name"), py::arg("value"))
       .def("replace", [](const Parameters& p, const py::kwargs& kw) { return parameters_from_kwargs(p, kw); })
       .def("to_json", &parameters_to_json)
       .def_static("from_json_text", &parameters_from_json, py::arg("text"), py::arg("origin") = "<string>")
       .def_static("load_json", &load_parameters, py::arg("path"))
-      .def("__eq__", [](const Parameters& a, const Parameters& b) {
-        for (const auto& i : parameter_info())
-          if (a.get(i.name) != b.get(i.name)) return false;
-        return true;
-      })
+      .def_static("from_values", &parameters_from_values, py::arg("values"), py::arg("origin") = "<values>")
+      .def("__eq__", [](const Parameters& a, const Parameters& b) { return a == b; })
       .def(py::pickle([](const Parameters& p) { return parameters_to_json(p); },
                       [](const std::string& s) { return parameters_from_json(s); }));
 #define FLEXGAIT_BIND_FIELD(name, def, unit, sym, rule, doc) \
@@ -121,15 +134,20 @@ PYBIND11_MODULE(_core, mod) {
   mod.def("center_of_mass", [](const Model& m, const Array& q) { return center_of_mass<double>(m, vec<9>(q, "q")); },
           py::arg("model"), py::arg("q"));
   mod.def("standing_state", [](const Model& m, const py::object& q) {
-    return standing_state(m, q.is_none() ? Vec9(Vec9::Zero()) : vec<9>(py::cast<Array>(q), "q"));
+    return standing_state(m, q.is_none() ? Vec9(Vec9::Zero()) : vec<9>(array_arg(q, "q"), "q"));
   }, py::arg("model"), py::arg("q") = py::none());
+  mod.def("standing_control", [](const Model& m, const Array& x, const py::object& P, const py::object& D) {
+    const Vec9 p = gains_arg(P, "P"), d = gains_arg(D, "D");
+    const JointGains gp{p(kAnkleLeft), p(kKneeLeft), p(kHipLeft)}, gd{d(kAnkleLeft), d(kKneeLeft), d(kHipLeft)};
+    if (gain_diagonal(gp) != p || gain_diagonal(gd) != d)
+      throw py::value_error("standing_control: P and D must be a number or (ankle, knee, hip), the same on both legs");
+    return standing_control(m, vec<18>(x, "x"), gp, gd);
+  }, py::arg("model"), py::arg("x"), py::arg("P") = 1500.0, py::arg("D") = 10.0);
   mod.def("body_points", &body_points_dict, py::arg("model"), py::arg("q"));
 
   mod.def("contact_points", [](const Model& m, const Array& q, const Array& w) {
     Eigen::Matrix<double, 4, 2> pos, vel;
     const Vec9 qv = vec<9>(q, "q"), wv = vec<9>(w, "omega");
-    detail::require_finite(qv, "q", coordinate_name);
-    detail::require_finite(wv, "omega", coordinate_name);
     contact_points<double>(m, qv, wv, pos, vel);
     return py::make_tuple(pos, vel);
   }, py::arg("model"), py::arg("q"), py::arg("omega"));
@@ -170,7 +188,7 @@ PYBIND11_MODULE(_core, mod) {
   mod.def("state_jacobian", [](const Model& m, const Array& x, const Array& U, const py::object& dU) {
     Mat9x18 dUdx = Mat9x18::Zero();
     if (!dU.is_none()) {
-      Array a = py::cast<Array>(dU);
+      Array a = array_arg(dU, "dU_dx");
       if (!(a.ndim() == 2 && a.shape(0) == 9 && a.shape(1) == 18))
         throw py::value_error("dU_dx must have shape (9, 18), got " + shape_of(a));
       dUdx = Eigen::Map<const Eigen::Matrix<double, 9, 18, Eigen::RowMajor>>(a.data());
@@ -185,10 +203,9 @@ PYBIND11_MODULE(_core, mod) {
              law.q_ref = vec<9>(q_ref, "q_ref");
              law.P = gains_arg(P, "P");
              law.D = gains_arg(D, "D");
-             if (!u_ff.is_none()) law.u_ff = vec<9>(py::cast<Array>(u_ff), "u_ff");
-             if (!omega_ref.is_none()) law.omega_ref = vec<9>(py::cast<Array>(omega_ref), "omega_ref");
-             for (const Vec9* v : {&law.q_ref, &law.P, &law.D, &law.u_ff, &law.omega_ref})
-               detail::require_finite(*v, "PDControl argument", coordinate_name);
+             if (!u_ff.is_none()) law.u_ff = vec<9>(array_arg(u_ff, "u_ff"), "u_ff");
+             if (!omega_ref.is_none()) law.omega_ref = vec<9>(array_arg(omega_ref, "omega_ref"), "omega_ref");
+             law.validate();
              return law;
            }),
            py::arg("q_ref"), py::arg("P"), py::arg("D"), py::arg("u_ff") = py::none(), py::arg("omega_ref") = py::none())
@@ -220,6 +237,7 @@ PYBIND11_MODULE(_core, mod) {
       });
 
   py::class_<Event>(mod, "Event")
+      .def(py::pickle([](const Event& e) { return event_state(e); }, [](const py::tuple& t) { return event_from(t); }))
       .def_readonly("t", &Event::t, "time [s]")
       .def_property_readonly("kind", [](const Event& e) { return std::string(event_kind_name(e.kind)); })
       .def_property_readonly("point", [](const Event& e) { return e.point < 0 ? py::object(py::none()) : py::object(py::str(contact_name(e.point))); })
@@ -262,7 +280,44 @@ PYBIND11_MODULE(_core, mod) {
       .def_readonly("n_error_test_failures", &SimulationResult::n_error_test_failures)
       .def_readonly("n_nonlinear_iterations", &SimulationResult::n_nonlinear_iterations)
       .def_readonly("wall_time", &SimulationResult::wall_time)
-      .def_property_readonly("success", &SimulationResult::success);
+      .def_property_readonly("success", &SimulationResult::success)
+      .def(py::pickle(
+          [](const SimulationResult& r) {
+            py::list events;
+            for (const Event& e : r.events) events.append(event_state(e));
+            Array x = new_array({static_cast<py::ssize_t>(r.x.size()), 18});
+            for (std::size_t i = 0; i < r.x.size(); ++i) Eigen::Map<Vec18>(x.mutable_data() + 18 * i) = r.x[i];
+            return py::make_tuple(r.t, x, events, r.t_final, r.x_final, static_cast<int>(r.status), r.message, r.fall_cycle,
+                                  py::make_tuple(r.n_steps, r.n_rhs, r.n_jacobian, r.n_error_test_failures,
+                                                 r.n_nonlinear_iterations),
+                                  r.wall_time);
+          },
+          [](const py::tuple& s) {
+            if (s.size() != 10) throw py::value_error("SimulationResult: bad pickle state");
+            SimulationResult r;
+            r.t = s[0].cast<std::vector<double>>();
+            const Array x = s[1].cast<Array>();
+            if (x.ndim() != 2 || x.shape(1) != 18 || static_cast<std::size_t>(x.shape(0)) != r.t.size())
+              throw py::value_error("SimulationResult: bad pickle state (x)");
+            for (py::ssize_t i = 0; i < x.shape(0); ++i) r.x.push_back(row<18>(x, i));
+            for (auto e : s[2].cast<py::list>()) r.events.push_back(event_from(e.cast<py::tuple>()));
+            r.t_final = s[3].cast<double>();
+            r.x_final = s[4].cast<Vec18>();
+            const int status = s[5].cast<int>();
+            if (status < 0 || status > static_cast<int>(Status::kSolverFailure))
+              throw py::value_error("SimulationResult: bad pickle state (status)");
+            r.status = static_cast<Status>(status);
+            r.message = s[6].cast<std::string>();
+            r.fall_cycle = s[7].cast<int>();
+            const py::tuple n = s[8].cast<py::tuple>();
+            r.n_steps = n[0].cast<long>();
+            r.n_rhs = n[1].cast<long>();
+            r.n_jacobian = n[2].cast<long>();
+            r.n_error_test_failures = n[3].cast<long>();
+            r.n_nonlinear_iterations = n[4].cast<long>();
+            r.wall_time = s[9].cast<double>();
+            return r;
+          }));
 
   py::class_<FloquetAnalysis>(mod, "FloquetAnalysis")
       .def_readonly("multipliers", &FloquetAnalysis::multipliers)
@@ -285,6 +340,8 @@ PYBIND11_MODULE(_core, mod) {
   py::class_<VariationalGrid>(mod, "VariationalGrid")
       .def_readonly("period", &VariationalGrid::period)
       .def_readonly("steps", &VariationalGrid::steps);
+  mod.def("_require_grid_steps", &require_grid_steps, py::arg("steps"));
+  mod.def("_require_table_samples", &detail::require_table_samples, py::arg("samples"));
   mod.def("variational_grid", [](const Model& m, const ReferenceCycle& c, double phi0, int steps) {
     py::gil_scoped_release release;
     return variational_grid(m, c, phi0, steps);
@@ -296,9 +353,6 @@ PYBIND11_MODULE(_core, mod) {
   }, py::arg("grid"), py::arg("P"), py::arg("D"));
   mod.def("max_multiplier_map", [](const VariationalGrid& g, std::vector<double> Pa, std::vector<double> Pk, std::vector<double> Ph,
                                    double D, int threads) {
-    for (const auto* v : {&Pa, &Pk, &Ph})
-      for (double x : *v)
-        if (!std::isfinite(x)) throw py::value_error("gain grids must be finite");
     std::vector<double> out;
     {
       py::gil_scoped_release release;

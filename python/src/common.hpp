@@ -51,12 +51,46 @@ template <int N> Eigen::Map<const Eigen::Matrix<double, N, 1>> row(const Array& 
 
 inline Array new_array(std::vector<py::ssize_t> shape) { return Array(shape); }
 
+inline std::string type_name(const py::handle& h) { return Py_TYPE(h.ptr())->tp_name; }
+
+inline bool is_number(const py::handle& v) {
+  if (PyBool_Check(v.ptr())) return false;
+  if (PyFloat_Check(v.ptr()) || PyLong_Check(v.ptr())) return true;
+  // Kept for the life of the process (no destructor after the interpreter is gone).
+  static const py::object* np_number = new py::object(py::module_::import("numpy").attr("number"));
+  static const py::object* np_complex = new py::object(py::module_::import("numpy").attr("complexfloating"));
+  return py::isinstance(v, *np_number) && !py::isinstance(v, *np_complex);
+}
+
+// A real number (int or float, not bool): TypeError "<name> must be a number, got <type>".
+inline double number_arg(const py::handle& v, const std::string& name) {
+  if (!is_number(v)) throw py::type_error(name + " must be a number, got " + type_name(v));
+  const double d = PyFloat_AsDouble(v.ptr());
+  if (d == -1.0 && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw py::value_error(name + " is beyond the range of a double");
+  }
+  return d;
+}
+
+// An array of numbers: TypeError "<name> must be an array of numbers, got <type>".
+inline Array array_arg(const py::handle& v, const std::string& name) {
+  if (v.is_none() || PyBool_Check(v.ptr()) || PyUnicode_Check(v.ptr()) || PyBytes_Check(v.ptr()))
+    throw py::type_error(name + " must be an array of numbers, got " + type_name(v));
+  try {
+    return py::cast<Array>(v);
+  } catch (const py::error_already_set&) {
+  } catch (const py::cast_error&) {
+  }
+  throw py::type_error(name + " must be an array of numbers, got " + type_name(v));
+}
+
 inline Vec9 gains_arg(const py::object& g, const char* name) {
-  if (py::isinstance<py::float_>(g) || py::isinstance<py::int_>(g)) {
-    const double v = py::cast<double>(g);
+  if (is_number(g)) {
+    const double v = number_arg(g, name);
     return gain_diagonal({v, v, v});
   }
-  Array a = py::cast<Array>(g);
+  Array a = array_arg(g, name);
   if (a.ndim() == 1 && a.shape(0) == 3) return gain_diagonal({a.at(0), a.at(1), a.at(2)});
   if (a.ndim() == 1 && a.shape(0) == 9) return vec<9>(a, name);
   throw py::value_error(std::string(name) + " must be a number, (ankle, knee, hip) or a 9-vector diagonal, got shape " + shape_of(a));
@@ -71,10 +105,12 @@ template <class Law> void bind_law(py::module_& mod) {
     else if (method == "rk4") o.method = Method::kRK4;
     else if (method == "cvode") o.method = Method::kCVODE;
     else throw py::value_error("method must be 'euler', 'rk4' or 'cvode', got '" + method + "'");
-    const auto span = py::cast<std::vector<double>>(t_span);
-    if (span.size() != 2) throw py::value_error("t_span must be (t_start, t_end)");
+    std::vector<double> span;
+    if (py::isinstance<py::sequence>(t_span) && !py::isinstance<py::str>(t_span))
+      for (auto v : t_span) span.push_back(number_arg(v, "t_span entry"));
+    if (span.size() != 2) throw py::value_error("t_span must be (t_start, t_end), got " + std::string(py::repr(t_span)));
     if (!t_eval.is_none()) {
-      Array te = py::cast<Array>(t_eval);
+      Array te = array_arg(t_eval, "t_eval");
       if (te.ndim() != 1) throw py::value_error("t_eval must be a 1-D array of times, got shape " + shape_of(te));
       o.t_eval.assign(te.data(), te.data() + te.shape(0));
     }
@@ -84,6 +120,8 @@ template <class Law> void bind_law(py::module_& mod) {
     o.sample_dt = sample_dt;
     o.max_steps = max_steps;
     o.max_step = max_step;
+    if (!fall.is_none() && !py::isinstance<FallCriteria>(fall))
+      throw py::type_error("fall must be a FallCriteria or None, got " + type_name(fall));
     if (!fall.is_none()) o.fall = py::cast<FallCriteria>(fall);
     o.cycle_period = cycle_period;
     o.phase0 = phase0;

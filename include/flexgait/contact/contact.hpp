@@ -94,7 +94,7 @@ void contact_forces_chain(const Model& model, const ChainState<S>& cs, Vector2<S
 template <class S, class Dq, class Dw>
 Eigen::Matrix<S, 4, 2> contact_forces(const Model& model, const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dw>& w) {
   detail::require_finite(q, "q", coordinate_name);
-  detail::require_finite(w, "omega", coordinate_name);
+  detail::require_finite(w, "omega", detail::rate_name);
   const ChainState<S> cs = chain_state<S>(model, q, w);
   Vector2<S> f[4];
   contact_forces_chain<S>(model, cs, f, nullptr);
@@ -107,6 +107,8 @@ Eigen::Matrix<S, 4, 2> contact_forces(const Model& model, const Eigen::MatrixBas
 template <class S, class Dq, class Dw>
 void contact_points(const Model& model, const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dw>& w,
                     Eigen::Matrix<S, 4, 2>& position, Eigen::Matrix<S, 4, 2>& velocity) {
+  detail::require_finite(q, "q", coordinate_name);
+  detail::require_finite(w, "omega", detail::rate_name);
   const ChainState<S> cs = chain_state<S>(model, q, w);
   const ContactKinematics<S> k = contact_kinematics(model, cs);
   for (int i = 0; i < 4; ++i) {
@@ -120,7 +122,7 @@ void contact_points(const Model& model, const Eigen::MatrixBase<Dq>& q, const Ei
 template <class S, class Dq, class Dw>
 Vector9<S> ground_reaction(const Model& model, const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dw>& w) {
   detail::require_finite(q, "q", coordinate_name);
-  detail::require_finite(w, "omega", coordinate_name);
+  detail::require_finite(w, "omega", detail::rate_name);
   const ChainState<S> cs = chain_state<S>(model, q, w);
   S wz[9];
   for (auto& v : wz) v = S(0.0);

@@ -15,8 +15,27 @@ struct TrackingLaw {
   double phi0 = 0.0;
   Vec9 P = Vec9::Zero(), D = Vec9::Zero();
 
+  // Throws std::invalid_argument for a non-finite phi0 or a gain that is not finite and >= 0.
   TrackingLaw(const Model& m, const ReferenceCycle& c, const JointGains& p, const JointGains& d, double phase0 = 0.0)
-      : model(&m), cycle(&c), phi0(phase0), P(gain_diagonal(p)), D(gain_diagonal(d)) {}
+      : model(&m), cycle(&c), phi0(phase0), P(gain_diagonal(p)), D(gain_diagonal(d)) {
+    validate();
+  }
+  // The same from the 9-vector diagonals; a non-zero HAT entry (0..2) is refused as well.
+  static TrackingLaw from_diagonals(const Model& m, const ReferenceCycle& c, const Vec9& p, const Vec9& d,
+                                    double phase0 = 0.0) {
+    detail::require_finite_value(phase0, "phi0");
+    TrackingLaw law(m, c, JointGains{}, JointGains{}, phase0);
+    law.P = p;
+    law.D = d;
+    law.validate();
+    return law;
+  }
+
+  void validate() const {
+    detail::require_finite_value(phi0, "phi0");
+    detail::require_gains(P, "P", true);
+    detail::require_gains(D, "D", true);
+  }
 
   template <class S, class Dx> Vector9<S> torque(const Eigen::MatrixBase<Dx>& x, double t) const {
     Vec9 q, qd, qdd;

@@ -18,14 +18,19 @@ struct VariationalGrid {
   std::vector<Mat9> J_inv;   // inverse mass matrix along x_r
 };
 
+// steps: even and >= 2 (std::invalid_argument otherwise).
+void require_grid_steps(int steps);
+
 // Grid along x_r(t; phi0) of `cycle`, `steps` intervals over one period.
 VariationalGrid variational_grid(const Model& model, const ReferenceCycle& cycle, double phi0 = 0.0, int steps = 2000);
 
-// Monodromy for gains P, D (9-vector diagonals, zero on the HAT rows).
+// Monodromy for gains P, D (9-vector diagonals, finite and >= 0, zero on the HAT rows).
 Mat18 monodromy_affine(const VariationalGrid& grid, const Vec9& P, const Vec9& D);
 
 // Largest multiplier modulus (unit one excluded) over a grid of (Pa, Pk, Ph), D the same on
-// every joint; values[(ia * nk + ik) * nh + ih]. Runs on `threads` threads (0: all cores).
+// every joint; values[(ia * nk + ik) * nh + ih]. Runs on `threads` threads (0: all cores); an
+// exception in any of them (e.g. a failed eigen-decomposition) reaches the caller. The axes must
+// be non-empty, their gains and D finite and >= 0.
 std::vector<double> max_multiplier_map(const VariationalGrid& grid, const std::vector<double>& Pa, const std::vector<double>& Pk,
                                        const std::vector<double>& Ph, double D, int threads = 0);
 

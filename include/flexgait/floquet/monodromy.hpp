@@ -15,6 +15,14 @@ struct MonodromyOptions {
   double atol = 1e-12;
   double fd_step = 1e-6;   // route (b): central-difference step
   long max_steps = 200000;
+
+  // Tolerances and fd_step finite and > 0, max_steps > 0: std::invalid_argument naming the field.
+  void validate() const {
+    detail::require_positive(rtol, "rtol");
+    detail::require_positive(atol, "atol");
+    detail::require_positive(fd_step, "fd_step");
+    if (max_steps <= 0) throw std::invalid_argument("max_steps must be > 0, got " + std::to_string(max_steps));
+  }
 };
 
 struct MonodromyResult {
@@ -28,6 +36,16 @@ struct MonodromyResult {
 };
 
 namespace detail {
+// The arguments of either route.
+template <class Law>
+void validate_monodromy(const Model& model, const Law& law, const Vec18& x0, double t0, double T, const MonodromyOptions& opt) {
+  require_finite(x0, "x0", state_name);
+  require_finite_value(t0, "t0");
+  if (!(std::isfinite(T) && T > 0)) throw std::invalid_argument("monodromy: period must be finite and > 0, got " + std::to_string(T));
+  require_same_model(model, law);
+  opt.validate();
+}
+
 template <class Law>
 int cvodes_sens_rhs(int ns, realtype t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySdot, void* user, N_Vector, N_Vector) {
   auto* d = static_cast<CvodeData<Law>*>(user);
@@ -45,8 +63,7 @@ int cvodes_sens_rhs(int ns, realtype t, N_Vector y, N_Vector, N_Vector* yS, N_Ve
 template <class Law>
 MonodromyResult monodromy_variational(const Model& model, const Law& law, const Vec18& x0, double t0, double T,
                                       const MonodromyOptions& opt = {}) {
-  detail::require_finite(x0, "x0", detail::state_name);
-  if (!(std::isfinite(T) && T > 0)) throw std::invalid_argument("monodromy: period must be finite and > 0");
+  detail::validate_monodromy(model, law, x0, t0, T, opt);
   const auto wall0 = std::chrono::steady_clock::now();
   MonodromyResult res;
   SimulationOptions no_falls;
@@ -90,6 +107,7 @@ MonodromyResult monodromy_variational(const Model& model, const Law& law, const 
 template <class Law>
 MonodromyResult monodromy_finite_difference(const Model& model, const Law& law, const Vec18& x0, double t0, double T,
                                             const MonodromyOptions& opt = {}) {
+  detail::validate_monodromy(model, law, x0, t0, T, opt);
   const auto wall0 = std::chrono::steady_clock::now();
   MonodromyResult res;
   FallCriteria no_falls;

@@ -23,6 +23,12 @@ struct ConstraintModelLaw {
 
   ConstraintModelLaw(const Model& m, const JointReference& r) : model(&m), reference(&r) {}
 
+  // kp, kd finite and >= 0 (std::invalid_argument naming them).
+  void validate() const {
+    detail::require_nonnegative(kp, "kp");
+    detail::require_nonnegative(kd, "kd");
+  }
+
   template <class S, class Dx> Vector9<S> torque(const Eigen::MatrixBase<Dx>& x, double t) const {
     Vec9 qr = Vec9::Zero(), qdr = Vec9::Zero(), qddr = Vec9::Zero();
     reference->evaluate(t, qr, qdr, qddr);

@@ -20,6 +20,7 @@ struct FourierSeries {
   // Value and first and second time derivatives at t; one sincos per call, the harmonics by
   // the angle-addition recurrence.
   void evaluate(double t, double& y, double& dy, double& ddy) const {
+    detail::require_finite_value(t, "t");
     const double w = 2.0 * M_PI / period;
     const double c1 = std::cos(w * t), s1 = std::sin(w * t);
     double ck = 1.0, sk = 0.0;

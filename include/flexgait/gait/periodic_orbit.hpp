@@ -17,6 +17,19 @@ struct OrbitOptions {
   double atol = 1e-13;
   double fd_step = 1e-6;       // central-difference step for the shooting Jacobian
   FallCriteria fall;
+
+  // std::invalid_argument naming the first field out of range.
+  void validate() const {
+    if (transient_cycles < 0) throw std::invalid_argument("transient_cycles must be >= 0, got " + std::to_string(transient_cycles));
+    if (max_newton_iterations < 0)
+      throw std::invalid_argument("max_newton_iterations must be >= 0, got " + std::to_string(max_newton_iterations));
+    detail::require_positive(tolerance, "tolerance");
+    detail::require_positive(rtol, "rtol");
+    detail::require_positive(atol, "atol");
+    detail::require_positive(fd_step, "fd_step");
+    detail::require_finite_value(fall.min_hat_height, "fall.min_hat_height");
+    detail::require_positive(fall.max_tilt, "fall.max_tilt");
+  }
 };
 
 struct PeriodicOrbit {

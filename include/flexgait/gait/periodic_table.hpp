@@ -8,6 +8,8 @@
 #pragma once
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace flexgait {
@@ -19,6 +21,8 @@ struct PeriodicTable {
   int size() const { return static_cast<int>(y.size()); }
 
   void evaluate(double t, double& v, double& d1, double& d2) const {
+    if (!std::isfinite(t) || y.empty())
+      throw std::invalid_argument(y.empty() ? "PeriodicTable: empty table" : "t must be finite, got " + std::to_string(t));
     const int n = size();
     const double h = period / n;
     double u = std::fmod(t, period);

@@ -18,6 +18,11 @@ struct ReferenceCycle {
   // Largest |table - orbit| of theta (rad), x, y (m), measured midway between the knots.
   double fit_residual[3] = {0, 0, 0};
 
+  // Throws std::invalid_argument naming what is inconsistent: the joints (JointReference::
+  // validate), a period that is not the joints', or a table that is empty, ragged, of another
+  // period or not finite.
+  void validate() const;
+
   // qbar, qbar', qbar'' at time t (eq. 2.3); x_r(t; phi0) uses t + T phi0.
   void evaluate(double t, Vec9& q, Vec9& qd, Vec9& qdd) const {
     joints.evaluate(t, q, qd, qdd);
@@ -30,6 +35,8 @@ struct ReferenceCycle {
 
   // x_r(t; phi0) = (qbar(t + T phi0), qbar'(t + T phi0)), eq. (2.12).
   Vec18 state(double t, double phi0 = 0.0) const {
+    detail::require_finite_value(t, "t");
+    detail::require_finite_value(phi0, "phi0");
     Vec9 q, qd, qdd;
     evaluate(t + period * phi0, q, qd, qdd);
     Vec18 x;
@@ -37,6 +44,38 @@ struct ReferenceCycle {
     return x;
   }
 };
+
+namespace detail {
+// The HAT table's knots per period: at least 16.
+inline void require_table_samples(int samples) {
+  if (samples < 16) throw std::invalid_argument("samples must be >= 16, got " + std::to_string(samples));
+}
+
+inline void check_table(const PeriodicTable& p, double period, const char* name) {
+  const std::string n = name;
+  if (p.y.empty()) throw std::invalid_argument("ReferenceCycle: table " + n + " is empty");
+  if (p.dy.size() != p.y.size() || p.ddy.size() != p.y.size() || p.dddy.size() != p.y.size())
+    throw std::invalid_argument("ReferenceCycle: table " + n + " has columns of different lengths");
+  if (p.period != period) throw std::invalid_argument("ReferenceCycle: table " + n + " has another period than the cycle");
+  for (const auto* col : {&p.y, &p.dy, &p.ddy, &p.dddy})
+    for (double v : *col)
+      if (!std::isfinite(v)) throw std::invalid_argument("ReferenceCycle: table " + n + " is not finite");
+}
+}  // namespace detail
+
+inline void ReferenceCycle::validate() const {
+  joints.validate();
+  detail::require_positive(period, "period");
+  if (period != joints.period) throw std::invalid_argument("ReferenceCycle: period differs from the joints' period");
+  detail::require_finite_value(speed, "speed");
+  detail::require_finite_value(x_start, "x_start");
+  for (double r : fit_residual) detail::require_finite_value(r, "fit_residual");
+  detail::check_table(theta, period, "theta");
+  detail::check_table(y, period, "y");
+  detail::check_table(x_wave, period, "x_wave");
+  if (y.size() != theta.size() || x_wave.size() != theta.size())
+    throw std::invalid_argument("ReferenceCycle: the tables have different numbers of knots");
+}
 
 // Samples the orbit at `samples` knots over one period (CVODE at the orbit's tolerances; the HAT
 // accelerations and jerks from the constraint model at each knot) and tabulates the HAT motion;

@@ -105,6 +105,7 @@ template <class Law>
 SimulationResult integrate_fixed_step(const Model& model, const Law& law, const Vec18& x0, double t0, double t1,
                                       const SimulationOptions& opt) {
   detail::validate_simulation(x0, t0, t1, opt);
+  detail::require_same_model(model, law);
   const auto wall0 = std::chrono::steady_clock::now();
   const bool rk4 = opt.method == Method::kRK4;
   SimulationResult res;

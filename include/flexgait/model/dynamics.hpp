@@ -187,7 +187,7 @@ template <class S, class Dq> Matrix9<S> mass_matrix(const Model& model, const Ei
 template <class S, class Dq, class Dw>
 Vector9<S> coriolis(const Model& model, const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dw>& w) {
   detail::require_finite(q, "q", coordinate_name);
-  detail::require_finite(w, "omega", coordinate_name);
+  detail::require_finite(w, "omega", detail::rate_name);
   const ChainState<S> cs = chain_state<S>(model, q, w);
   S bz[9];
   detail::chain_coriolis(model, cs, bz);
@@ -209,7 +209,7 @@ template <class S, class Dq, class Dw, class Du>
 Vector9<S> forward_dynamics(const Model& model, const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dw>& w,
                             const Eigen::MatrixBase<Du>& U) {
   detail::require_finite(q, "q", coordinate_name);
-  detail::require_finite(w, "omega", coordinate_name);
+  detail::require_finite(w, "omega", detail::rate_name);
   detail::require_finite(U, "U", coordinate_name);
   const ChainState<S> cs = chain_state<S>(model, q, w);
   S rhs[9], zdd[9];
@@ -223,7 +223,7 @@ template <class S, class Dq, class Dw, class Da>
 Vector9<S> inverse_dynamics(const Model& model, const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dw>& w,
                             const Eigen::MatrixBase<Da>& qdd) {
   detail::require_finite(q, "q", coordinate_name);
-  detail::require_finite(w, "omega", coordinate_name);
+  detail::require_finite(w, "omega", detail::rate_name);
   detail::require_finite(qdd, "qdd", coordinate_name);
   const ChainState<S> cs = chain_state<S>(model, q, w);
   S zdd[9], mz[9], rhs0[9];

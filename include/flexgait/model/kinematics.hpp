@@ -116,6 +116,7 @@ template <class S> struct BodyPoints {
 };
 
 template <class S, class Dq> BodyPoints<S> body_points(const Model& model, const Eigen::MatrixBase<Dq>& q) {
+  detail::require_finite(q, "q", coordinate_name);
   const auto& p = model.parameters();
   const Vector9<S> zero = Vector9<S>::Zero();
   const ChainState<S> cs = chain_state<S>(model, q, zero);

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace flexgait {
@@ -41,6 +42,15 @@ struct Parameters {
   FLEXGAIT_PARAMETER_LIST(FLEXGAIT_DECLARE_FIELD)
 #undef FLEXGAIT_DECLARE_FIELD
 
+  // Every field equal (bit for bit up to -0 == 0).
+  bool operator==(const Parameters& o) const {
+#define FLEXGAIT_EQUAL_FIELD(name, def, unit, sym, rule, doc) if (!(name == o.name)) return false;
+    FLEXGAIT_PARAMETER_LIST(FLEXGAIT_EQUAL_FIELD)
+#undef FLEXGAIT_EQUAL_FIELD
+    return true;
+  }
+  bool operator!=(const Parameters& o) const { return !(*this == o); }
+
   // Throws std::invalid_argument naming the first offending parameter.
   void validate() const;
 
@@ -65,6 +75,10 @@ const std::vector<ParameterInfo>& parameter_info();
 // Unknown keys, non-numbers and invalid values throw std::invalid_argument; a missing or
 // unreadable file throws std::runtime_error.
 Parameters parameters_from_json(const std::string& json_text, const std::string& origin = "<string>");
+// The same from (name, value) pairs (a TOML file read by Python, keyword arguments): unknown
+// names and invalid values throw std::invalid_argument prefixed by origin.
+Parameters parameters_from_values(const std::vector<std::pair<std::string, double>>& values,
+                                  const std::string& origin = "<values>");
 Parameters load_parameters(const std::string& path);
 std::string parameters_to_json(const Parameters& p);
 

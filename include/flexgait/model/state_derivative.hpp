@@ -54,12 +54,29 @@ Vector18<S> state_derivative(const Model& model, const Eigen::MatrixBase<Dx>& x,
   return detail::state_derivative_unchecked<S>(model, x, U);
 }
 
+namespace detail {
+template <class Law, class = void> struct law_has_model : std::false_type {};
+template <class Law>
+struct law_has_model<Law, std::void_t<decltype(std::declval<const Law&>().model)>> : std::true_type {};
+
+// A law that holds the model it was built for (TrackingLaw, ConstraintModelLaw) must be run on
+// that model, or on one with the same parameters.
+template <class Law> void require_same_model(const Model& model, const Law& law) {
+  if constexpr (law_has_model<Law>::value) {
+    if (law.model != &model && !(law.model->parameters() == model.parameters()))
+      throw std::invalid_argument("law was built for another model (different parameters) than the model argument");
+  }
+}
+}  // namespace detail
+
 // A torque law is any type with
 //   template <class S, class Dx> Vector9<S> torque(const Eigen::MatrixBase<Dx>& x, double t) const;
 // templated on the scalar so that its derivative in x enters the exact Jacobian.
 template <class S, class Law, class Dx>
 Vector18<S> rhs(const Model& model, const Law& law, const Eigen::MatrixBase<Dx>& x, double t) {
   detail::require_finite(x, "state x", detail::state_name);
+  detail::require_finite_value(t, "t");
+  detail::require_same_model(model, law);
   const Vector9<S> U = law.template torque<S>(x, t);
   detail::require_finite(U, "U (from the torque law)", coordinate_name);
   return detail::state_derivative_unchecked<S>(model, x, U);

@@ -83,6 +83,32 @@ inline const char* state_name(int i) {
                                 "dknee_right",    "dhip_right"};
   return (i >= 0 && i < kNx) ? names[i] : "?";
 }
+
+// Names of the entries of omega (the rates of q): "dtheta", "dx", ..., as in state_name.
+inline const char* rate_name(int i) { return (i >= 0 && i < kNq) ? state_name(i + kNq) : "?"; }
+
+// Scalar arguments: std::invalid_argument "<what> must be finite[ and > 0 | and >= 0], got <v>".
+inline void require_finite_value(double v, const char* what) {
+  if (!std::isfinite(v)) {
+    std::ostringstream s;
+    s << what << " must be finite, got " << v;
+    throw std::invalid_argument(s.str());
+  }
+}
+inline void require_positive(double v, const char* what) {
+  if (!(std::isfinite(v) && v > 0.0)) {
+    std::ostringstream s;
+    s << what << " must be finite and > 0, got " << v;
+    throw std::invalid_argument(s.str());
+  }
+}
+inline void require_nonnegative(double v, const char* what) {
+  if (!(std::isfinite(v) && v >= 0.0)) {
+    std::ostringstream s;
+    s << what << " must be finite and >= 0, got " << v;
+    throw std::invalid_argument(s.str());
+  }
+}
 }  // namespace detail
 
 }  // namespace flexgait
