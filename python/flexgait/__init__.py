@@ -32,7 +32,7 @@ __all__ = [
     "sundials_version", "load_parameters", "make_model", "mass_matrix", "coriolis", "gravity",
     "ground_reaction", "contact_forces", "contact_points", "forward_dynamics", "inverse_dynamics",
     "state_derivative", "state_jacobian", "rhs", "rhs_jacobian", "body_points", "center_of_mass",
-    "standing_state", "simulate", "FallCriteria", "Event", "SimulationResult",
+    "standing_state", "standing_control", "simulate", "FallCriteria", "Event", "SimulationResult",
 ]
 
 
@@ -46,23 +46,29 @@ def load_parameters(path: str | os.PathLike) -> Parameters:
     path = os.fspath(path)
     if not os.path.isfile(path):
         raise FileNotFoundError(f"parameter file not found: {path!r}")
-    if path.endswith(".toml"):
+    if path.lower().endswith(".toml"):
         import tomllib
 
         with open(path, "rb") as fh:
             try:
                 data = tomllib.load(fh)
-            except tomllib.TOMLDecodeError as err:
+            except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
                 raise ValueError(f"{path}: not valid TOML: {err}") from None
-        return Parameters.from_json_text(json.dumps(_flat_numbers(data, path)), path)
+        return Parameters.from_values(_toml_numbers(data, path), path)
     return Parameters.load_json(path)
 
 
-def _flat_numbers(data: Mapping[str, Any], origin: str) -> dict[str, Any]:
+def _toml_numbers(data: Mapping[str, Any], origin: str) -> list[tuple[str, float]]:
+    out = []
     for key, value in data.items():
-        if isinstance(value, Mapping):
-            raise ValueError(f"{origin}: parameter '{key}' must be a number, got a table")
-    return dict(data)
+        if isinstance(value, bool) or not isinstance(value, (int, float)):
+            kind = "a table" if isinstance(value, Mapping) else type(value).__name__
+            raise ValueError(f"{origin}: parameter '{key}' must be a number, got {kind}")
+        try:
+            out.append((key, float(value)))
+        except OverflowError:
+            raise ValueError(f"{origin}: parameter '{key}' is beyond the range of a double") from None
+    return out
 
 
 def _parameters_to_dict(self: Parameters) -> dict[str, float]:
@@ -175,9 +181,18 @@ def center_of_mass(model: Model, q) -> np.ndarray:
 
 
 def standing_state(model: Model, q=None) -> np.ndarray:
-    """Quiet standing: the posture of ``q`` (default upright, joints at 0) at the height where
-    the vertical contact forces carry the body weight, zero velocity. Shape (18,)."""
+    """Quiet standing, an equilibrium at rest, shape (18,): the joint angles and x of ``q``
+    (default: joints at 0), zero velocity, and the HAT tilt and height solved so that the ground
+    carries the body weight under the centre of mass (theta starts from q's and moves a few
+    mrad). Held by ``standing_control(model, x)``, f(x, t) = 0 up to round-off."""
     return _core.standing_state(model, q)
+
+
+def standing_control(model: Model, x, P=1500.0, D=10.0) -> PDControl:
+    """The PDControl that holds a standing state ``x`` (from standing_state) at rest: the
+    posture as target, gains P, D (a number or (ankle, knee, hip)) and the feed-forward
+    u_ff = K(q) + G(q, 0) on the joints (gravity and ground compensation)."""
+    return _core.standing_control(model, x, P, D)
 
 
 def simulate(model: Model, x0, t_span, law, method: str = "euler", *, t_eval=None, dt: float = 1e-5,

@@ -1,11 +1,26 @@
-"""What the report commands share: choosing the model and the reference, finding its orbit."""
+"""What the report commands share: the argument parser, choosing the model and the reference,
+checking the inputs before any computation, finding the orbit."""
 
 from __future__ import annotations
 
 import argparse
+import math
+import os
 import sys
 
-from . import gait, make_model
+from . import _core, gait, make_model
+
+
+class InputError(ValueError):
+    """A command-line input that cannot be used; the command prints it and exits with 2."""
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """argparse with one-line errors: ``error: ...`` to stderr and exit code 2."""
+
+    def error(self, message):  # noqa: D401 - argparse's hook
+        print(f"error: {message}", file=sys.stderr)
+        raise SystemExit(2)
 
 
 def add_reference_arguments(ap: argparse.ArgumentParser) -> None:
@@ -15,18 +30,68 @@ def add_reference_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--speed", type=float, default=0.0, help="initial forward speed of the orbit guess (m/s)")
 
 
-def reference_orbit(args):
-    """(model, reference, orbit) from the parsed arguments, or an exit code after printing why
-    not: 2 for bad input, 1 when the constraint model has no periodic orbit from the guess."""
+def check_writable_dir(path: str, option: str) -> None:
+    """Creates the folder ``path`` if needed; InputError naming ``option`` if it cannot be written."""
+    try:
+        os.makedirs(path, exist_ok=True)
+    except OSError as err:
+        raise InputError(f"{option}: cannot create the folder {path!r}: {err.strerror}") from None
+    if not os.access(path, os.W_OK | os.X_OK):
+        raise InputError(f"{option}: the folder {path!r} is not writable")
+
+
+def check_writable_file(path: str, option: str) -> None:
+    """InputError naming ``option`` unless a file can be written at ``path`` (not created here)."""
+    folder = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path):
+        raise InputError(f"{option}: {path!r} is a folder")
+    if not os.path.isdir(folder):
+        raise InputError(f"{option}: the folder of {path!r} does not exist")
+    if not os.access(folder, os.W_OK | os.X_OK) or (os.path.exists(path) and not os.access(path, os.W_OK)):
+        raise InputError(f"{option}: cannot write {path!r}")
+
+
+def check_file(path: str | None, option: str) -> None:
+    if path is not None and not os.path.isfile(path):
+        raise InputError(f"{option}: file not found: {path!r}")
+
+
+def check_reference_arguments(args) -> tuple:
+    """(model, reference) from the parsed arguments, after checking them; InputError if not."""
+    if not math.isfinite(args.speed):
+        raise InputError(f"--speed must be finite, got {args.speed}")
     try:
         model = make_model(args.parameters)
         ref = gait.gait_from_argument(model, args.gait)
-    except (ValueError, FileNotFoundError) as err:
+    except (ValueError, TypeError, FileNotFoundError) as err:
+        raise InputError(str(err)) from None
+    return model, ref
+
+
+def checked(check, *args, option: str):
+    """Runs one of the core's own checks (e.g. _core._require_grid_steps) on an option's value."""
+    try:
+        check(*args)
+    except ValueError as err:
+        raise InputError(f"{option}: {err}") from None
+
+
+def run(main_body, argv, ap: ArgumentParser) -> int:
+    """Parses, then runs main_body(args); an InputError becomes ``error: ...`` and exit code 2."""
+    args = ap.parse_args(argv)
+    try:
+        return main_body(args)
+    except InputError as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
+
+
+def reference_orbit(model, ref, args):
+    """The constraint model's orbit of ``ref``, or exit code 1 after printing why not."""
     print(f"reference: {ref.name or args.gait} (T = {ref.period} s)")
     orbit = gait.constraint_orbit(model, ref, speed=args.speed)
     if not orbit.converged:
         print(f"no periodic orbit of the constraint model: {orbit.message}")
         return 1
-    return model, ref, orbit
+    return orbit
+

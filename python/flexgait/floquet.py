@@ -70,6 +70,36 @@ def floquet(model, cycle, P, D=10.0, phi0: float = 0.0, method: str = "variation
     return Floquet(Phi, analyze_monodromy(Phi), np.asarray(law.P), np.asarray(law.D), phi0, info)
 
 
+def _vector(v, name: str, size: int | None = None) -> np.ndarray:
+    """v as a 1-D float array (a number: one entry); TypeError/ValueError naming ``name``. Its
+    values are checked where they are used."""
+    if v is None or isinstance(v, (str, bytes, bool)):
+        raise TypeError(f"{name} must be a number or a 1-D sequence of numbers, got {type(v).__name__}")
+    try:
+        a = np.atleast_1d(np.asarray(v, dtype=float))
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a number or a 1-D sequence of numbers, got {type(v).__name__}") from None
+    if a.ndim != 1:
+        raise ValueError(f"{name} must be 1-D, got shape {a.shape}")
+    if size is not None and a.shape != (size,):
+        raise ValueError(f"{name} must have {size} entries, got shape {a.shape}")
+    if a.size == 0:
+        raise ValueError(f"{name} must not be empty")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite, got {a}")
+    return a
+
+
+def _count(v, name: str, low: int, high: int | None = None) -> int:
+    """An int in [low, high]; TypeError/ValueError naming ``name``."""
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+        raise TypeError(f"{name} must be an int, got {type(v).__name__}")
+    if v < low or (high is not None and v > high):
+        bounds = f">= {low}" if high is None else f"in [{low}, {high}]"
+        raise ValueError(f"{name} must be {bounds}, got {v}")
+    return int(v)
+
+
 @dataclass
 class StabilityMap:
     """Maximum Floquet multiplier (unit one excluded) over a (Pa, Pk, Ph) grid (figure 3)."""
@@ -87,6 +117,10 @@ class StabilityMap:
 
     def most_stable(self) -> tuple[float, float, float, float]:
         """(Pa, Pk, Ph, max multiplier) of the smallest maximum multiplier on the grid."""
+        if np.size(self.max_multiplier) == 0:
+            raise ValueError("most_stable: the stability map is empty")
+        if not np.all(np.isfinite(self.max_multiplier)):
+            raise ValueError("most_stable: the stability map has non-finite values")
         i = np.unravel_index(np.argmin(self.max_multiplier), self.max_multiplier.shape)
         return float(self.Pa[i[0]]), float(self.Pk[i[1]]), float(self.Ph[i[2]]), float(self.max_multiplier[i])
 
@@ -104,8 +138,8 @@ def stability_map(model, cycle, Pa, Pk, Ph, D: float = 10.0, phi0: float = 0.0, 
                   threads: int = 0, grid: VariationalGrid | None = None) -> StabilityMap:
     """The maximum multiplier over the grid of gains (N m/rad), in parallel over the cores,
     by the gain-affine fast path (docs/floquet.md)."""
+    Pa, Pk, Ph = (_vector(v, name) for v, name in ((Pa, "Pa"), (Pk, "Pk"), (Ph, "Ph")))
     grid = grid or variational_grid(model, cycle, phi0, steps)
-    Pa, Pk, Ph = (np.asarray(v, float) for v in (Pa, Pk, Ph))
     values = _core.max_multiplier_map(grid, Pa, Pk, Ph, D, threads)
     return StabilityMap(Pa, Pk, Ph, values, D, phi0)
 
@@ -143,9 +177,9 @@ def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0
     tracked by continuity, with where stability is lost or regained (a complex pair through the
     unit circle: Neimark-Sacker; a real multiplier through +1: fold, through -1: flip) and where
     a complex pair collides into two real multipliers."""
+    p = np.linspace(0.0, 1500.0, 151) if p is None else _vector(p, "p")
+    start, direction = _vector(start, "start", 3), _vector(direction, "direction", 3)
     grid = grid or variational_grid(model, cycle, phi0, steps)
-    p = np.linspace(0.0, 1500.0, 151) if p is None else np.asarray(p, float)
-    start, direction = np.asarray(start, float), np.asarray(direction, float)
     gains = start[None, :] - p[:, None] * direction[None, :]
     rows, unit = [], None
     for g in gains:
@@ -202,6 +236,8 @@ def growth_along_cycle(model, cycle, P, D=10.0, pieces: int = 40, mode: int = 0,
     multiplier (unit one excluded; real part of a complex vector) through each piece's
     transition matrix (variational route): the pieces with the large factors are where the
     cycle loses (or gains) its stability, e.g. a heel strike."""
+    pieces = _count(pieces, "pieces", 1)
+    mode = _count(mode, "mode", 0, 16)
     law = _core.TrackingLaw(model, cycle, P, D, phi0)
     T = cycle.period
     f = floquet(model, cycle, P, D, phi0)
@@ -224,7 +260,8 @@ def growth_along_cycle(model, cycle, P, D=10.0, pieces: int = 40, mode: int = 0,
 def eigenvector_phase_scan(model, cycle, P, D=10.0, phases=None, n_modes: int = 3, steps: int = 2000):
     """Real Jordan basis vectors of the dominant (non-unit) multipliers against phi0 (figure 5):
     returns (phases, vectors (len(phases), n_modes, 18), multipliers at phi0 = 0)."""
-    phases = np.linspace(0.0, 1.0, 41, endpoint=False) if phases is None else np.asarray(phases, float)
+    phases = np.linspace(0.0, 1.0, 41, endpoint=False) if phases is None else _vector(phases, "phases")
+    n_modes = _count(n_modes, "n_modes", 1, 17)
     out, mult = [], None
     for ph in phases:
         grid = variational_grid(model, cycle, ph, steps)
@@ -247,13 +284,14 @@ def coefficient_traces(model, cycle, P, D=10.0, perturbation=None, cycles: int =
     §4), returns (t, c (len(t), 18), stroboscopic indices every T, the Floquet object)."""
     from . import simulate
 
-    fl = floquet(model, cycle, P, D)
-    law = _core.TrackingLaw(model, cycle, P, D, 0.0)
-    x0 = cycle.state(0.0)
+    cycles = _count(cycles, "cycles", 1)
     dx = np.zeros(18)
     dx[0] = 0.001
     if perturbation is not None:
-        dx = np.asarray(perturbation, float)
+        dx = _vector(perturbation, "perturbation", 18)
+    fl = floquet(model, cycle, P, D)
+    law = _core.TrackingLaw(model, cycle, P, D, 0.0)
+    x0 = cycle.state(0.0)
     T = cycle.period
     t_eval = np.linspace(0.0, cycles * T, cycles * 100 + 1)
     r = simulate(model, x0 + dx, (0.0, cycles * T), law, method, t_eval=t_eval)

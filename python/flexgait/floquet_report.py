@@ -10,28 +10,36 @@ With no gait file it uses flexgait's default walking gait (docs/default_gait.md)
 
 from __future__ import annotations
 
-import argparse
 import os
 import sys
 import time
 
 import numpy as np
 
-from . import floquet, gait, plots
-from ._cli import add_reference_arguments, reference_orbit
+from . import _core, floquet, gait, plots
+from ._cli import (ArgumentParser, InputError, add_reference_arguments, check_reference_arguments, check_writable_dir,
+                   checked, reference_orbit, run)
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m flexgait.floquet_report")
+    ap = ArgumentParser(prog="python -m flexgait.floquet_report")
     add_reference_arguments(ap)
     ap.add_argument("--grid", type=int, default=8, help="points per gain axis of the stability map (paper-like: 16)")
     ap.add_argument("--steps", type=int, default=2000, help="grid steps per period of the fast monodromy path")
     ap.add_argument("--figures", default="figures/floquet")
-    args = ap.parse_args(argv)
-    found = reference_orbit(args)
-    if isinstance(found, int):
-        return found
-    model, ref, orbit = found
+    return run(_report, argv, ap)
+
+
+def _report(args) -> int:
+    # Every input first: nothing is computed with one that cannot be used.
+    model, ref = check_reference_arguments(args)
+    if not 1 <= args.grid <= 200:
+        raise InputError(f"--grid must be between 1 and 200 points per axis, got {args.grid}")
+    checked(_core._require_grid_steps, args.steps, option="--steps")
+    check_writable_dir(args.figures, "--figures")
+    orbit = reference_orbit(model, ref, args)
+    if isinstance(orbit, int):
+        return orbit
     cycle = gait.reference_cycle(model, ref, orbit)
     print("D = 10 N m s/rad on every joint")
     for P in (1500.0, 700.0):

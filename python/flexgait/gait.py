@@ -22,6 +22,7 @@ JOINTS = ("ankle_left", "knee_left", "hip_left", "ankle_right", "knee_right", "h
 __all__ = [
     "JOINTS", "FourierSeries", "JointReference", "ConstraintModelLaw", "OrbitOptions", "PeriodicOrbit",
     "ReferenceCycle", "TrackingLaw", "fit_fourier", "knee_bend_reference", "fit_reference", "read_gait_csv",
+    "gait_csv_period",
     "read_normative_csv", "load_gait", "default_gait", "gait_from_argument", "DEFAULT_GAIT", "constraint_orbit",
     "reference_cycle", "GaitChecks", "check_reference",
 ]
@@ -75,27 +76,54 @@ def fit_reference(phase: np.ndarray, angles: dict[str, np.ndarray], period: floa
     return JointReference(period, series, name, source)
 
 
-def read_gait_csv(path: str | os.PathLike) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+def read_gait_csv(path: str | os.PathLike, period: float | None = None) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """Samples of a gait cycle from a CSV: a ``phase`` (0-1), ``percent_cycle`` (0-100) or
-    ``time_s`` column (then the file's last row need not be the period: pass the period to
-    fit_reference), and joint columns named ``<joint>_deg`` or ``<joint>_rad``."""
+    ``time_s`` column, and joint columns named ``<joint>_deg`` or ``<joint>_rad``. With
+    ``time_s`` the phase is time_s / ``period`` (s); without a period the last row closes the
+    cycle (its time is the period, its sample repeats the first). Pass the same period to
+    fit_reference (gait_csv_period gives it)."""
+    phase, angles, _ = _read_gait_csv(path, period)
+    return phase, angles
+
+
+def gait_csv_period(path: str | os.PathLike, period: float | None = None) -> float | None:
+    """The period a gait CSV implies: ``period`` if given, else for a ``time_s`` file the time of
+    its last row (the closing sample), else None (phase files carry no period)."""
+    return _read_gait_csv(path, period)[2]
+
+
+def _read_gait_csv(path, period):
     rows = _read_rows(path)
-    cols = rows[0].keys()
+    cols = list(rows[0].keys())
+    if period is not None:
+        if isinstance(period, bool) or not isinstance(period, (int, float, np.number)) or not np.isfinite(period) \
+                or period <= 0:
+            raise ValueError(f"period must be a finite number > 0 (s), got {period!r}")
+        period = float(period)
     if "phase" in cols:
-        phase = np.array([float(r["phase"]) for r in rows])
+        phase = np.array([_number(r, "phase", path, i) for i, r in enumerate(rows)])
     elif "percent_cycle" in cols:
-        phase = np.array([float(r["percent_cycle"]) for r in rows]) / 100.0
+        phase = np.array([_number(r, "percent_cycle", path, i) for i, r in enumerate(rows)]) / 100.0
+    elif "time_s" in cols:
+        t = np.array([_number(r, "time_s", path, i) for i, r in enumerate(rows)])
+        if period is None:
+            period = float(t[-1] - t[0])
+            if not period > 0:
+                raise ValueError(f"{path}: column 'time_s' must increase to the last row (the period) when no period "
+                                 "is given")
+        phase = (t - t[0]) / period
     else:
-        raise ValueError(f"{path}: needs a 'phase' or 'percent_cycle' column")
+        raise ValueError(f"{path}: needs a 'phase', 'percent_cycle' or 'time_s' column")
     angles = {}
     for c in cols:
         for unit, scale in (("_deg", np.pi / 180.0), ("_rad", 1.0)):
-            if c.endswith(unit):
+            if c is not None and c.endswith(unit):
                 joint = c[: -len(unit)]
                 if joint not in JOINTS:
                     raise ValueError(f"{path}: column '{c}' is not a joint; joints are {JOINTS}")
-                angles[joint] = scale * np.array([_number(r[c], path, c) for r in rows])
-    return _one_cycle(phase, angles)
+                angles[joint] = scale * np.array([_number(r, c, path, i) for i, r in enumerate(rows)])
+    phase, angles = _one_cycle(phase, angles, path)
+    return phase, angles, period
 
 
 def read_normative_csv(path: str | os.PathLike) -> tuple[np.ndarray, dict[str, np.ndarray]]:
@@ -108,42 +136,52 @@ def read_normative_csv(path: str | os.PathLike) -> tuple[np.ndarray, dict[str, n
     for c in need:
         if c not in rows[0]:
             raise ValueError(f"{path}: missing column '{c}'")
-    get = {c: np.array([_number(r[c], path, c) for r in rows]) for c in need}
+    get = {c: np.array([_number(r, c, path, i) for i, r in enumerate(rows)]) for c in need}
     d = np.pi / 180.0
     angles = {
         "ankle_left": d * get["ankle_dorsiflexion_mean_deg"],
         "knee_left": d * get["knee_flexion_mean_deg"],
         "hip_left": d * (get["hip_flexion_mean_deg"] - get["pelvic_tilt_anterior_mean_deg"]),
     }
-    return _one_cycle(get["percent_cycle"] / 100.0, angles)
+    return _one_cycle(get["percent_cycle"] / 100.0, angles, path)
 
 
 def _read_rows(path):
     path = os.fspath(path)
     if not os.path.isfile(path):
         raise FileNotFoundError(f"gait samples not found: {path!r}")
-    with open(path, newline="") as fh:
-        rows = list(csv.DictReader(fh))
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            rows = list(csv.DictReader(fh))
+    except UnicodeDecodeError as err:
+        raise ValueError(f"{path}: not a UTF-8 text file ({err.reason} at byte {err.start})") from None
+    except csv.Error as err:
+        raise ValueError(f"{path}: not a valid CSV file: {err}") from None
     if not rows:
         raise ValueError(f"{path}: no samples")
     return rows
 
 
-def _number(text, path, column):
+def _number(row, column, path, index):
+    """The number in ``column`` of data row ``index`` (line index + 2 of the file)."""
+    text = row.get(column)
+    where = f"{path}: line {index + 2}, column '{column}'"
+    if text is None:
+        raise ValueError(f"{where}: missing (the row is short)")
     try:
         v = float(text)
     except ValueError:
-        raise ValueError(f"{path}: column '{column}' has a non-number {text!r}") from None
+        raise ValueError(f"{where}: non-number {text!r}") from None
     if not np.isfinite(v):
-        raise ValueError(f"{path}: column '{column}' has a non-finite value")
+        raise ValueError(f"{where}: not finite: {text!r}")
     return v
 
 
-def _one_cycle(phase, angles):
+def _one_cycle(phase, angles, path):
+    if np.any(phase < 0) or np.any(phase > 1.0 + 1e-12):
+        raise ValueError(f"{path}: phase must lie in [0, 1] (percent_cycle in [0, 100], time_s in [0, period])")
     # A closing sample at 100 % repeats 0 %: keep one of them.
     keep = phase < 1.0 - 1e-12
-    if np.any(phase < 0) or np.any(phase > 1.0 + 1e-12):
-        raise ValueError("phase must lie in [0, 1] (percent_cycle in [0, 100])")
     return phase[keep], {k: v[keep] for k, v in angles.items()}
 
 
