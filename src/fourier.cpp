@@ -27,6 +27,7 @@ void FourierSeries::validate(const char* name) const {
 }
 
 FourierSeries FourierSeries::shifted(double dt) const {
+  detail::require_finite_value(dt, "dt");
   FourierSeries out = *this;
   const double w = 2.0 * M_PI / period;
   for (std::size_t k = 0; k < a.size(); ++k) {
@@ -54,7 +55,7 @@ FourierSeries fit_fourier(const std::vector<double>& t, const std::vector<double
   for (long i = 0; i < n; ++i) {
     if (!std::isfinite(t[i]) || !std::isfinite(y[i])) {
       std::ostringstream s;
-      s << "fit_fourier: sample " << i << " is not finite";
+      s << "fit_fourier: sample " << i << " is not finite (t[" << i << "] = " << t[i] << ", y[" << i << "] = " << y[i] << ")";
       throw std::invalid_argument(s.str());
     }
     A(i, 0) = 1.0;

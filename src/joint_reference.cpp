@@ -155,7 +155,7 @@ std::string gait_to_json(const JointReference& r) {
 
 void save_gait(const std::string& path, const JointReference& r) {
   std::ofstream out(path);
-  if (!out) throw std::runtime_error("cannot write gait file '" + path + "'");
+  if (!out) throw FileError(detail::printable("cannot write gait file '" + path + "'"), true);
   out << gait_to_json(r) << "\n";
 }
 

@@ -60,9 +60,7 @@ void validate_simulation(const Vec18& x0, double t0, double t1, const Simulation
     }
     if (i > 0 && te < opt.t_eval[i - 1]) fail("t_eval must be sorted in increasing order");
   }
-  const FallCriteria& f = opt.fall;
-  if (!std::isfinite(f.min_hat_height) || !(std::isfinite(f.max_tilt) && f.max_tilt > 0.0))
-    fail("fall criteria must be finite (max_tilt > 0)");
+  opt.fall.validate();
 }
 
 std::vector<double> sample_times(double t0, double t1, const SimulationOptions& opt) {

@@ -36,6 +36,14 @@ __all__ = [
 ]
 
 
+def _fspath(path, name: str = "path") -> str:
+    """os.fspath of a file path argument, TypeError naming it otherwise."""
+    if not isinstance(path, (str, bytes, os.PathLike)):
+        raise TypeError(f"{name} must be a file path, got {type(path).__name__}")
+    path = os.fspath(path)
+    return os.fsdecode(path) if isinstance(path, bytes) else path
+
+
 def load_parameters(path: str | os.PathLike) -> Parameters:
     """Read body and contact parameters from a JSON or TOML file of ``{name: number}``.
 
@@ -43,7 +51,7 @@ def load_parameters(path: str | os.PathLike) -> Parameters:
     an invalid value (e.g. a negative mass) raises ``ValueError`` naming it; a missing file
     raises ``FileNotFoundError``.
     """
-    path = os.fspath(path)
+    path = _fspath(path)
     if not os.path.isfile(path):
         raise FileNotFoundError(f"parameter file not found: {path!r}")
     if path.lower().endswith(".toml"):
@@ -95,7 +103,7 @@ def make_model(parameters: Parameters | str | os.PathLike | None = None, **overr
     elif isinstance(parameters, Parameters):
         p = parameters
     else:
-        p = load_parameters(parameters)
+        p = load_parameters(_fspath(parameters, "parameters"))
     if overrides:
         p = p.replace(**overrides)
     return Model(p)

@@ -56,7 +56,7 @@ class Floquet:
 
     def coefficients(self, x_err) -> np.ndarray:
         """c of eq. (4.5): x_err on the real Jordan basis (Im v, Re v for complex pairs)."""
-        return self.analysis.coefficients(np.asarray(x_err, float))
+        return self.analysis.coefficients(x_err)
 
 
 def floquet(model, cycle, P, D=10.0, phi0: float = 0.0, method: str = "variational", rtol: float = 1e-10,
@@ -130,8 +130,16 @@ class StabilityMap:
 
     @classmethod
     def load(cls, path) -> "StabilityMap":
-        z = np.load(path)
-        return cls(z["Pa"], z["Pk"], z["Ph"], z["max_multiplier"], float(z["D"]), float(z["phi0"]))
+        try:
+            with np.load(path) as z:
+                out = cls(z["Pa"], z["Pk"], z["Ph"], z["max_multiplier"], float(z["D"]), float(z["phi0"]))
+        except (OSError, ValueError, EOFError, KeyError, TypeError) as err:
+            if isinstance(err, FileNotFoundError):
+                raise
+            raise ValueError(f"{path!r} is not a stability map file (.npz from StabilityMap.save): {err}") from None
+        if out.max_multiplier.shape != (len(out.Pa), len(out.Pk), len(out.Ph)):
+            raise ValueError(f"{path!r}: max_multiplier's shape does not match the axes")
+        return out
 
 
 def stability_map(model, cycle, Pa, Pk, Ph, D: float = 10.0, phi0: float = 0.0, steps: int = 2000,

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _core
+from . import _core, _fspath
 from ._core import (ConstraintModelLaw, FourierSeries, JointReference, OrbitOptions, PeriodicOrbit, ReferenceCycle,
                     TrackingLaw, find_periodic_orbit, fit_fourier, knee_bend_reference, make_reference_cycle)
 
@@ -42,6 +42,8 @@ def gait_from_argument(model, name: str | os.PathLike | None) -> JointReference:
     provisional knee-bend reference (knee_bend_reference), else the path of a gait file."""
     if name is None:
         return default_gait()
+    if not isinstance(name, (str, os.PathLike)):
+        raise TypeError(f"name must be None, 'knee-bend' or the path of a gait file, got {type(name).__name__}")
     if str(name) == "knee-bend":
         return knee_bend_reference(model)
     return load_gait(name)
@@ -50,7 +52,7 @@ def gait_from_argument(model, name: str | os.PathLike | None) -> JointReference:
 def load_gait(path: str | os.PathLike) -> JointReference:
     """Read a gait file (JSON, docs/gait.md). A missing file raises FileNotFoundError; a
     malformed one (unknown key, missing joint, bad period, non-finite coefficient) ValueError."""
-    path = os.fspath(path)
+    path = _fspath(path)
     if not os.path.isfile(path):
         raise FileNotFoundError(f"gait file not found: {path!r}")
     return JointReference.load(path)
@@ -61,7 +63,15 @@ def fit_reference(phase: np.ndarray, angles: dict[str, np.ndarray], period: floa
     """Fit periodic series of ``order`` to joint angles (rad) sampled at ``phase`` (cycle
     fractions in [0, 1), phase 0 = left heel contact). ``angles`` has the three left joints
     (the right limb is then the left one half a period later) or all six."""
-    phase = np.asarray(phase, float)
+    if not isinstance(angles, dict):
+        raise TypeError(f"angles must be a dict of joint name -> samples (rad), got {type(angles).__name__}")
+    try:
+        phase = np.asarray(phase, float)
+    except (TypeError, ValueError):
+        raise TypeError(f"phase must be an array of numbers, got {type(phase).__name__}") from None
+    if isinstance(period, bool) or not isinstance(period, (int, float, np.number)) or not np.isfinite(period) \
+            or period <= 0:
+        raise ValueError(f"period must be a finite number > 0 (s), got {period!r}")
     t = phase * period
     given = [j for j in JOINTS if j in angles]
     unknown = set(angles) - set(JOINTS)
@@ -72,7 +82,15 @@ def fit_reference(phase: np.ndarray, angles: dict[str, np.ndarray], period: floa
             raise ValueError(f"missing joint '{j}'")
     if len(given) not in (3, 6):
         raise ValueError("give the three left-limb joints, or all six")
-    series = [fit_fourier(t, np.asarray(angles[j], float), period, order) for j in given]
+    series = []
+    for j in given:
+        try:
+            y = np.asarray(angles[j], float)
+        except (TypeError, ValueError):
+            raise TypeError(f"angles['{j}'] must be an array of numbers") from None
+        if y.shape != phase.shape:
+            raise ValueError(f"angles['{j}'] has shape {y.shape}, phase {phase.shape}: one angle per phase")
+        series.append(fit_fourier(t, y, period, order))
     return JointReference(period, series, name, source)
 
 
@@ -147,7 +165,7 @@ def read_normative_csv(path: str | os.PathLike) -> tuple[np.ndarray, dict[str, n
 
 
 def _read_rows(path):
-    path = os.fspath(path)
+    path = _fspath(path)
     if not os.path.isfile(path):
         raise FileNotFoundError(f"gait samples not found: {path!r}")
     try:
@@ -206,6 +224,8 @@ def reference_cycle(model, reference: JointReference, orbit: PeriodicOrbit | Non
     """x_r (eq. 2.12) of a reference: its constraint-model orbit, the HAT motion tabulated at
     ``samples`` knots per period with its rate, acceleration and jerk and read back by septic
     Hermite interpolation (``fit_residual``: its largest error midway between knots, rad and m)."""
+    if orbit is not None and not isinstance(orbit, PeriodicOrbit):
+        raise TypeError(f"orbit must be a PeriodicOrbit or None, got {type(orbit).__name__}")
     options = options or OrbitOptions()
     orbit = orbit or constraint_orbit(model, reference, options=options)
     if not orbit.converged:
@@ -245,6 +265,18 @@ def check_reference(model, cycle: ReferenceCycle, orbit: PeriodicOrbit, gains=(1
                     methods=("cvode", "euler")) -> GaitChecks:
     """Runs the machinery's checks on a reference cycle (docs/gait.md)."""
     from . import simulate
+
+    if not isinstance(cycle, ReferenceCycle):
+        raise TypeError(f"cycle must be a ReferenceCycle, got {type(cycle).__name__}")
+    if not isinstance(orbit, PeriodicOrbit):
+        raise TypeError(f"orbit must be a PeriodicOrbit, got {type(orbit).__name__}")
+    if isinstance(cycles, bool) or not isinstance(cycles, (int, np.integer)) or cycles < 1:
+        raise ValueError(f"cycles must be an int >= 1, got {cycles!r}")
+    if isinstance(gains, (str, bytes)) or not np.iterable(gains) or len(gains) == 0:
+        raise ValueError(f"gains must be a non-empty sequence of P values (N m/rad), got {gains!r}")
+    if isinstance(methods, (str, bytes)) or not np.iterable(methods) or not all(
+            m in ("euler", "rk4", "cvode") for m in methods):
+        raise ValueError(f"methods must be a sequence of 'euler', 'rk4', 'cvode', got {methods!r}")
 
     T = cycle.period
     t = np.linspace(0.0, T, 2000, endpoint=False)

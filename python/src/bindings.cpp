@@ -68,6 +68,13 @@ using namespace flexgait_py;
 PYBIND11_MODULE(_core, mod) {
   mod.doc() = "flexgait C++ core (see the flexgait package for documentation)";
   mod.attr("__version__") = kVersion;
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const FileError& e) {
+      PyErr_SetString(e.writing() ? PyExc_OSError : PyExc_FileNotFoundError, e.what());
+    }
+  });
   mod.def("sundials_version", &sundials_version, "Version of the linked SUNDIALS (CVODE/CVODES).");
 
   py::class_<Parameters> params(mod, "Parameters");
@@ -214,14 +221,14 @@ PYBIND11_MODULE(_core, mod) {
       .def_readonly("u_ff", &PDControl::u_ff)
       .def_readonly("P", &PDControl::P)
       .def_readonly("D", &PDControl::D)
-      .def("torque", [](const PDControl& law, const Array& x, double t) {
-        const Vec18 xv = vec<18>(x, "x");
-        return Vec9(law.torque<double>(xv, t));
-      }, py::arg("x"), py::arg("t") = 0.0);
+      .def("torque", [](const PDControl& law, const Array& x, double t) { return law_torque(law, x, t); },
+           py::arg("x"), py::arg("t") = 0.0);
 
   py::class_<FallCriteria>(mod, "FallCriteria")
       .def(py::init([](double min_hat_height, double max_tilt, bool knee_or_hip_contact, bool enabled) {
-             return FallCriteria{min_hat_height, max_tilt, knee_or_hip_contact, enabled};
+             const FallCriteria c{min_hat_height, max_tilt, knee_or_hip_contact, enabled};
+             c.validate();
+             return c;
            }),
            py::arg("min_hat_height") = FallCriteria{}.min_hat_height, py::arg("max_tilt") = FallCriteria{}.max_tilt,
            py::arg("knee_or_hip_contact") = true, py::arg("enabled") = true)

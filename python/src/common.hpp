@@ -96,6 +96,14 @@ inline Vec9 gains_arg(const py::object& g, const char* name) {
   throw py::value_error(std::string(name) + " must be a number, (ankle, knee, hip) or a 9-vector diagonal, got shape " + shape_of(a));
 }
 
+// U = law(x, t) for finite x and t.
+template <class Law> Vec9 law_torque(const Law& law, const Array& x, double t) {
+  const Vec18 xv = vec<18>(x, "x");
+  detail::require_finite(xv, "x", detail::state_name);
+  detail::require_finite_value(t, "t");
+  return law.template torque<double>(xv, t);
+}
+
 template <class Law> void bind_law(py::module_& mod) {
   mod.def("simulate", [](const Model& m, const Array& x0, const py::object& t_span, const Law& law, const std::string& method,
                          const py::object& t_eval, double dt, double rtol, double atol, double sample_dt, long max_steps,
@@ -159,7 +167,7 @@ template <class Law> void bind_law(py::module_& mod) {
                                                 py::arg("wall_time") = r.wall_time, py::arg("x_end") = r.x_end));
   }, py::arg("model"), py::arg("law"), py::arg("x0"), py::arg("t0"), py::arg("period"), py::arg("method") = "variational",
      py::arg("rtol") = 1e-10, py::arg("atol") = 1e-12, py::arg("fd_step") = 1e-6);
-  mod.def("torque", [](const Law& law, const Array& x, double t) { return Vec9(law.template torque<double>(vec<18>(x, "x"), t)); },
+  mod.def("torque", [](const Law& law, const Array& x, double t) { return law_torque(law, x, t); },
           py::arg("law"), py::arg("x"), py::arg("t") = 0.0);
 }
 

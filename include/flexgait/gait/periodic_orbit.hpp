@@ -27,8 +27,7 @@ struct OrbitOptions {
     detail::require_positive(rtol, "rtol");
     detail::require_positive(atol, "atol");
     detail::require_positive(fd_step, "fd_step");
-    detail::require_finite_value(fall.min_hat_height, "fall.min_hat_height");
-    detail::require_positive(fall.max_tilt, "fall.max_tilt");
+    fall.validate();
   }
 };
 

@@ -26,6 +26,12 @@ struct FallCriteria {
   double max_tilt = 1.0;        // |theta| above this (rad, 57 deg)
   bool knee_or_hip_contact = true;  // a knee or the hip at or below the ground
   bool enabled = true;
+
+  // min_hat_height finite, max_tilt finite and > 0 (std::invalid_argument naming them).
+  void validate() const {
+    detail::require_finite_value(min_hat_height, "fall.min_hat_height");
+    detail::require_positive(max_tilt, "fall.max_tilt");
+  }
 };
 
 // Numerical divergence: a state entry non-finite, or a speed beyond any motion of the body.

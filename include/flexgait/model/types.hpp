@@ -54,6 +54,16 @@ inline const char* contact_name(int i) {
   return (i >= 0 && i < kNumContacts) ? names[i] : "?";
 }
 
+// A file that cannot be opened for reading (Python: FileNotFoundError) or written (OSError).
+class FileError : public std::runtime_error {
+ public:
+  FileError(const std::string& what, bool writing) : std::runtime_error(what), writing_(writing) {}
+  bool writing() const { return writing_; }
+
+ private:
+  bool writing_;
+};
+
 namespace detail {
 template <class S> double value_of(const S& s) {
   if constexpr (std::is_arithmetic_v<S>) return static_cast<double>(s);

@@ -1,0 +1,544 @@
+"""The fuzz battery's worker: every public callable of flexgait, flexgait.gait and
+flexgait.floquet, called by Hypothesis with one argument replaced by a bad value (NaN, +-inf,
+negative, zero, a wrong shape, a wrong type, empty) and the others valid.
+
+Run by tests/python/test_fuzz.py in a subprocess, one per batch, so that a crash (the process
+dying by a signal) is seen as a failure of the call that was running. The outcome of each call
+must be an error of an accepted type whose message names the argument, or a result whose numbers
+are all finite.
+
+    python fuzz_worker.py BATCH REPORT.json   (BATCH: an index into BATCHES, or "all")
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import faulthandler
+import inspect
+import json
+import math
+import os
+import sys
+import tempfile
+import traceback
+
+import numpy as np
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+
+import flexgait as fg
+from flexgait import floquet, gait
+
+MODULES = (fg, gait, floquet)
+PROFILES = {"default": 6, "long": 60}  # examples per entry (FLEXGAIT_FUZZ_PROFILE)
+ACCEPTED = (ValueError, TypeError, OSError)  # OSError: FileNotFoundError, or a file that cannot be written
+
+nan, inf = float("nan"), float("inf")
+
+
+# -- what is public ------------------------------------------------------------------------------
+
+def public_callables() -> list[str]:
+    """'module.name' for each callable in a module's __all__, and 'module.Class.method' for each
+    public method (functions, static and class methods, pybind11 methods) of its classes."""
+    out = []
+    for mod in MODULES:
+        for name in mod.__all__:
+            obj = getattr(mod, name)
+            if not callable(obj):
+                continue
+            out.append(f"{mod.__name__}.{name}")
+            if inspect.isclass(obj):
+                for attr, v in vars(obj).items():
+                    if attr.startswith("_") or isinstance(v, property):
+                        continue
+                    if callable(v) or isinstance(v, (staticmethod, classmethod)):
+                        out.append(f"{mod.__name__}.{name}.{attr}")
+    return out
+
+
+# -- the objects valid calls are made of ---------------------------------------------------------
+
+class Fixture:
+    def __init__(self):
+        self.tmp = tempfile.mkdtemp(prefix="flexgait-fuzz-")
+        self.model = fg.make_model()
+        self.ref = gait.default_gait()
+        self.orbit = gait.constraint_orbit(self.model, self.ref)
+        self.cyc = gait.reference_cycle(self.model, self.ref, self.orbit, samples=64)
+        self.x0 = self.cyc.state(0.0)
+        self.law = gait.TrackingLaw(self.model, self.cyc, 1500.0, 10.0)
+        self.stand = fg.standing_state(self.model)
+        self.pd = fg.standing_control(self.model, self.stand)
+        self.cml = gait.ConstraintModelLaw(self.model, self.ref)
+        self.grid = floquet.variational_grid(self.model, self.cyc, 0.0, 20)
+        self.phi = floquet.monodromy_affine(self.grid, 1500.0, 10.0)
+        self.analysis = floquet.analyze_monodromy(self.phi)
+        self.fl = floquet.Floquet(self.phi, self.analysis, np.zeros(9), np.zeros(9), 0.0, {})
+        self.smap = floquet.stability_map(self.model, self.cyc, [1500.0], [1500.0], [700.0, 1500.0], grid=self.grid)
+        self.locus = floquet.root_locus(self.model, self.cyc, p=[0.0, 100.0], grid=self.grid)
+        self.result = fg.simulate(self.model, self.stand, (0.0, 0.002), self.pd, dt=1e-3)
+        self.checks = gait.GaitChecks(self.orbit, self.cyc, 0.0, 0.0)
+        self.series = self.ref.joints[0]
+        self.params = fg.Parameters()
+        self.files = {}
+        for name, text in {"ok.json": '{"mass_hat": 41.0}', "ok.toml": "mass_hat = 41.0\n",
+                           "nan.toml": "mass_hat = nan\n", "dup.json": '{"mass_hat": 41, "mass_hat": 42}',
+                           "big.json": '{"mass_hat": 1e400}', "empty.json": "", "list.json": "[1, 2]",
+                           "gait.json": self.ref.to_json(),
+                           "gait.csv": "phase,knee_left_deg,hip_left_deg,ankle_left_deg\n"
+                                       + "".join(f"{i / 20},{10 + 5 * math.sin(i)},{3 * math.cos(i)},{i % 3}\n"
+                                                 for i in range(20)),
+                           "short.csv": "phase,knee_left_deg\n0.0\n0.5,3\n",
+                           "normative.csv": "percent_cycle,hip_flexion_mean_deg,knee_flexion_mean_deg,"
+                                            "ankle_dorsiflexion_mean_deg,pelvic_tilt_anterior_mean_deg\n"
+                                            + "".join(f"{5 * i},{20 * math.cos(i / 3)},{30 + 20 * math.sin(i / 3)},"
+                                                      f"{5 * math.sin(i / 2)},10\n" for i in range(21))}.items():
+            path = os.path.join(self.tmp, name)
+            with open(path, "w") as fh:
+                fh.write(text)
+            self.files[name] = path
+        path = os.path.join(self.tmp, "binary.json")
+        with open(path, "wb") as fh:
+            fh.write(bytes(range(256)))
+        self.files["binary.json"] = path
+        self.files["dir"] = self.tmp
+        self.files["missing"] = os.path.join(self.tmp, "missing.json")
+        self.out = os.path.join(self.tmp, "out.file")
+
+
+# -- argument kinds: a valid value and the bad ones ----------------------------------------------
+
+@dataclasses.dataclass
+class Arg:
+    kind: str            # arr, num, int, gains, obj, path, outpath, str, seq, bool
+    valid: object        # a value or a function of the fixture
+    shape: tuple = ()    # arr: the valid shape
+    names: tuple = ()    # words an error about this argument may use instead of its name
+
+    def value(self, fx):
+        return self.valid(fx) if callable(self.valid) else self.valid
+
+
+WRONG_TYPES = st.sampled_from([None, "x", True, {"a": 1}, object()])
+
+
+def bad_values(arg: Arg, fx) -> st.SearchStrategy:
+    common = [WRONG_TYPES]
+    if arg.kind == "arr":
+        good = np.asarray(arg.value(fx), float)
+        n = good.size
+
+        def one(i_v):
+            i, v = i_v
+            a = good.copy().ravel()
+            a[i % n] = v
+            return a.reshape(good.shape)
+
+        entries = st.sampled_from([nan, inf, -inf])
+        return st.one_of(*common,
+                         st.tuples(st.integers(0, 10 ** 6), entries).map(one),
+                         st.sampled_from([np.full(good.shape, nan), np.full(good.shape, -1.0), np.zeros(good.shape),
+                                          np.zeros(0), np.zeros((0,) + good.shape), np.zeros(good.shape + (2,)),
+                                          np.zeros(max(n - 1, 0)), np.zeros(n + 1), nan, 0.0, [[1.0, "a"]]]))
+    if arg.kind in ("num", "gains"):
+        extra = []
+        if arg.kind == "gains":
+            extra = [np.array([nan, 1.0, 1.0]), np.array([1.0, -1.0, 1.0]), np.ones(9), np.zeros(4), np.array([])]
+        return st.one_of(*common, st.sampled_from([nan, inf, -inf, -1.0, 0.0, -1e-300, [1.0, 2.0], np.array([]),
+                                                    np.nan * np.ones(2)] + extra))
+    if arg.kind == "int":
+        return st.one_of(*common, st.sampled_from([-1, 0, 1, 2, 3, nan, 1.5, -(10 ** 30)]))
+    if arg.kind == "path":
+        return st.one_of(*common, st.sampled_from([fx.files[k] for k in fx.files if k not in ("ok.json", "ok.toml", "gait.json")]),
+                         st.sampled_from([5, b"\xff", ""]))
+    if arg.kind == "outpath":
+        return st.one_of(*common, st.sampled_from([fx.files["dir"], os.path.join(fx.files["missing"], "x", "y"),
+                                                   "/proc/flexgait-fuzz", ""]))
+    if arg.kind == "str":
+        return st.one_of(*common, st.sampled_from(["", "bogus", "\x00", 5]))
+    if arg.kind == "seq":
+        return st.one_of(*common, st.sampled_from([[], [nan], [inf, 1.0], [-1.0], 5, "ab", [[1.0]]]))
+    if arg.kind == "bool":
+        return st.one_of(st.sampled_from([None, "x", nan, 2]))
+    return st.one_of(*common, st.sampled_from([1.0, fx.model, fx.ref, fx.pd, fx.grid]))
+
+
+# -- the entries ---------------------------------------------------------------------------------
+
+@dataclasses.dataclass
+class Entry:
+    call: object                 # call(fx, **kwargs)
+    args: dict                   # name -> Arg
+    examples: int | None = None  # override of the profile's count (expensive calls)
+    legit_runtime: bool = False  # a RuntimeError is a legitimate outcome (a simulation failed)
+
+
+@dataclasses.dataclass
+class Exempt:
+    reason: str
+
+
+M = Arg("obj", lambda f: f.model, names=("model",))
+Q = Arg("arr", lambda f: f.stand[:9], (9,))
+W = Arg("arr", lambda f: f.stand[9:] + 0.01, (9,), names=("omega",))
+X18 = Arg("arr", lambda f: f.x0, (18,))
+U9 = Arg("arr", lambda f: np.zeros(9), (9,))
+T = Arg("num", 0.1)
+CYC = Arg("obj", lambda f: f.cyc, names=("cycle",))
+GRID = Arg("obj", lambda f: f.grid, names=("grid",))
+GAINS = Arg("gains", 1500.0)
+DGAINS = Arg("gains", 10.0)
+PHI0 = Arg("num", 0.0)
+TIMES = Arg("arr", lambda f: np.array([0.0, 0.3]), (2,), names=("t",))
+
+
+def fn(f):
+    """Entry calling f(**kwargs)."""
+    return lambda fx, **kw: f(**kw)
+
+
+def method(obj, name):
+    """Entry calling getattr(obj(fx), name)(**kwargs)."""
+    return lambda fx, **kw: getattr(obj(fx), name)(**kw)
+
+
+def flexgait_entries():
+    law = Arg("obj", lambda f: f.law, names=("law",))
+    return {
+        "flexgait.Model": Entry(fn(fg.Model), {"parameters": Arg("obj", lambda f: f.params)}),
+        "flexgait.Parameters": Entry(fn(fg.Parameters), {"mass_hat": Arg("num", 41.0), "gravity": Arg("num", 9.8)}),
+        "flexgait.Parameters.validate": Entry(method(lambda f: f.params, "validate"), {}),
+        "flexgait.Parameters.get": Entry(method(lambda f: f.params, "get"), {"name": Arg("str", "mass_hat",
+                                                                                           names=("parameter",))}),
+        "flexgait.Parameters.set": Entry(method(lambda f: fg.Parameters(), "set"),
+                                         {"name": Arg("str", "mass_hat", names=("parameter",)), "value": Arg("num", 41.0, names=("mass_hat",))}),
+        "flexgait.Parameters.replace": Entry(method(lambda f: f.params, "replace"), {"mass_hat": Arg("num", 41.0)}),
+        "flexgait.Parameters.to_json": Entry(method(lambda f: f.params, "to_json"), {}),
+        "flexgait.Parameters.to_dict": Entry(method(lambda f: f.params, "to_dict"), {}),
+        "flexgait.Parameters.from_json_text": Entry(fn(fg.Parameters.from_json_text), {
+            "text": Arg("str", '{"mass_hat": 41}', names=("JSON", "string", "parameter")),
+            "origin": Arg("str", "here", names=("text",))}),
+        "flexgait.Parameters.load_json": Entry(fn(fg.Parameters.load_json), {
+            "path": Arg("path", lambda f: f.files["ok.json"], names=("file", "JSON", "parameter"))}),
+        "flexgait.Parameters.from_file": Entry(fn(fg.Parameters.from_file), {
+            "path": Arg("path", lambda f: f.files["ok.toml"], names=("file", "JSON", "TOML", "parameter"))}),
+        "flexgait.Parameters.from_values": Entry(fn(fg.Parameters.from_values), {
+            "values": Arg("seq", [("mass_hat", 41.0)], names=("parameter", "mass_hat")),
+            "origin": Arg("str", "here")}),
+        "flexgait.PDControl": Entry(fn(fg.PDControl), {"q_ref": Q, "P": GAINS, "D": DGAINS,
+                                                       "u_ff": Arg("arr", np.zeros(9), (9,)),
+                                                       "omega_ref": Arg("arr", np.zeros(9), (9,))}),
+        "flexgait.PDControl.torque": Entry(method(lambda f: f.pd, "torque"), {"x": X18, "t": T}),
+        "flexgait.parameter_info": Entry(fn(fg.parameter_info), {}),
+        "flexgait.sundials_version": Entry(fn(fg.sundials_version), {}),
+        "flexgait.load_parameters": Entry(fn(fg.load_parameters), {
+            "path": Arg("path", lambda f: f.files["ok.json"], names=("file", "JSON", "TOML", "parameter"))}),
+        "flexgait.make_model": Entry(fn(fg.make_model), {
+            "parameters": Arg("path", None, names=("file", "JSON", "TOML", "parameter")),
+            "mass_hat": Arg("num", 41.0), "contact_stiffness": Arg("num", 1e9)}),
+        "flexgait.mass_matrix": Entry(fn(fg.mass_matrix), {"model": M, "q": Q}),
+        "flexgait.coriolis": Entry(fn(fg.coriolis), {"model": M, "q": Q, "omega": W}),
+        "flexgait.gravity": Entry(fn(fg.gravity), {"model": M, "q": Q}),
+        "flexgait.ground_reaction": Entry(fn(fg.ground_reaction), {"model": M, "q": Q, "omega": W}),
+        "flexgait.contact_forces": Entry(fn(fg.contact_forces), {"model": M, "q": Q, "omega": W}),
+        "flexgait.contact_points": Entry(fn(fg.contact_points), {"model": M, "q": Q, "omega": W}),
+        "flexgait.forward_dynamics": Entry(fn(fg.forward_dynamics), {"model": M, "q": Q, "omega": W, "U": U9}),
+        "flexgait.inverse_dynamics": Entry(fn(fg.inverse_dynamics), {"model": M, "q": Q, "omega": W, "qdd": U9}),
+        "flexgait.state_derivative": Entry(fn(fg.state_derivative), {
+            "model": M, "x": Arg("arr", lambda f: np.stack([f.stand, f.x0]), (2, 18)),
+            "U": Arg("arr", np.zeros((2, 9)), (2, 9))}),
+        "flexgait.state_jacobian": Entry(fn(fg.state_jacobian), {"model": M, "x": X18, "U": U9,
+                                                                 "dU_dx": Arg("arr", np.zeros((9, 18)), (9, 18))}),
+        "flexgait.rhs": Entry(fn(fg.rhs), {"model": M, "law": law, "x": X18, "t": T}),
+        "flexgait.rhs_jacobian": Entry(fn(fg.rhs_jacobian), {"model": M, "law": law, "x": X18, "t": T}),
+        "flexgait.body_points": Entry(fn(fg.body_points), {"model": M, "q": Arg("arr", lambda f: np.stack([f.x0[:9]] * 3),
+                                                                                (3, 9))}),
+        "flexgait.center_of_mass": Entry(fn(fg.center_of_mass), {"model": M, "q": Q}),
+        "flexgait.standing_state": Entry(fn(fg.standing_state), {"model": M, "q": Arg("arr", np.zeros(9), (9,))}),
+        "flexgait.standing_control": Entry(fn(fg.standing_control), {
+            "model": M, "x": Arg("arr", lambda f: f.stand, (18,)), "P": GAINS, "D": DGAINS}),
+        "flexgait.simulate": Entry(fn(fg.simulate), {
+            "model": M, "x0": X18, "t_span": Arg("seq", (0.0, 0.002)), "law": law, "method": Arg("str", "rk4"),
+            "t_eval": Arg("arr", np.array([0.0, 0.001]), (2,)), "dt": Arg("num", 1e-3), "rtol": Arg("num", 1e-6),
+            "atol": Arg("num", 1e-8), "sample_dt": Arg("num", 1e-3), "max_steps": Arg("int", 0),
+            "max_step": Arg("num", 0.0), "fall": Arg("obj", None), "phase0": Arg("num", 0.0),
+            "cycle_period": Arg("num", 1.135),
+            "record_events": Arg("bool", True)}, legit_runtime=True),
+        "flexgait.FallCriteria": Entry(fn(fg.FallCriteria), {"min_hat_height": Arg("num", 0.7), "max_tilt": Arg("num", 1.0),
+                                                             "knee_or_hip_contact": Arg("bool", True),
+                                                             "enabled": Arg("bool", True)}),
+        "flexgait.Event": Entry(fn(fg.Event), {}),
+        "flexgait.SimulationResult": Entry(fn(fg.SimulationResult), {}),
+        "flexgait.SimulationResult.event_times": Entry(method(lambda f: f.result, "event_times"), {
+            "kind": Arg("str", "touchdown"), "point": Arg("str", None), "foot": Arg("str", None)}),
+    }
+
+
+def gait_entries():
+    ref = Arg("obj", lambda f: f.ref, names=("reference",))
+    return {
+        "flexgait.gait.FourierSeries": Entry(fn(gait.FourierSeries), {
+            "period": Arg("num", 1.0), "a0": Arg("num", 0.1), "a": Arg("seq", [0.1, 0.2]), "b": Arg("seq", [0.0, 0.3])}),
+        "flexgait.gait.FourierSeries.shifted": Entry(method(lambda f: f.series, "shifted"), {"dt": Arg("num", 0.2)}),
+        "flexgait.gait.FourierSeries.evaluate": Entry(method(lambda f: f.series, "evaluate"), {"t": TIMES}),
+        "flexgait.gait.JointReference": Entry(fn(gait.JointReference), {
+            "period": Arg("num", lambda f: f.ref.period), "joints": Arg("seq", lambda f: f.ref.joints[:3]),
+            "name": Arg("str", "n"), "source": Arg("str", "s")}),
+        "flexgait.gait.JointReference.evaluate": Entry(method(lambda f: f.ref, "evaluate"), {"t": TIMES}),
+        "flexgait.gait.JointReference.to_json": Entry(method(lambda f: f.ref, "to_json"), {}),
+        "flexgait.gait.JointReference.save": Entry(method(lambda f: f.ref, "save"), {
+            "path": Arg("outpath", lambda f: f.out, names=("file", "write"))}),
+        "flexgait.gait.JointReference.from_json_text": Entry(fn(gait.JointReference.from_json_text), {
+            "text": Arg("str", lambda f: f.ref.to_json(), names=("JSON", "string", "period", "joints")),
+            "origin": Arg("str", "here")}),
+        "flexgait.gait.JointReference.load": Entry(fn(gait.JointReference.load), {
+            "path": Arg("path", lambda f: f.files["gait.json"], names=("file", "JSON", "period", "joints"))}),
+        "flexgait.gait.ConstraintModelLaw": Entry(fn(gait.ConstraintModelLaw), {
+            "model": M, "reference": ref, "kp": Arg("num", 1e4), "kd": Arg("num", 200.0)}),
+        "flexgait.gait.OrbitOptions": Entry(fn(gait.OrbitOptions), {
+            "transient_cycles": Arg("int", 0), "max_newton_iterations": Arg("int", 2), "tolerance": Arg("num", 1e-8),
+            "rtol": Arg("num", 1e-8), "atol": Arg("num", 1e-10), "fd_step": Arg("num", 1e-6),
+            "fall": Arg("obj", None)}),
+        "flexgait.gait.PeriodicOrbit": Entry(fn(gait.PeriodicOrbit), {}),
+        "flexgait.gait.ReferenceCycle": Entry(fn(gait.ReferenceCycle), {}),
+        "flexgait.gait.ReferenceCycle.evaluate": Entry(method(lambda f: f.cyc, "evaluate"), {"t": TIMES}),
+        "flexgait.gait.ReferenceCycle.state": Entry(method(lambda f: f.cyc, "state"), {"t": TIMES, "phi0": PHI0}),
+        "flexgait.gait.ReferenceCycle.feedforward": Entry(method(lambda f: f.cyc, "feedforward"), {"model": M, "t": TIMES}),
+        "flexgait.gait.TrackingLaw": Entry(fn(gait.TrackingLaw), {"model": M, "cycle": CYC, "P": GAINS, "D": DGAINS,
+                                                                   "phi0": PHI0}),
+        "flexgait.gait.fit_fourier": Entry(fn(gait.fit_fourier), {
+            "t": Arg("arr", np.linspace(0, 1, 7, endpoint=False), (7,), names=("sample",)),
+            "y": Arg("arr", np.arange(7.0), (7,), names=("sample",)),
+            "period": Arg("num", 1.0), "order": Arg("int", 2)}),
+        "flexgait.gait.knee_bend_reference": Entry(fn(gait.knee_bend_reference), {
+            "model": M, "period": Arg("num", 1.0), "mean_knee": Arg("num", 0.35), "amplitude": Arg("num", 0.15),
+            "order": Arg("int", 4)}),
+        "flexgait.gait.fit_reference": Entry(fn(gait.fit_reference), {
+            "phase": Arg("arr", np.linspace(0, 1, 9, endpoint=False), (9,), names=("sample",)),
+            "angles": Arg("obj", {j: np.sin(np.arange(9.0)) for j in gait.JOINTS[:3]}, names=("joint",)),
+            "period": Arg("num", 1.0), "order": Arg("int", 2), "name": Arg("str", ""), "source": Arg("str", "")}),
+        "flexgait.gait.read_gait_csv": Entry(fn(gait.read_gait_csv), {
+            "path": Arg("path", lambda f: f.files["gait.csv"], names=("file", "column", "phase", "samples", "line")),
+            "period": Arg("num", None)}),
+        "flexgait.gait.gait_csv_period": Entry(fn(gait.gait_csv_period), {
+            "path": Arg("path", lambda f: f.files["gait.csv"], names=("file", "column", "phase", "samples", "line")),
+            "period": Arg("num", None)}),
+        "flexgait.gait.read_normative_csv": Entry(fn(gait.read_normative_csv), {
+            "path": Arg("path", lambda f: f.files["normative.csv"], names=("file", "column", "samples", "line"))}),
+        "flexgait.gait.load_gait": Entry(fn(gait.load_gait), {
+            "path": Arg("path", lambda f: f.files["gait.json"], names=("file", "JSON", "period", "joints"))}),
+        "flexgait.gait.default_gait": Entry(fn(gait.default_gait), {}),
+        "flexgait.gait.gait_from_argument": Entry(fn(gait.gait_from_argument), {
+            "model": M, "name": Arg("path", None, names=("file", "JSON", "period", "joints", "gait"))}),
+        "flexgait.gait.constraint_orbit": Entry(fn(gait.constraint_orbit), {
+            "model": M, "reference": ref, "hat_guess": Arg("arr", lambda f: f.ref.hat_start, (6,)),
+            "options": Arg("obj", lambda f: gait.OrbitOptions(0, 1)), "speed": Arg("num", 0.0)},
+            examples=3, legit_runtime=True),
+        "flexgait.gait.reference_cycle": Entry(fn(gait.reference_cycle), {
+            "model": M, "reference": ref, "orbit": Arg("obj", lambda f: f.orbit), "samples": Arg("int", 32),
+            "options": Arg("obj", lambda f: gait.OrbitOptions(0, 1, rtol=1e-6, atol=1e-8))},
+            examples=3, legit_runtime=True),
+        "flexgait.gait.GaitChecks": Exempt("a plain record of check_reference's results"),
+        "flexgait.gait.GaitChecks.lines": Entry(method(lambda f: f.checks, "lines"), {}),
+        "flexgait.gait.check_reference": Entry(fn(gait.check_reference), {
+            "model": M, "cycle": CYC, "orbit": Arg("obj", lambda f: f.orbit), "gains": Arg("seq", (1500.0,)),
+            "cycles": Arg("int", 1), "methods": Arg("seq", ("cvode",))}, examples=2, legit_runtime=True),
+    }
+
+
+def floquet_entries():
+    law = Arg("obj", lambda f: f.law, names=("law",))
+    fast = {"rtol": Arg("num", 1e-5), "atol": Arg("num", 1e-7)}
+    return {
+        "flexgait.floquet.Floquet": Exempt("a plain record of floquet's results"),
+        "flexgait.floquet.Floquet.coefficients": Entry(method(lambda f: f.fl, "coefficients"), {"x_err": X18}),
+        "flexgait.floquet.floquet": Entry(fn(floquet.floquet), {
+            "model": M, "cycle": CYC, "P": GAINS, "D": DGAINS, "phi0": PHI0, "method": Arg("str", "variational"),
+            **fast}, examples=3, legit_runtime=True),
+        "flexgait.floquet.monodromy": Entry(fn(floquet.monodromy), {
+            "model": M, "law": law, "x0": X18, "t0": Arg("num", 0.0), "period": Arg("num", 0.01),
+            "method": Arg("str", "finite_difference"), "fd_step": Arg("num", 1e-6), **fast}, legit_runtime=True),
+        "flexgait.floquet.analyze_monodromy": Entry(fn(floquet.analyze_monodromy), {
+            "monodromy": Arg("arr", lambda f: f.phi, (18, 18))}),
+        "flexgait.floquet.impedance_split": Entry(fn(floquet.impedance_split), {
+            "jacobian": Arg("arr", lambda f: np.eye(18), (18, 18)), "mass_matrix": Arg("arr", np.eye(9), (9, 9))}),
+        "flexgait.floquet.FloquetAnalysis": Entry(fn(floquet.FloquetAnalysis), {}),
+        "flexgait.floquet.FloquetAnalysis.coefficients": Entry(method(lambda f: f.analysis, "coefficients"), {"x_err": X18}),
+        "flexgait.floquet.VariationalGrid": Entry(fn(floquet.VariationalGrid), {}),
+        "flexgait.floquet.variational_grid": Entry(fn(floquet.variational_grid), {
+            "model": M, "cycle": CYC, "phi0": PHI0, "steps": Arg("int", 10)}),
+        "flexgait.floquet.monodromy_affine": Entry(fn(floquet.monodromy_affine), {"grid": GRID, "P": GAINS, "D": DGAINS}),
+        "flexgait.floquet.StabilityMap": Exempt("a plain record of stability_map's results"),
+        "flexgait.floquet.StabilityMap.most_stable": Entry(method(lambda f: f.smap, "most_stable"), {}),
+        "flexgait.floquet.StabilityMap.save": Entry(method(lambda f: f.smap, "save"), {
+            "path": Arg("outpath", lambda f: f.out + ".npz", names=("file", "write", "path"))}),
+        "flexgait.floquet.StabilityMap.load": Entry(fn(floquet.StabilityMap.load), {
+            "path": Arg("path", lambda f: (f.smap.save(f.out + ".npz"), f.out + ".npz")[1],
+                        names=("file", "map", "path"))}),
+        "flexgait.floquet.stability_map": Entry(fn(floquet.stability_map), {
+            "model": M, "cycle": CYC, "Pa": Arg("seq", [1500.0]), "Pk": Arg("seq", [1500.0]), "Ph": Arg("seq", [1500.0]),
+            "D": Arg("num", 10.0), "phi0": PHI0, "steps": Arg("int", 10), "threads": Arg("int", 2),
+            "grid": Arg("obj", None)}),
+        "flexgait.floquet.RootLocus": Exempt("a plain record of root_locus's results"),
+        "flexgait.floquet.RootLocus.max_multiplier": Entry(method(lambda f: f.locus, "max_multiplier"), {}),
+        "flexgait.floquet.root_locus": Entry(fn(floquet.root_locus), {
+            "model": M, "cycle": CYC, "start": Arg("arr", np.full(3, 1500.0), (3,)),
+            "direction": Arg("arr", np.ones(3), (3,)), "p": Arg("seq", [0.0, 10.0]), "D": Arg("num", 10.0),
+            "phi0": PHI0, "steps": Arg("int", 10), "grid": Arg("obj", None)}),
+        "flexgait.floquet.CycleGrowth": Exempt("a plain record of growth_along_cycle's results"),
+        "flexgait.floquet.growth_along_cycle": Entry(fn(floquet.growth_along_cycle), {
+            "model": M, "cycle": CYC, "P": GAINS, "D": DGAINS, "pieces": Arg("int", 2), "mode": Arg("int", 0),
+            "phi0": PHI0}, examples=3, legit_runtime=True),
+        "flexgait.floquet.eigenvector_phase_scan": Entry(fn(floquet.eigenvector_phase_scan), {
+            "model": M, "cycle": CYC, "P": GAINS, "D": DGAINS, "phases": Arg("seq", [0.0, 0.5]),
+            "n_modes": Arg("int", 2), "steps": Arg("int", 10)}),
+        "flexgait.floquet.coefficient_traces": Entry(fn(floquet.coefficient_traces), {
+            "model": M, "cycle": CYC, "P": GAINS, "D": DGAINS, "perturbation": Arg("arr", np.r_[0.001, np.zeros(17)], (18,)),
+            "cycles": Arg("int", 1), "method": Arg("str", "rk4")}, examples=2, legit_runtime=True),
+    }
+
+
+def all_entries():
+    return {**flexgait_entries(), **gait_entries(), **floquet_entries()}
+
+
+BATCHES = ("flexgait.", "flexgait.gait.", "flexgait.floquet.")
+
+
+def batch_of(name: str) -> int:
+    return max(i for i, prefix in enumerate(BATCHES) if name.startswith(prefix))
+
+
+# -- checking one outcome ------------------------------------------------------------------------
+
+def non_finite(value, depth=0):
+    """A description of the first non-finite number in value, or None."""
+    if depth > 4 or value is None or isinstance(value, (str, bytes, bool)):
+        return None
+    if isinstance(value, (float, int, complex, np.number)):
+        return None if np.isfinite(value) else repr(value)
+    if isinstance(value, np.ndarray):
+        if value.dtype.kind in "fc" and not np.all(np.isfinite(value)):
+            return f"array with {np.size(value) - np.isfinite(value).sum()} non-finite entries"
+        return None
+    if isinstance(value, dict):
+        items = value.values()
+    elif isinstance(value, (list, tuple)):
+        items = value
+    elif dataclasses.is_dataclass(value):
+        items = [getattr(value, f.name) for f in dataclasses.fields(value)]
+    elif type(value).__module__.startswith("flexgait"):
+        items = []
+        for attr in dir(type(value)):
+            if not attr.startswith("_") and isinstance(getattr(type(value), attr, None), property):
+                items.append(getattr(value, attr))
+    else:
+        return None
+    for v in items:
+        bad = non_finite(v, depth + 1)
+        if bad:
+            return bad
+    return None
+
+
+def check_outcome(entry: Entry, arg_name: str, arg: Arg, call):
+    try:
+        result = call()
+    except ACCEPTED + (RuntimeError,) as err:
+        if isinstance(err, RuntimeError) and not entry.legit_runtime:
+            raise AssertionError(f"RuntimeError where a ValueError/TypeError was due: {err}") from None
+        msg = str(err)
+        words = (arg_name,) + arg.names
+        if arg_name and not any(w.lower() in msg.lower() for w in words) and not isinstance(err, RuntimeError):
+            raise AssertionError(f"{type(err).__name__} does not name '{arg_name}': {msg}") from None
+        return
+    except Exception as err:  # noqa: BLE001 - any other exception type is the failure reported
+        raise AssertionError(f"unexpected {type(err).__name__}: {err}\n{traceback.format_exc()}") from None
+    bad = non_finite(result)
+    if bad:
+        raise AssertionError(f"returned a non-finite value: {bad}")
+
+
+def resolve(name: str):
+    """The object a public name stands for."""
+    mod = next(m for m in sorted(MODULES, key=lambda m: -len(m.__name__)) if name.startswith(m.__name__ + "."))
+    obj = mod
+    for part in name[len(mod.__name__) + 1:].split("."):
+        obj = getattr(obj, part)
+    return obj
+
+
+def parameters_of(name: str):
+    """The keyword parameters of a Python-level callable (None: any, or not introspectable)."""
+    try:
+        sig = inspect.signature(resolve(name))
+    except (TypeError, ValueError):
+        return None
+    if any(p.kind == p.VAR_KEYWORD for p in sig.parameters.values()):
+        return None
+    return {n for n in sig.parameters if n != "self"}
+
+
+def fuzz_entry(name: str, entry: Entry, fx: Fixture, examples: int, log) -> str | None:
+    """None if every example passed, else the falsifying example's message."""
+    known = parameters_of(name)
+    if known is not None:  # an argument removed from the signature is no longer fuzzed
+        entry = dataclasses.replace(entry, args={k: a for k, a in entry.args.items() if k in known})
+    valid = {k: a.value(fx) for k, a in entry.args.items()}
+    if not entry.args:
+        cases = st.just(("", None))
+    else:
+        cases = st.sampled_from(sorted(entry.args)).flatmap(
+            lambda k: st.tuples(st.just(k), bad_values(entry.args[k], fx)))
+
+    @settings(max_examples=entry.examples or examples, database=None, deadline=None, derandomize=False,
+              suppress_health_check=list(HealthCheck), report_multiple_bugs=False)
+    @given(case=cases)
+    def run(case):
+        k, bad = case
+        kw = dict(valid)
+        if k:
+            kw[k] = bad
+        log.write(json.dumps({"entry": name, "arg": k, "value": repr(bad)[:200]}) + "\n")
+        log.flush()
+        check_outcome(entry, k, entry.args.get(k, Arg("obj", None)), lambda: entry.call(fx, **kw))
+
+    # The valid call itself must succeed with finite numbers.
+    log.write(json.dumps({"entry": name, "arg": None, "value": "valid"}) + "\n")
+    log.flush()
+    try:
+        res = entry.call(fx, **valid)
+        bad = non_finite(res)
+        if bad and entry.args:
+            return f"the valid call returned a non-finite value: {bad}"
+    except Exception as err:  # noqa: BLE001
+        if entry.args or not isinstance(err, TypeError):
+            return f"the valid call failed: {type(err).__name__}: {err}"
+    try:
+        run()
+    except Exception as err:  # noqa: BLE001
+        return f"{type(err).__name__}: {err}"
+    return None
+
+
+def main(argv):
+    faulthandler.enable()
+    batch, report = argv[1], argv[2]
+    examples = PROFILES[os.environ.get("FLEXGAIT_FUZZ_PROFILE", "default")]
+    fx = Fixture()
+    entries = all_entries()
+    skip = set(os.environ.get("FLEXGAIT_FUZZ_SKIP", "").split(",")) - {""}
+    names = [n for n, e in entries.items() if isinstance(e, Entry) and n not in skip
+             and (batch == "all" or batch_of(n) == int(batch))]
+    results = {}
+    with open(report + ".log", "a") as log:
+        for name in names:
+            results[name] = fuzz_entry(name, entries[name], fx, examples, log)
+            with open(report, "w") as fh:
+                json.dump(results, fh, indent=1)
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))
