@@ -10,6 +10,7 @@ add_executable(flexgait_tests
   test_integrators.cpp
   test_gait.cpp
   test_floquet.cpp
+  test_validation.cpp
 )
 target_link_libraries(flexgait_tests PRIVATE flexgait::flexgait Catch2::Catch2)
 target_compile_definitions(flexgait_tests PRIVATE FLEXGAIT_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data")

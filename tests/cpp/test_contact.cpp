@@ -53,9 +53,13 @@ TEST_CASE("quiet standing: forces carry the body weight, penetration under 1 cm"
   const ContactForces F = contact_forces<double>(m, q, w);
   CHECK(F.col(1).sum() == Approx(m.body_weight()).epsilon(1e-9));
   CHECK(F.col(0).cwiseAbs().maxCoeff() == 0.0);  // no slip velocity, no friction
-  for (int c = 0; c < 4; ++c) CHECK(F(c, 1) == Approx(m.body_weight() / 4).epsilon(1e-9));
   Eigen::Matrix<double, 4, 2> pos, vel;
   contact_points<double>(m, q, w, pos, vel);
+  // Both feet alike; the centre of pressure under the centre of mass (the moment balances).
+  CHECK(F(kHeelLeft, 1) == Approx(F(kHeelRight, 1)).epsilon(1e-9));
+  CHECK(F(kToeLeft, 1) == Approx(F(kToeRight, 1)).epsilon(1e-9));
+  const double cop = (F.col(1).array() * pos.col(0).array()).sum() / F.col(1).sum();
+  CHECK(std::abs(cop - center_of_mass<double>(m, q).x()) < 1e-9);
   CHECK(pos.col(1).maxCoeff() < 0.0);
   CHECK(-pos.col(1).minCoeff() < 0.01);
   // Heavier contact load on one foot still under ~1 cm: whole weight on one heel.

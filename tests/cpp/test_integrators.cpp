@@ -45,7 +45,7 @@ double mechanical_energy(const Model& m, const PDControl& law, const Vec18& x) {
   const Vec9 q = x.head<9>(), w = x.tail<9>();
   double E = 0.5 * w.dot(mass_matrix<double>(m, q) * w) + m.body_weight() * center_of_mass<double>(m, q).y();
   const Vec9 dq = q - law.q_ref;
-  E += 0.5 * (law.P.array() * dq.array().square()).sum();
+  E += 0.5 * (law.P.array() * dq.array().square()).sum() - law.u_ff.dot(dq);  // u_ff: a constant torque
   Eigen::Matrix<double, 4, 2> pos, vel;
   contact_points<double>(m, q, w, pos, vel);
   for (int c = 0; c < 4; ++c) {
@@ -157,8 +157,8 @@ TEST_CASE("touchdown events are located on a drop with a known answer", "[integr
 
 TEST_CASE("drop test: the body settles, energy decays, the feet carry its weight", "[integrators]") {
   const Model m;
-  Vec18 x0 = standing_state(m);
-  x0(kY) += 0.03;
+  Vec18 x0 = Vec18::Zero();  // upright, 3 cm above the height that carries the weight
+  x0(kY) = standing_height(m, Vec9::Zero()) + 0.03;
   const PDControl law = stiff_hold(x0);
   for (Method method : {Method::kEuler, Method::kCVODE}) {
     SimulationOptions o;
@@ -241,7 +241,8 @@ TEST_CASE("the integrators stop exactly at the torque law's switching times", "[
 
 TEST_CASE("bad simulation input gets clear errors; a diverging run gets its status", "[integrators][errors]") {
   const Model m;
-  const Vec18 x0 = standing_state(m);
+  Vec18 x0 = Vec18::Zero();  // upright, at the height that carries the weight
+  x0(kY) = standing_height(m, Vec9::Zero());
   const PDControl law = stiff_hold(x0);
   SimulationOptions o;
   o.dt = 0.0;
