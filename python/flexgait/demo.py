@@ -1,13 +1,17 @@
 """The main job for now: build the default model and show it standing still.
 
 Run ``python -m flexgait.demo [--parameters FILE]``. Prints the total mass, the inertia matrix
-J(q) of the standing posture and the ground reaction forces when it stands still.
+J(q) of the standing posture and the ground reaction forces when it stands still: standing_state
+is an equilibrium (the HAT tilt and height solved so that the ground carries the weight under the
+centre of mass), held at rest by standing_control's PD law with gravity feed-forward.
 """
 
 from __future__ import annotations
 
 import argparse
 import sys
+
+import numpy as np
 
 import flexgait as fg
 
@@ -32,7 +36,8 @@ def main(argv: list[str] | None = None) -> int:
     x = fg.standing_state(model)
     q, w = x[:9], x[9:]
     pos, _ = fg.contact_points(model, q, w)
-    print(f"\nstanding upright (all joint angles 0): HAT CoM at y = {q[2]:.5f} m,"
+    law = fg.standing_control(model, x)
+    print(f"\nstanding (all joint angles 0, HAT tilt {q[0] * 1000:.2f} mrad to balance): HAT CoM at y = {q[2]:.5f} m,"
           f" whole-body CoM at y = {fg.center_of_mass(model, q)[1]:.5f} m")
 
     J = fg.mass_matrix(model, q)
@@ -49,6 +54,8 @@ def main(argv: list[str] | None = None) -> int:
         print(f"{name:>11}{f[0] + 0.0:10.3f}{f[1]:10.3f}{-pt[1] * 1000:12.3f}")
     total = F[:, 1].sum()
     print(f"{'total':>11}{F[:, 0].sum() + 0.0:10.3f}{total:10.3f}   = {100 * total / model.body_weight:.6f} % of body weight")
+    print(f"held by standing_control (P = 1500, D = 10, gravity feed-forward): max |f(x)| = "
+          f"{np.abs(fg.rhs(model, law, x)).max():.1e}")
     return 0
 
 
