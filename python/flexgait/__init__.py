@@ -233,7 +233,7 @@ def simulate(model: Model, x0, t_span, law, method: str = "euler", *, t_eval=Non
     "diverged", "solver_failure"), ``message``, ``success``, ``fall_cycle`` and counters
     ``n_steps``, ``n_rhs``, ``n_jacobian``, ``wall_time`` (s). The GIL is released while it runs.
     """
-    return _core.simulate(model, x0, tuple(t_span), law, method, t_eval, dt, rtol, atol, sample_dt, max_steps,
+    return _core.simulate(model, x0, t_span, law, method, t_eval, dt, rtol, atol, sample_dt, max_steps,
                           max_step, fall, cycle_period, phase0, record_events)
 
 

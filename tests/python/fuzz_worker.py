@@ -30,7 +30,9 @@ import flexgait as fg
 from flexgait import floquet, gait
 
 MODULES = (fg, gait, floquet)
-PROFILES = {"default": 6, "long": 60}  # examples per entry (FLEXGAIT_FUZZ_PROFILE)
+# Examples per entry and whether they are the same on every run (FLEXGAIT_FUZZ_PROFILE): the
+# normal suite is reproducible; the long profile draws new examples each time.
+PROFILES = {"default": (6, True), "long": (60, False)}
 ACCEPTED = (ValueError, TypeError, OSError)  # OSError: FileNotFoundError, or a file that cannot be written
 
 nan, inf = float("nan"), float("inf")
@@ -480,7 +482,7 @@ def parameters_of(name: str):
     return {n for n in sig.parameters if n != "self"}
 
 
-def fuzz_entry(name: str, entry: Entry, fx: Fixture, examples: int, log) -> str | None:
+def fuzz_entry(name: str, entry: Entry, fx: Fixture, profile: tuple, log) -> str | None:
     """None if every example passed, else the falsifying example's message."""
     known = parameters_of(name)
     if known is not None:  # an argument removed from the signature is no longer fuzzed
@@ -492,7 +494,10 @@ def fuzz_entry(name: str, entry: Entry, fx: Fixture, examples: int, log) -> str 
         cases = st.sampled_from(sorted(entry.args)).flatmap(
             lambda k: st.tuples(st.just(k), bad_values(entry.args[k], fx)))
 
-    @settings(max_examples=entry.examples or examples, database=None, deadline=None, derandomize=False,
+    examples, fixed = profile
+    scale = 10 if examples > PROFILES["default"][0] else 1
+    @settings(max_examples=(entry.examples * scale if entry.examples else examples), database=None, deadline=None,
+              derandomize=fixed,
               suppress_health_check=list(HealthCheck), report_multiple_bugs=False)
     @given(case=cases)
     def run(case):
@@ -525,7 +530,7 @@ def fuzz_entry(name: str, entry: Entry, fx: Fixture, examples: int, log) -> str 
 def main(argv):
     faulthandler.enable()
     batch, report = argv[1], argv[2]
-    examples = PROFILES[os.environ.get("FLEXGAIT_FUZZ_PROFILE", "default")]
+    profile = PROFILES[os.environ.get("FLEXGAIT_FUZZ_PROFILE", "default")]
     fx = Fixture()
     entries = all_entries()
     skip = set(os.environ.get("FLEXGAIT_FUZZ_SKIP", "").split(",")) - {""}
@@ -534,7 +539,7 @@ def main(argv):
     results = {}
     with open(report + ".log", "a") as log:
         for name in names:
-            results[name] = fuzz_entry(name, entries[name], fx, examples, log)
+            results[name] = fuzz_entry(name, entries[name], fx, profile, log)
             with open(report, "w") as fh:
                 json.dump(results, fh, indent=1)
     return 0
