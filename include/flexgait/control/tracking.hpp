@@ -23,7 +23,6 @@ struct TrackingLaw {
   // The same from the 9-vector diagonals; a non-zero HAT entry (0..2) is refused as well.
   static TrackingLaw from_diagonals(const Model& m, const ReferenceCycle& c, const Vec9& p, const Vec9& d,
                                     double phase0 = 0.0) {
-    detail::require_finite_value(phase0, "phi0");
     TrackingLaw law(m, c, JointGains{}, JointGains{}, phase0);
     law.P = p;
     law.D = d;

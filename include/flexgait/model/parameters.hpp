@@ -42,7 +42,7 @@ struct Parameters {
   FLEXGAIT_PARAMETER_LIST(FLEXGAIT_DECLARE_FIELD)
 #undef FLEXGAIT_DECLARE_FIELD
 
-  // Every field equal (bit for bit up to -0 == 0).
+  // Every field equal (==).
   bool operator==(const Parameters& o) const {
 #define FLEXGAIT_EQUAL_FIELD(name, def, unit, sym, rule, doc) if (!(name == o.name)) return false;
     FLEXGAIT_PARAMETER_LIST(FLEXGAIT_EQUAL_FIELD)
