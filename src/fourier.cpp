@@ -20,7 +20,8 @@ void FourierSeries::validate(const char* name) const {
   if (!std::isfinite(a0)) throw std::invalid_argument(std::string(name) + ": a0 is not finite");
   for (std::size_t k = 0; k < a.size(); ++k) {
     if (!std::isfinite(a[k]) || !std::isfinite(b[k])) {
-      s << name << ": coefficient of harmonic " << k + 1 << " is not finite";
+      s << name << ": " << (std::isfinite(a[k]) ? "b[" : "a[") << k << "] (harmonic " << k + 1 << ") is not finite, got "
+        << (std::isfinite(a[k]) ? b[k] : a[k]);
       throw std::invalid_argument(s.str());
     }
   }

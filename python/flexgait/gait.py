@@ -216,7 +216,7 @@ def constraint_orbit(model, reference: JointReference, hat_guess=None, options: 
         if options is None and reference.hat_start is not None:
             options = OrbitOptions()
             options.transient_cycles = 0
-    return find_periodic_orbit(model, reference, np.asarray(hat_guess, float), options or OrbitOptions())
+    return find_periodic_orbit(model, reference, hat_guess, options or OrbitOptions())
 
 
 def reference_cycle(model, reference: JointReference, orbit: PeriodicOrbit | None = None, samples: int = 4096,
@@ -272,7 +272,8 @@ def check_reference(model, cycle: ReferenceCycle, orbit: PeriodicOrbit, gains=(1
         raise TypeError(f"orbit must be a PeriodicOrbit, got {type(orbit).__name__}")
     if isinstance(cycles, bool) or not isinstance(cycles, (int, np.integer)) or cycles < 1:
         raise ValueError(f"cycles must be an int >= 1, got {cycles!r}")
-    if isinstance(gains, (str, bytes)) or not np.iterable(gains) or len(gains) == 0:
+    if isinstance(gains, (str, bytes)) or not np.iterable(gains) or len(gains) == 0 or not all(
+            isinstance(P, (int, float, np.number)) and not isinstance(P, bool) for P in gains):
         raise ValueError(f"gains must be a non-empty sequence of P values (N m/rad), got {gains!r}")
     if isinstance(methods, (str, bytes)) or not np.iterable(methods) or not all(
             m in ("euler", "rk4", "cvode") for m in methods):
