@@ -12,18 +12,5 @@ const std::vector<OptionInfo>& monodromy_option_info() {
   return info;
 }
 
-namespace detail {
-void validate_period_span(double t0, double T) {
-  std::ostringstream s;
-  if (!std::isfinite(t0)) {
-    s << "monodromy: t0 must be finite, got " << t0;
-    throw std::invalid_argument(s.str());
-  }
-  if (!(std::isfinite(T) && T > 0)) {
-    s << "monodromy: period must be finite and > 0, got " << T;
-    throw std::invalid_argument(s.str());
-  }
-}
-}  // namespace detail
 
 }  // namespace flexgait

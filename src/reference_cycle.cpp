@@ -9,7 +9,7 @@ namespace flexgait {
 ReferenceCycle reference_cycle(const Model& model, const JointReference& ref, const PeriodicOrbit& orbit, int samples,
                                const OrbitOptions& opt) {
   if (!orbit.converged) throw std::invalid_argument("reference_cycle: the periodic orbit did not converge: " + orbit.message);
-  if (samples < 16) throw std::invalid_argument("reference_cycle: samples must be >= 16, got " + std::to_string(samples));
+  detail::require_table_samples(samples);
   opt.validate();
   const double T = ref.period;
   const ConstraintModelLaw law(model, ref);

@@ -16,7 +16,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from . import floquet, gait, simulate
-from ._cli import add_reference_arguments, reference_orbit
+from ._cli import (ArgumentParser, InputError, add_reference_arguments, check_reference_arguments, reference_orbit,
+                   run)
+from ._core import PAPER_D
 
 __all__ = ["BelowEdgeRun", "below_edge_run", "main"]
 
@@ -125,26 +127,32 @@ def below_edge_run(model, cycle, P, D: float = 10.0, cycles: int = 30, dtheta: f
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m flexgait.below_edge", description=__doc__.split("\n\n")[0])
+    ap = ArgumentParser(prog="python -m flexgait.below_edge", description=__doc__.split("\n\n")[0])
     add_reference_arguments(ap)
     ap.add_argument("--P", type=float, nargs="+", default=list(DEFAULT_GAINS), help="P gains (N m/rad), every joint")
-    ap.add_argument("--D", type=float, default=10.0, help="D gain (N m s/rad), every joint")
+    ap.add_argument("--D", type=float, default=PAPER_D, help="D gain (N m s/rad), every joint")
     ap.add_argument("--cycles", type=int, default=30)
     ap.add_argument("--dtheta", type=float, default=0.001, help="initial HAT tilt added to x_r(0) (rad)")
-    args = ap.parse_args(argv)
+    return run(_body, argv, ap)
+
+
+def _body(args) -> int:
+    # Every input first.
+    model, ref = check_reference_arguments(args)
     if args.cycles < 2 * _SETTLED_CYCLES:
-        print(f"error: --cycles {args.cycles}: need at least {2 * _SETTLED_CYCLES}", file=sys.stderr)
-        return 2
-    found = reference_orbit(args)
-    if isinstance(found, int):
-        return found
-    model, ref, orbit = found
+        raise InputError(f"--cycles {args.cycles}: need at least {2 * _SETTLED_CYCLES}")
+    for name, v in (("--D", args.D), ("--dtheta", args.dtheta), *(("--P", p) for p in args.P)):
+        if not np.isfinite(v) or (name != "--dtheta" and v < 0):
+            raise InputError(f"{name} must be finite{'' if name == '--dtheta' else ' and >= 0'}, got {v}")
+    orbit = reference_orbit(model, ref, args)
+    if isinstance(orbit, int):
+        return orbit
     cycle = gait.reference_cycle(model, ref, orbit)
     print(f"from x_r(0) + {args.dtheta:g} rad on theta, D = {args.D:g}, {args.cycles} cycles (CVODE), "
           f"T = {cycle.period:g} s; distances: |x - x_r| at t = kT, x excluded")
     for P in args.P:
-        run = below_edge_run(model, cycle, P, args.D, args.cycles, args.dtheta)
-        print("  " + run.line())
+        result = below_edge_run(model, cycle, P, args.D, args.cycles, args.dtheta)
+        print("  " + result.line())
     return 0
 
 

@@ -45,12 +45,18 @@ class FloquetAnalysis:
     gains (N m/rad, N m s/rad), the phase and the integration's counters (``info``)."""
 
     def __init__(self, monodromy, P=None, D=None, phi0: float | None = None, info: dict | None = None):
-        self.monodromy = np.asarray(monodromy, float)
-        self._core = _core.analyze_monodromy(self.monodromy)
-        self.P = None if P is None else np.asarray(P, float)
-        self.D = None if D is None else np.asarray(D, float)
+        self._core = _core.analyze_monodromy(monodromy)  # checks shape and finiteness
+        self.monodromy = np.array(monodromy, dtype=float)
+        self.P = None if P is None else _finite(_vector(P, "P", 9), "P")
+        self.D = None if D is None else _finite(_vector(D, "D", 9), "D")
+        if phi0 is not None and not (isinstance(phi0, (int, float, np.floating, np.integer)) and not isinstance(phi0, bool)
+                                     and np.isfinite(phi0)):
+            raise ValueError(f"phi0 must be a finite number or None, got {phi0!r}")
+        if info is not None and not isinstance(info, dict):
+            raise TypeError(f"info must be a dict or None, got {type(info).__name__}")
         self.phi0 = phi0
         self.info = info or {}
+
 
     @property
     def multipliers(self) -> np.ndarray:
@@ -98,7 +104,7 @@ class FloquetAnalysis:
 
     def coefficients(self, x_err) -> np.ndarray:
         """c of eq. (4.5): x_err on the real Jordan basis (Im v, Re v for complex pairs)."""
-        return self._core.coefficients(np.asarray(x_err, float))
+        return self._core.coefficients(x_err)
 
     def __repr__(self) -> str:
         return (f"FloquetAnalysis(max_multiplier={self.max_multiplier:.6g}, stable={self.stable}, "
@@ -121,6 +127,68 @@ def floquet(model, cycle, P, D=PAPER_D, phi0: float = 0.0, method: str = "variat
     return FloquetAnalysis(Phi, law.P, law.D, phi0, info)
 
 
+def _number(v, name: str) -> float:
+    """v as a finite float; TypeError/ValueError naming ``name``."""
+    if isinstance(v, (str, bytes, bool)) or not isinstance(v, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} must be a number, got {type(v).__name__}")
+    if not np.isfinite(v):
+        raise ValueError(f"{name} must be finite, got {v}")
+    return float(v)
+
+
+def _complex(v):
+    try:
+        return complex(v)
+    except (TypeError, ValueError):
+        raise TypeError(f"multiplier must be a number, got {type(v).__name__}") from None
+
+
+def _matrix18(m, name: str) -> np.ndarray:
+    try:
+        a = np.asarray(m, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be an (18, 18) array of numbers") from None
+    if a.shape != (18, 18):
+        raise ValueError(f"{name} must have shape (18, 18), got {a.shape}")
+    return _finite(a, name)
+
+
+def _finite(a: np.ndarray, name: str) -> np.ndarray:
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite, got {a}")
+    return a
+
+
+def _vector(v, name: str, size: int | None = None) -> np.ndarray:
+    """v as a 1-D float array (a number: one entry); TypeError/ValueError naming ``name``. Its
+    values are checked where they are used."""
+    if v is None or isinstance(v, (str, bytes, bool)):
+        raise TypeError(f"{name} must be a number or a 1-D sequence of numbers, got {type(v).__name__}")
+    try:
+        a = np.atleast_1d(np.asarray(v, dtype=float))
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a number or a 1-D sequence of numbers, got {type(v).__name__}") from None
+    if a.ndim != 1:
+        raise ValueError(f"{name} must be 1-D, got shape {a.shape}")
+    if size is not None and a.shape != (size,):
+        raise ValueError(f"{name} must have {size} entries, got shape {a.shape}")
+    if a.size == 0:
+        raise ValueError(f"{name} must not be empty")
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite, got {a}")
+    return a
+
+
+def _count(v, name: str, low: int, high: int | None = None) -> int:
+    """An int in [low, high]; TypeError/ValueError naming ``name``."""
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+        raise TypeError(f"{name} must be an int, got {type(v).__name__}")
+    if v < low or (high is not None and v > high):
+        bounds = f">= {low}" if high is None else f"in [{low}, {high}]"
+        raise ValueError(f"{name} must be {bounds}, got {v}")
+    return int(v)
+
+
 @dataclass
 class StabilityMap:
     """Maximum Floquet multiplier (unit one excluded) over a (Pa, Pk, Ph) grid (figure 3)."""
@@ -138,6 +206,10 @@ class StabilityMap:
 
     def most_stable(self) -> tuple[float, float, float, float]:
         """(Pa, Pk, Ph, max multiplier) of the smallest maximum multiplier on the grid."""
+        if np.size(self.max_multiplier) == 0:
+            raise ValueError("most_stable: the stability map is empty")
+        if not np.all(np.isfinite(self.max_multiplier)):
+            raise ValueError("most_stable: the stability map has non-finite values")
         i = np.unravel_index(np.argmin(self.max_multiplier), self.max_multiplier.shape)
         return float(self.Pa[i[0]]), float(self.Pk[i[1]]), float(self.Ph[i[2]]), float(self.max_multiplier[i])
 
@@ -147,16 +219,24 @@ class StabilityMap:
 
     @classmethod
     def load(cls, path) -> "StabilityMap":
-        z = np.load(path)
-        return cls(z["Pa"], z["Pk"], z["Ph"], z["max_multiplier"], float(z["D"]), float(z["phi0"]))
+        try:
+            with np.load(path) as z:
+                out = cls(z["Pa"], z["Pk"], z["Ph"], z["max_multiplier"], float(z["D"]), float(z["phi0"]))
+        except (OSError, ValueError, EOFError, KeyError, TypeError) as err:
+            if isinstance(err, FileNotFoundError):
+                raise
+            raise ValueError(f"{path!r} is not a stability map file (.npz from StabilityMap.save): {err}") from None
+        if out.max_multiplier.shape != (len(out.Pa), len(out.Pk), len(out.Ph)):
+            raise ValueError(f"{path!r}: max_multiplier's shape does not match the axes")
+        return out
 
 
 def stability_map(model, cycle, Pa, Pk, Ph, D: float = PAPER_D, phi0: float = 0.0, steps: int = VARIATIONAL_GRID_STEPS,
                   threads: int = 0, grid: VariationalGrid | None = None) -> StabilityMap:
     """The maximum multiplier over the grid of gains (N m/rad), in parallel over the cores,
     by the gain-affine fast path (docs/floquet.md)."""
+    Pa, Pk, Ph = (_vector(v, name) for v, name in ((Pa, "Pa"), (Pk, "Pk"), (Ph, "Ph")))
     grid = grid or variational_grid(model, cycle, phi0, steps)
-    Pa, Pk, Ph = (np.asarray(v, float) for v in (Pa, Pk, Ph))
     values = _core.max_multiplier_map(grid, Pa, Pk, Ph, D, threads)
     return StabilityMap(Pa, Pk, Ph, values, D, phi0)
 
@@ -207,6 +287,13 @@ def symmetry_shift(cycle, phi0: float = 0.0, samples: int = 64, tol: float = 1e-
     translation in x (x itself is not compared; tol in rad, m, rad/s, m/s): T/2 for a walking
     gait whose right limb is the left one half a period later, 0 for a motion with both limbs
     alike (the knee-bend reference), None for a cycle with neither. T/2 is tried first."""
+    if not (hasattr(cycle, "period") and hasattr(cycle, "state")):
+        raise TypeError(f"cycle must be a ReferenceCycle (with period and state), got {type(cycle).__name__}")
+    _number(phi0, "phi0")
+    if not (isinstance(samples, (int, np.integer)) and not isinstance(samples, bool) and 1 <= samples <= 100000):
+        raise ValueError(f"samples must be an integer in [1, 100000], got {samples!r}")
+    if not (_number(tol, "tol") > 0):
+        raise ValueError(f"tol must be > 0, got {tol!r}")
     T = cycle.period
     t = np.arange(samples) * T / samples
     keep = np.arange(18) != _X
@@ -236,8 +323,10 @@ def classify_unit_crossing(monodromy, symmetry_map, multiplier: complex = 1.0):
     residual = |G v - mu v| / |v| says how well v is an eigenvector of G (~1e-6 and below
     unless lambda is nearly degenerate). x is left out: x translates, and nothing depends on it."""
     keep = np.arange(18) != _X
-    Phi = np.asarray(monodromy)[np.ix_(keep, keep)]
-    G = np.asarray(symmetry_map)[np.ix_(keep, keep)]
+    Phi = _matrix18(monodromy, "monodromy")[np.ix_(keep, keep)]
+    G = _matrix18(symmetry_map, "symmetry_map")[np.ix_(keep, keep)]
+    if isinstance(multiplier, (str, bytes, bool)) or not np.isfinite(complex(_complex(multiplier))):
+        raise ValueError(f"multiplier must be a finite number, got {multiplier!r}")
     w, V = np.linalg.eig(Phi)
     v = V[:, np.argmin(np.abs(w - multiplier))]
     Gv = G @ v
@@ -259,9 +348,9 @@ def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0
     classified by classify_unit_crossing at the first gain set past the crossing — symmetric
     (transcritical) or antisymmetric (pitchfork: symmetry-breaking). For a walking gait (shift
     T/2) that takes the half-period map by the variational route (CVODES, ~2 s per crossing)."""
+    p = np.linspace(0.0, 1500.0, 151) if p is None else _vector(p, "p")
+    start, direction = _vector(start, "start", 3), _vector(direction, "direction", 3)
     grid = grid or variational_grid(model, cycle, phi0, steps)
-    p = np.linspace(0.0, 1500.0, 151) if p is None else np.asarray(p, float)
-    start, direction = np.asarray(start, float), np.asarray(direction, float)
     gains = start[None, :] - p[:, None] * direction[None, :]
     rows, unit = [], None
     for g in gains:
@@ -349,6 +438,8 @@ def growth_along_cycle(model, cycle, P, D=PAPER_D, pieces: int = 40, mode: int =
     multiplier (unit one excluded; real part of a complex vector) through each piece's
     transition matrix (variational route): the pieces with the large factors are where the
     cycle loses (or gains) its stability, e.g. a heel strike."""
+    pieces = _count(pieces, "pieces", 1)
+    mode = _count(mode, "mode", 0, 16)
     law = _core.TrackingLaw(model, cycle, P, D, phi0)
     T = cycle.period
     f = floquet(model, cycle, P, D, phi0)
@@ -371,7 +462,8 @@ def growth_along_cycle(model, cycle, P, D=PAPER_D, pieces: int = 40, mode: int =
 def eigenvector_phase_scan(model, cycle, P, D=PAPER_D, phases=None, n_modes: int = 3, steps: int = VARIATIONAL_GRID_STEPS):
     """Real Jordan basis vectors of the dominant (non-unit) multipliers against phi0 (figure 5):
     returns (phases, vectors (len(phases), n_modes, 18), multipliers at phi0 = 0)."""
-    phases = np.linspace(0.0, 1.0, 41, endpoint=False) if phases is None else np.asarray(phases, float)
+    phases = np.linspace(0.0, 1.0, 41, endpoint=False) if phases is None else _vector(phases, "phases")
+    n_modes = _count(n_modes, "n_modes", 1, 17)
     out, mult = [], None
     for ph in phases:
         grid = variational_grid(model, cycle, ph, steps)
@@ -394,13 +486,14 @@ def coefficient_traces(model, cycle, P, D=PAPER_D, perturbation=None, cycles: in
     §4), returns (t, c (len(t), 18), stroboscopic indices every T, the Floquet object)."""
     from . import simulate
 
-    fl = floquet(model, cycle, P, D)
-    law = _core.TrackingLaw(model, cycle, P, D, 0.0)
-    x0 = cycle.state(0.0)
+    cycles = _count(cycles, "cycles", 1)
     dx = np.zeros(18)
     dx[0] = 0.001
     if perturbation is not None:
-        dx = np.asarray(perturbation, float)
+        dx = _vector(perturbation, "perturbation", 18)
+    fl = floquet(model, cycle, P, D)
+    law = _core.TrackingLaw(model, cycle, P, D, 0.0)
+    x0 = cycle.state(0.0)
     T = cycle.period
     t_eval = np.linspace(0.0, cycles * T, cycles * 100 + 1)
     r = simulate(model, x0 + dx, (0.0, cycles * T), law, method, t_eval=t_eval)

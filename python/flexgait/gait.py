@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _core
+from . import _core, _fspath
 from ._core import (PAPER_PERIOD, REFERENCE_SAMPLES, ConstraintModelLaw, FourierSeries, JointReference, OrbitOptions,
                     PeriodicOrbit, ReferenceCycle, TrackingLaw, fit_fourier, knee_bend_reference)
 
@@ -22,6 +22,7 @@ JOINTS = ("ankle_left", "knee_left", "hip_left", "ankle_right", "knee_right", "h
 __all__ = [
     "JOINTS", "FourierSeries", "JointReference", "ConstraintModelLaw", "OrbitOptions", "PeriodicOrbit",
     "ReferenceCycle", "TrackingLaw", "fit_fourier", "knee_bend_reference", "fit_reference", "read_gait_csv",
+    "gait_csv_period",
     "read_normative_csv", "load_gait", "default_gait", "gait_from_argument", "DEFAULT_GAIT", "constraint_orbit",
     "reference_cycle", "GaitChecks", "check_reference",
 ]
@@ -41,6 +42,8 @@ def gait_from_argument(model, name: str | os.PathLike | None) -> JointReference:
     provisional knee-bend reference (knee_bend_reference), else the path of a gait file."""
     if name is None:
         return default_gait()
+    if not isinstance(name, (str, os.PathLike)):
+        raise TypeError(f"name must be None, 'knee-bend' or the path of a gait file, got {type(name).__name__}")
     if str(name) == "knee-bend":
         return knee_bend_reference(model)
     return load_gait(name)
@@ -49,7 +52,7 @@ def gait_from_argument(model, name: str | os.PathLike | None) -> JointReference:
 def load_gait(path: str | os.PathLike) -> JointReference:
     """Read a gait file (JSON, docs/gait.md). A missing file raises FileNotFoundError; a
     malformed one (unknown key, missing joint, bad period, non-finite coefficient) ValueError."""
-    path = os.fspath(path)
+    path = _fspath(path)
     if not os.path.isfile(path):
         raise FileNotFoundError(f"gait file not found: {path!r}")
     return JointReference.load(path)
@@ -60,7 +63,15 @@ def fit_reference(phase: np.ndarray, angles: dict[str, np.ndarray], period: floa
     """Fit periodic series of ``order`` to joint angles (rad) sampled at ``phase`` (cycle
     fractions in [0, 1), phase 0 = left heel contact). ``angles`` has the three left joints
     (the right limb is then the left one half a period later) or all six."""
-    phase = np.asarray(phase, float)
+    if not isinstance(angles, dict):
+        raise TypeError(f"angles must be a dict of joint name -> samples (rad), got {type(angles).__name__}")
+    try:
+        phase = np.asarray(phase, float)
+    except (TypeError, ValueError):
+        raise TypeError(f"phase must be an array of numbers, got {type(phase).__name__}") from None
+    if isinstance(period, bool) or not isinstance(period, (int, float, np.number)) or not np.isfinite(period) \
+            or period <= 0:
+        raise ValueError(f"period must be a finite number > 0 (s), got {period!r}")
     t = phase * period
     given = [j for j in JOINTS if j in angles]
     unknown = set(angles) - set(JOINTS)
@@ -71,31 +82,66 @@ def fit_reference(phase: np.ndarray, angles: dict[str, np.ndarray], period: floa
             raise ValueError(f"missing joint '{j}'")
     if len(given) not in (3, 6):
         raise ValueError("give the three left-limb joints, or all six")
-    series = [fit_fourier(t, np.asarray(angles[j], float), period, order) for j in given]
+    series = []
+    for j in given:
+        try:
+            y = np.asarray(angles[j], float)
+        except (TypeError, ValueError):
+            raise TypeError(f"angles['{j}'] must be an array of numbers") from None
+        if y.shape != phase.shape:
+            raise ValueError(f"angles['{j}'] has shape {y.shape}, phase {phase.shape}: one angle per phase")
+        series.append(fit_fourier(t, y, period, order))
     return JointReference(period, series, name, source)
 
 
-def read_gait_csv(path: str | os.PathLike) -> tuple[np.ndarray, dict[str, np.ndarray]]:
+def read_gait_csv(path: str | os.PathLike, period: float | None = None) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """Samples of a gait cycle from a CSV: a ``phase`` (0-1), ``percent_cycle`` (0-100) or
-    ``time_s`` column (then the file's last row need not be the period: pass the period to
-    fit_reference), and joint columns named ``<joint>_deg`` or ``<joint>_rad``."""
+    ``time_s`` column, and joint columns named ``<joint>_deg`` or ``<joint>_rad``. With
+    ``time_s`` the phase is time_s / ``period`` (s); without a period the last row closes the
+    cycle (its time is the period, its sample repeats the first). Pass the same period to
+    fit_reference (gait_csv_period gives it)."""
+    phase, angles, _ = _read_gait_csv(path, period)
+    return phase, angles
+
+
+def gait_csv_period(path: str | os.PathLike, period: float | None = None) -> float | None:
+    """The period a gait CSV implies: ``period`` if given, else for a ``time_s`` file the time of
+    its last row (the closing sample), else None (phase files carry no period)."""
+    return _read_gait_csv(path, period)[2]
+
+
+def _read_gait_csv(path, period):
     rows = _read_rows(path)
-    cols = rows[0].keys()
+    cols = list(rows[0].keys())
+    if period is not None:
+        if isinstance(period, bool) or not isinstance(period, (int, float, np.number)) or not np.isfinite(period) \
+                or period <= 0:
+            raise ValueError(f"period must be a finite number > 0 (s), got {period!r}")
+        period = float(period)
     if "phase" in cols:
-        phase = np.array([float(r["phase"]) for r in rows])
+        phase = np.array([_number(r, "phase", path, i) for i, r in enumerate(rows)])
     elif "percent_cycle" in cols:
-        phase = np.array([float(r["percent_cycle"]) for r in rows]) / 100.0
+        phase = np.array([_number(r, "percent_cycle", path, i) for i, r in enumerate(rows)]) / 100.0
+    elif "time_s" in cols:
+        t = np.array([_number(r, "time_s", path, i) for i, r in enumerate(rows)])
+        if period is None:
+            period = float(t[-1] - t[0])
+            if not period > 0:
+                raise ValueError(f"{path}: column 'time_s' must increase to the last row (the period) when no period "
+                                 "is given")
+        phase = (t - t[0]) / period
     else:
-        raise ValueError(f"{path}: needs a 'phase' or 'percent_cycle' column")
+        raise ValueError(f"{path}: needs a 'phase', 'percent_cycle' or 'time_s' column")
     angles = {}
     for c in cols:
         for unit, scale in (("_deg", np.pi / 180.0), ("_rad", 1.0)):
-            if c.endswith(unit):
+            if c is not None and c.endswith(unit):
                 joint = c[: -len(unit)]
                 if joint not in JOINTS:
                     raise ValueError(f"{path}: column '{c}' is not a joint; joints are {JOINTS}")
-                angles[joint] = scale * np.array([_number(r[c], path, c) for r in rows])
-    return _one_cycle(phase, angles)
+                angles[joint] = scale * np.array([_number(r, c, path, i) for i, r in enumerate(rows)])
+    phase, angles = _one_cycle(phase, angles, path)
+    return phase, angles, period
 
 
 def read_normative_csv(path: str | os.PathLike) -> tuple[np.ndarray, dict[str, np.ndarray]]:
@@ -108,42 +154,52 @@ def read_normative_csv(path: str | os.PathLike) -> tuple[np.ndarray, dict[str, n
     for c in need:
         if c not in rows[0]:
             raise ValueError(f"{path}: missing column '{c}'")
-    get = {c: np.array([_number(r[c], path, c) for r in rows]) for c in need}
+    get = {c: np.array([_number(r, c, path, i) for i, r in enumerate(rows)]) for c in need}
     d = np.pi / 180.0
     angles = {
         "ankle_left": d * get["ankle_dorsiflexion_mean_deg"],
         "knee_left": d * get["knee_flexion_mean_deg"],
         "hip_left": d * (get["hip_flexion_mean_deg"] - get["pelvic_tilt_anterior_mean_deg"]),
     }
-    return _one_cycle(get["percent_cycle"] / 100.0, angles)
+    return _one_cycle(get["percent_cycle"] / 100.0, angles, path)
 
 
 def _read_rows(path):
-    path = os.fspath(path)
+    path = _fspath(path)
     if not os.path.isfile(path):
         raise FileNotFoundError(f"gait samples not found: {path!r}")
-    with open(path, newline="") as fh:
-        rows = list(csv.DictReader(fh))
+    try:
+        with open(path, newline="", encoding="utf-8") as fh:
+            rows = list(csv.DictReader(fh))
+    except UnicodeDecodeError as err:
+        raise ValueError(f"{path}: not a UTF-8 text file ({err.reason} at byte {err.start})") from None
+    except csv.Error as err:
+        raise ValueError(f"{path}: not a valid CSV file: {err}") from None
     if not rows:
         raise ValueError(f"{path}: no samples")
     return rows
 
 
-def _number(text, path, column):
+def _number(row, column, path, index):
+    """The number in ``column`` of data row ``index`` (line index + 2 of the file)."""
+    text = row.get(column)
+    where = f"{path}: line {index + 2}, column '{column}'"
+    if text is None:
+        raise ValueError(f"{where}: missing (the row is short)")
     try:
         v = float(text)
     except ValueError:
-        raise ValueError(f"{path}: column '{column}' has a non-number {text!r}") from None
+        raise ValueError(f"{where}: non-number {text!r}") from None
     if not np.isfinite(v):
-        raise ValueError(f"{path}: column '{column}' has a non-finite value")
+        raise ValueError(f"{where}: not finite: {text!r}")
     return v
 
 
-def _one_cycle(phase, angles):
+def _one_cycle(phase, angles, path):
+    if np.any(phase < 0) or np.any(phase > 1.0 + 1e-12):
+        raise ValueError(f"{path}: phase must lie in [0, 1] (percent_cycle in [0, 100], time_s in [0, period])")
     # A closing sample at 100 % repeats 0 %: keep one of them.
     keep = phase < 1.0 - 1e-12
-    if np.any(phase < 0) or np.any(phase > 1.0 + 1e-12):
-        raise ValueError("phase must lie in [0, 1] (percent_cycle in [0, 100])")
     return phase[keep], {k: v[keep] for k, v in angles.items()}
 
 
@@ -179,6 +235,8 @@ def reference_cycle(model, reference: JointReference, orbit: PeriodicOrbit | Non
     given), the HAT motion tabulated over ``samples`` knot intervals per period with its rate,
     acceleration and jerk and read back by septic Hermite interpolation (``fit_residual``: its
     largest error midway between knots, rad and m)."""
+    if orbit is not None and not isinstance(orbit, PeriodicOrbit):
+        raise TypeError(f"orbit must be a PeriodicOrbit or None, got {type(orbit).__name__}")
     options = options if options is not None else OrbitOptions()
     orbit = orbit or constraint_orbit(model, reference, options=options)
     if not orbit.converged:
@@ -218,6 +276,19 @@ def check_reference(model, cycle: ReferenceCycle, orbit: PeriodicOrbit, gains=(1
                     methods=("cvode", "euler")) -> GaitChecks:
     """Runs the machinery's checks on a reference cycle (docs/gait.md)."""
     from . import simulate
+
+    if not isinstance(cycle, ReferenceCycle):
+        raise TypeError(f"cycle must be a ReferenceCycle, got {type(cycle).__name__}")
+    if not isinstance(orbit, PeriodicOrbit):
+        raise TypeError(f"orbit must be a PeriodicOrbit, got {type(orbit).__name__}")
+    if isinstance(cycles, bool) or not isinstance(cycles, (int, np.integer)) or cycles < 1:
+        raise ValueError(f"cycles must be an int >= 1, got {cycles!r}")
+    if isinstance(gains, (str, bytes)) or not np.iterable(gains) or len(gains) == 0 or not all(
+            isinstance(P, (int, float, np.number)) and not isinstance(P, bool) for P in gains):
+        raise ValueError(f"gains must be a non-empty sequence of P values (N m/rad), got {gains!r}")
+    if isinstance(methods, (str, bytes)) or not np.iterable(methods) or not all(
+            m in ("euler", "rk4", "cvode") for m in methods):
+        raise ValueError(f"methods must be a sequence of 'euler', 'rk4', 'cvode', got {methods!r}")
 
     T = cycle.period
     t = np.linspace(0.0, T, 2000, endpoint=False)

@@ -33,6 +33,20 @@ __all__ = ["SMC", "LCC", "IntermittentLaw", "linear_monodromy", "IntermittentRun
 PAPER_SETTINGS = {"P_plus": 500.0, "D_plus": 10.0, "phi_on": 0.003, "w": 0.10}
 
 
+def _check_cycle(cycle):
+    if not isinstance(cycle, _core.ReferenceCycle):
+        raise TypeError(f"cycle must be a flexgait.gait.ReferenceCycle, got {type(cycle).__name__}")
+
+
+def _check_law(law):
+    if not hasattr(law, "period") or not (hasattr(law, "phi0") or hasattr(law, "base")):
+        raise TypeError(f"law must be a torque law that follows a cycle (TrackingLaw, SMC, LCC), got {type(law).__name__}")
+
+
+def _phi0_of(law) -> float:
+    return float(law.phi0 if hasattr(law, "phi0") else law.base.phi0)
+
+
 def SMC(model, cycle, P, D, P_plus, D_plus, phi_on: float, w: float, basis: str = "onset", phi0: float = 0.0,
         sub_windows: int = 8, steps: int = VARIATIONAL_GRID_STEPS) -> IntermittentLaw:
     """The stable-manifold controller. ``basis="onset"``: the paper's Floquet basis frozen at the
@@ -42,12 +56,12 @@ def SMC(model, cycle, P, D, P_plus, D_plus, phi_on: float, w: float, basis: str 
     continuous-PD cycle's monodromy (fast path, ``steps`` grid steps) at those phases; a cycle
     with no unstable mode there is refused (ValueError)."""
     base = TrackingLaw(model, cycle, P, D, phi0)
-    return _core.smc(model, base, P_plus, D_plus, phi_on, w, basis, sub_windows, steps)
+    return IntermittentLaw(model, base, "stable_manifold", P_plus, D_plus, phi_on, w, basis, sub_windows, steps)
 
 
 def LCC(model, cycle, P, D, P_plus, D_plus, phi_on: float, w: float, phi0: float = 0.0) -> IntermittentLaw:
     """The limit-cycle controller: in the windows, P + P+ and D + D+ toward x_r (eq. 5.6)."""
-    return _core.lcc(TrackingLaw(model, cycle, P, D, phi0), P_plus, D_plus, phi_on, w)
+    return IntermittentLaw(model, TrackingLaw(model, cycle, P, D, phi0), "limit_cycle", P_plus, D_plus, phi_on, w)
 
 
 def linear_monodromy(model, cycle, law: IntermittentLaw, method: str = "fast", grid=None, **monodromy_options):
@@ -57,6 +71,9 @@ def linear_monodromy(model, cycle, law: IntermittentLaw, method: str = "fast", g
     CVODES sensitivities through the switched law. Returns a flexgait.floquet.FloquetAnalysis."""
     from .floquet import FloquetAnalysis, monodromy
 
+    _check_cycle(cycle)
+    if not isinstance(law, IntermittentLaw):
+        raise TypeError(f"law must be an IntermittentLaw (SMC or LCC), got {type(law).__name__}")
     if method == "fast":
         grid = grid if grid is not None else _core.variational_grid(model, cycle, law.base.phi0, VARIATIONAL_GRID_STEPS)
         return FloquetAnalysis(_core.monodromy_intermittent(grid, law), law.base.P, law.base.D, law.base.phi0)
@@ -99,13 +116,21 @@ def run(model, cycle, law, cycles: int = 100, method: str = "cvode", perturbatio
     for name, v, low in (("cycles", cycles, 1), ("samples_per_cycle", samples_per_cycle, 2)):
         if not (isinstance(v, (int, np.integer)) and not isinstance(v, bool) and v >= low):
             raise ValueError(f"{name} must be an integer >= {low}, got {v!r}")
-    phi0 = float(law.phi0 if hasattr(law, "phi0") else law.base.phi0)
+    _check_cycle(cycle)
+    _check_law(law)
+    phi0 = _phi0_of(law)
     T = cycle.period
     x0 = cycle.state(0.0, phi0)
     if perturbation is None:
         x0[0] += 0.001
     else:
-        x0 = x0 + np.asarray(perturbation, float)
+        try:
+            dx = np.asarray(perturbation, dtype=float)
+        except (TypeError, ValueError):
+            raise TypeError(f"perturbation must be an (18,) array of numbers, got {type(perturbation).__name__}") from None
+        if dx.shape != (18,) or not np.all(np.isfinite(dx)):
+            raise ValueError(f"perturbation must be a finite (18,) array, got shape {dx.shape}")
+        x0 = x0 + dx
     t_eval = np.linspace(0.0, cycles * T, cycles * samples_per_cycle + 1)
     r = simulate(model, x0, (0.0, cycles * T), law, method, t_eval=t_eval, **simulate_options)
     if r.status not in ("success", "fall"):
@@ -138,6 +163,8 @@ class WindowMap:
 
     def min_stabilizing_w(self, controller: str) -> float:
         """The smallest w (s) at which some phi_on survives every cycle (NaN if none)."""
+        if not isinstance(controller, str) or controller not in self.ratio:
+            raise ValueError(f"controller must be one of {sorted(self.ratio)}, got {controller!r}")
         ok = np.where((self.ratio[controller] >= 1.0).any(axis=0))[0]
         return float(self.w[ok[0]]) if len(ok) else float("nan")
 
@@ -149,11 +176,23 @@ def window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=("SM
     paper's single perturbed start (as the paper does), N_fall / cycles; runs in ``workers``
     threads (the simulations release the GIL). Default grid: phi_on over the whole cycle (20),
     w from 0.01 T to 0.15 T (20)."""
+    _check_cycle(cycle)
     T = cycle.period
-    phi_on = np.linspace(0.0, 1.0, 20, endpoint=False) if phi_on is None else np.asarray(phi_on, float)
-    w = np.linspace(0.01 * T, 0.15 * T, 20) if w is None else np.asarray(w, float)
+    try:
+        phi_on = np.linspace(0.0, 1.0, 20, endpoint=False) if phi_on is None else np.asarray(phi_on, dtype=float)
+        w = np.linspace(0.01 * T, 0.15 * T, 20) if w is None else np.asarray(w, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError("phi_on and w must be 1-D sequences of numbers") from None
     if phi_on.ndim != 1 or w.ndim != 1 or not len(phi_on) or not len(w):
         raise ValueError("phi_on and w must be non-empty 1-D grids")
+    if isinstance(controllers, str) or not hasattr(controllers, "__iter__"):
+        raise TypeError(f"controllers must be a sequence of 'SMC'/'LCC', got {controllers!r}")
+    controllers = tuple(controllers)
+    for name in controllers:
+        if name not in ("SMC", "LCC"):
+            raise ValueError(f"controller must be 'SMC' or 'LCC', got {name!r}")
+    if not (isinstance(workers, (int, np.integer)) and not isinstance(workers, bool) and workers >= 1):
+        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
     grid = _core.variational_grid(model, cycle, 0.0, VARIATIONAL_GRID_STEPS) if predict else None
     out = WindowMap(phi_on, w, settings={"P": P, "D": D, "P_plus": P_plus, "D_plus": D_plus, "cycles": cycles,
                                          "basis": basis, "method": method})

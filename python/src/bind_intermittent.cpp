@@ -15,9 +15,10 @@ IntermittentBasis basis_arg(const std::string& b) {
 }  // namespace
 
 void bind_intermittent(py::module_& mod) {
-  py::class_<IntermittentLaw>(mod, "IntermittentLaw",
-                              "U_ff + PD (TrackingLaw) + the intermittent U_int of eq. (5.5): build with smc() or lcc().")
-      .def_property_readonly("base", [](const IntermittentLaw& l) { return l.base; })
+  py::class_<IntermittentLaw> cls(mod, "IntermittentLaw",
+                                  "U_ff + PD (TrackingLaw) + the intermittent U_int of eq. (5.5): build with "
+                                  "flexgait.intermittent.SMC or LCC.");
+  cls.def_property_readonly("base", [](const IntermittentLaw& l) { return l.base; })
       .def_readonly("P_plus", &IntermittentLaw::P_plus, "P+ diagonal [N m/rad]")
       .def_readonly("D_plus", &IntermittentLaw::D_plus, "D+ diagonal [N m s/rad]")
       .def_readonly("phi_on", &IntermittentLaw::phi_on, "onset phase of the first window [cycles]")
@@ -41,18 +42,20 @@ void bind_intermittent(py::module_& mod) {
         }
         return out;
       }, py::arg("t"), "whether U_int acts at each time t [s]");
-  mod.def("smc", [](const Model& m, const TrackingLaw& base, const py::object& P_plus, const py::object& D_plus, double phi_on, double w,
-                    const std::string& basis, int sub_windows, int steps) {
-    const Vec9 pp = gains_arg(P_plus, "P_plus"), dp = gains_arg(D_plus, "D_plus");
-    const IntermittentBasis b = basis_arg(basis);
-    py::gil_scoped_release release;
-    return smc(m, base, pp, dp, phi_on, w, b, sub_windows, steps);
-  }, py::arg("model"), py::arg("base"), py::arg("P_plus"), py::arg("D_plus"), py::arg("phi_on"), py::arg("w"),
-     py::arg("basis") = "onset", py::arg("sub_windows") = 8, py::arg("steps") = kVariationalGridSteps, py::keep_alive<0, 1>(),
-     py::keep_alive<0, 2>());
-  mod.def("lcc", [](const TrackingLaw& base, const py::object& P_plus, const py::object& D_plus, double phi_on, double w) {
-    return lcc(base, gains_arg(P_plus, "P_plus"), gains_arg(D_plus, "D_plus"), phi_on, w);
-  }, py::arg("base"), py::arg("P_plus"), py::arg("D_plus"), py::arg("phi_on"), py::arg("w"), py::keep_alive<0, 1>());
+  // As a constructor: the law keeps `base` (and through it the model and the cycle) alive.
+  cls.def(py::init([](const Model& m, const TrackingLaw& base, const std::string& target, const py::object& P_plus,
+                      const py::object& D_plus, double phi_on, double w, const std::string& basis, int sub_windows, int steps) {
+            const Vec9 pp = gains_arg(P_plus, "P_plus"), dp = gains_arg(D_plus, "D_plus");
+            if (target == "limit_cycle") return lcc(base, pp, dp, phi_on, w);
+            if (target != "stable_manifold")
+              throw py::value_error("target must be 'stable_manifold' (SMC) or 'limit_cycle' (LCC), got '" + target + "'");
+            const IntermittentBasis b = basis_arg(basis);
+            py::gil_scoped_release release;
+            return smc(m, base, pp, dp, phi_on, w, b, sub_windows, steps);
+          }),
+          py::arg("model"), py::arg("base"), py::arg("target"), py::arg("P_plus"), py::arg("D_plus"), py::arg("phi_on"),
+          py::arg("w"), py::arg("basis") = "onset", py::arg("sub_windows") = 8, py::arg("steps") = kVariationalGridSteps,
+          py::keep_alive<1, 3>());
   mod.def("unstable_projector", [](const Model& m, const TrackingLaw& base, double phase, int steps) {
     int n = 0;
     double mm = 0.0;

@@ -46,7 +46,7 @@ py::class_<Opt> option_class(py::module_& mod, const char* name, const char* doc
 
 bool set_fall(FallCriteria& fall, const py::handle& v) {
   if (v.is_none()) return true;  // None: the default criteria
-  if (!py::isinstance<FallCriteria>(v)) throw py::type_error("fall must be a FallCriteria or None");
+  if (!py::isinstance<FallCriteria>(v)) throw py::type_error("fall must be a FallCriteria or None, got " + type_name(v));
   fall = v.cast<FallCriteria>();
   return true;
 }

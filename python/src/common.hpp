@@ -53,12 +53,46 @@ template <int N> Eigen::Map<const Eigen::Matrix<double, N, 1>> row(const Array& 
 
 inline Array new_array(std::vector<py::ssize_t> shape) { return Array(shape); }
 
+inline std::string type_name(const py::handle& h) { return Py_TYPE(h.ptr())->tp_name; }
+
+inline bool is_number(const py::handle& v) {
+  if (PyBool_Check(v.ptr())) return false;
+  if (PyFloat_Check(v.ptr()) || PyLong_Check(v.ptr())) return true;
+  // Kept for the life of the process (no destructor after the interpreter is gone).
+  static const py::object* np_number = new py::object(py::module_::import("numpy").attr("number"));
+  static const py::object* np_complex = new py::object(py::module_::import("numpy").attr("complexfloating"));
+  return py::isinstance(v, *np_number) && !py::isinstance(v, *np_complex);
+}
+
+// A real number (int or float, not bool): TypeError "<name> must be a number, got <type>".
+inline double number_arg(const py::handle& v, const std::string& name) {
+  if (!is_number(v)) throw py::type_error(name + " must be a number, got " + type_name(v));
+  const double d = PyFloat_AsDouble(v.ptr());
+  if (d == -1.0 && PyErr_Occurred()) {
+    PyErr_Clear();
+    throw py::value_error(name + " is beyond the range of a double");
+  }
+  return d;
+}
+
+// An array of numbers: TypeError "<name> must be an array of numbers, got <type>".
+inline Array array_arg(const py::handle& v, const std::string& name) {
+  if (v.is_none() || PyBool_Check(v.ptr()) || PyUnicode_Check(v.ptr()) || PyBytes_Check(v.ptr()))
+    throw py::type_error(name + " must be an array of numbers, got " + type_name(v));
+  try {
+    return py::cast<Array>(v);
+  } catch (const py::error_already_set&) {
+  } catch (const py::cast_error&) {
+  }
+  throw py::type_error(name + " must be an array of numbers, got " + type_name(v));
+}
+
 inline Vec9 gains_arg(const py::object& g, const char* name) {
-  if (py::isinstance<py::float_>(g) || py::isinstance<py::int_>(g)) {
-    const double v = py::cast<double>(g);
+  if (is_number(g)) {
+    const double v = number_arg(g, name);
     return gain_diagonal({v, v, v});
   }
-  Array a = py::cast<Array>(g);
+  Array a = array_arg(g, name);
   if (a.ndim() == 1 && a.shape(0) == 3) return gain_diagonal({a.at(0), a.at(1), a.at(2)});
   if (a.ndim() == 1 && a.shape(0) == 9) return vec<9>(a, name);
   throw py::value_error(std::string(name) + " must be a number, (ankle, knee, hip) or a 9-vector diagonal, got shape " + shape_of(a));
@@ -88,7 +122,7 @@ inline std::string option_string(const py::handle& v, const char* name) {
 }
 
 inline std::vector<double> times_arg(const py::handle& v, const char* name) {
-  Array a = py::cast<Array>(v);
+  Array a = array_arg(v, name);
   if (a.ndim() != 1) throw py::value_error(std::string(name) + " must be a 1-D array of times, got shape " + shape_of(a));
   return std::vector<double>(a.data(), a.data() + a.shape(0));
 }
@@ -141,10 +175,20 @@ inline std::function<bool()> python_interrupt() {
   };
 }
 
+// U = law(x, t) for finite x and t.
+template <class Law> Vec9 law_torque(const Law& law, const Array& x, double t) {
+  const Vec18 xv = vec<18>(x, "x");
+  detail::require_finite(xv, "x", detail::state_name);
+  detail::require_finite_value(t, "t");
+  return law.template torque<double>(xv, t);
+}
+
 template <class Law> void bind_law(py::module_& mod) {
   mod.def("simulate", [](const Model& m, const Array& x0, const py::object& t_span, const Law& law, const SimulationOptions& opt) {
-    const auto span = py::cast<std::vector<double>>(t_span);
-    if (span.size() != 2) throw py::value_error("t_span must be (t_start, t_end)");
+    std::vector<double> span;
+    if (py::isinstance<py::sequence>(t_span) && !py::isinstance<py::str>(t_span))
+      for (auto v : t_span) span.push_back(number_arg(v, "t_span entry"));
+    if (span.size() != 2) throw py::value_error("t_span must be (t_start, t_end), got " + std::string(py::repr(t_span)));
     const Vec18 x = vec<18>(x0, "x0");
     SimulationOptions o = opt;
     o.interrupt = python_interrupt();
@@ -178,7 +222,7 @@ template <class Law> void bind_law(py::module_& mod) {
                                                 py::arg("n_segments") = r.n_segments, py::arg("wall_time") = r.wall_time,
                                                 py::arg("x_end") = r.x_end));
   }, py::arg("model"), py::arg("law"), py::arg("x0"), py::arg("t0"), py::arg("period"), py::arg("method"), py::arg("options"));
-  mod.def("torque", [](const Law& law, const Array& x, double t) { return Vec9(law.template torque<double>(vec<18>(x, "x"), t)); },
+  mod.def("torque", [](const Law& law, const Array& x, double t) { return law_torque(law, x, t); },
           py::arg("law"), py::arg("x"), py::arg("t") = 0.0);
 }
 

@@ -36,8 +36,15 @@ struct MonodromyResult {
 };
 
 namespace detail {
-// t0 finite, T finite and > 0 (std::invalid_argument otherwise).
-void validate_period_span(double t0, double T);
+// The arguments of either route.
+template <class Law>
+void validate_monodromy(const Model& model, const Law& law, const Vec18& x0, double t0, double T, const MonodromyOptions& opt) {
+  require_finite(x0, "x0", state_name);
+  require_finite_value(t0, "t0");
+  if (!(std::isfinite(T) && T > 0)) throw std::invalid_argument("monodromy: period must be finite and > 0, got " + std::to_string(T));
+  require_same_model(model, law);
+  opt.validate();
+}
 
 template <class Law>
 int cvodes_sens_rhs(int ns, realtype t, N_Vector y, N_Vector, N_Vector* yS, N_Vector* ySdot, void* user, N_Vector, N_Vector) {
@@ -61,9 +68,7 @@ int cvodes_sens_rhs(int ns, realtype t, N_Vector y, N_Vector, N_Vector* yS, N_Ve
 template <class Law>
 MonodromyResult monodromy_variational(const Model& model, const Law& law, const Vec18& x0, double t0, double T,
                                       const MonodromyOptions& opt = {}) {
-  detail::require_finite(x0, "x0", detail::state_name);
-  detail::validate_period_span(t0, T);
-  opt.validate();
+  detail::validate_monodromy(model, law, x0, t0, T, opt);
   const auto wall0 = std::chrono::steady_clock::now();
   MonodromyResult res;
   SimulationOptions no_falls;
@@ -120,9 +125,7 @@ MonodromyResult monodromy_variational(const Model& model, const Law& law, const 
 template <class Law>
 MonodromyResult monodromy_finite_difference(const Model& model, const Law& law, const Vec18& x0, double t0, double T,
                                             const MonodromyOptions& opt = {}) {
-  detail::require_finite(x0, "x0", detail::state_name);
-  detail::validate_period_span(t0, T);
-  opt.validate();
+  detail::validate_monodromy(model, law, x0, t0, T, opt);
   const auto wall0 = std::chrono::steady_clock::now();
   MonodromyResult res;
   FallCriteria no_falls;

@@ -11,6 +11,8 @@
 #pragma once
 
 #include <cmath>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 namespace flexgait {
@@ -22,6 +24,8 @@ struct PeriodicTable {
   int intervals() const { return static_cast<int>(y.size()) - 1; }
 
   void evaluate(double t, double& v, double& d1, double& d2) const {
+    if (!std::isfinite(t) || y.empty())
+      throw std::invalid_argument(y.empty() ? "PeriodicTable: empty table" : "t must be finite, got " + std::to_string(t));
     const int n = intervals();
     const double h = period / n;
     double u = std::fmod(t, period);
