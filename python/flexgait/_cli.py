@@ -9,8 +9,9 @@ from . import gait, make_model
 
 
 def add_reference_arguments(ap: argparse.ArgumentParser) -> None:
-    ap.add_argument("--gait", help="gait file (JSON), or 'knee-bend' for the provisional knee-bend reference; "
-                    "default: flexgait's default walking gait")
+    ap.add_argument("--gait", help="gait file (JSON), or a named gait: 'impact-landing' (the heel-strike variant, "
+                    "docs/gait.md), 'knee-bend' (the provisional knee-bend reference); default: flexgait's "
+                    "default walking gait")
     ap.add_argument("--parameters", help="body/contact parameter file (JSON or TOML)")
     ap.add_argument("--speed", type=float, default=0.0, help="initial forward speed of the orbit guess (m/s)")
 

@@ -22,12 +22,18 @@ JOINTS = ("ankle_left", "knee_left", "hip_left", "ankle_right", "knee_right", "h
 __all__ = [
     "JOINTS", "FourierSeries", "JointReference", "ConstraintModelLaw", "OrbitOptions", "PeriodicOrbit",
     "ReferenceCycle", "TrackingLaw", "fit_fourier", "knee_bend_reference", "fit_reference", "read_gait_csv",
-    "read_normative_csv", "load_gait", "default_gait", "gait_from_argument", "DEFAULT_GAIT", "constraint_orbit",
+    "read_normative_csv", "load_gait", "default_gait", "impact_landing_gait", "gait_from_argument", "DEFAULT_GAIT",
+    "IMPACT_LANDING_GAIT", "NAMED_GAITS", "constraint_orbit",
     "reference_cycle", "GaitChecks", "check_reference",
 ]
 
 
 DEFAULT_GAIT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gaits", "default.json")
+# The default design landing each heel with a spike (docs/gait.md, "Named gaits"):
+#   python -m flexgait.design --set heel_strike_pitch_deg=12 --set foot_flat=0.10 -o impact_landing.json
+# It has the paper's stability pattern on the diagonal (stable at P = 1500, unstable at 700) but a
+# 2.79 BW heel-strike peak and 3.1 % double support, so it is not the default.
+IMPACT_LANDING_GAIT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gaits", "impact_landing.json")
 
 
 def default_gait() -> JointReference:
@@ -36,11 +42,24 @@ def default_gait() -> JointReference:
     return load_gait(DEFAULT_GAIT)
 
 
+def impact_landing_gait() -> JointReference:
+    """The impact-landing variant of the default gait (IMPACT_LANDING_GAIT): heel strike with the
+    sole pitched 12 deg, foot flat at phase 0.10; stable at P = 1500, unstable at 700 (D = 10)."""
+    return load_gait(IMPACT_LANDING_GAIT)
+
+
+# Gaits a command accepts by name (--gait NAME) besides a file path.
+NAMED_GAITS = ("default", "impact-landing", "knee-bend")
+
+
 def gait_from_argument(model, name: str | os.PathLike | None) -> JointReference:
-    """The gait a command was given: None for the default walking gait, "knee-bend" for the
-    provisional knee-bend reference (knee_bend_reference), else the path of a gait file."""
-    if name is None:
+    """The gait a command was given: None or "default" for the default walking gait,
+    "impact-landing" for impact_landing_gait, "knee-bend" for the provisional knee-bend
+    reference (knee_bend_reference), else the path of a gait file."""
+    if name is None or str(name) == "default":
         return default_gait()
+    if str(name) == "impact-landing":
+        return impact_landing_gait()
     if str(name) == "knee-bend":
         return knee_bend_reference(model)
     return load_gait(name)

@@ -26,11 +26,39 @@ from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, IntermittentLaw, TrackingLaw
 _trapezoid = getattr(np, "trapezoid", None) or getattr(np, "trapz")  # renamed in NumPy 2
 
 __all__ = ["SMC", "LCC", "IntermittentLaw", "linear_monodromy", "IntermittentRun", "run", "WindowMap", "window_map",
-           "PAPER_SETTINGS"]
+           "PAPER_SETTINGS", "P_ANALOGUE", "P_ANALOGUE_WITHIN", "P_ANALOGUE_STEP", "p_analogue", "AnalogueScan",
+           "scan_p_analogue"]
 
 # The paper's settings of figures 8-11: P+ = 500, D+ = 10 on every joint, onset right after heel
 # contact, windows of 0.10 s.
 PAPER_SETTINGS = {"P_plus": 500.0, "D_plus": 10.0, "phi_on": 0.003, "w": 0.10}
+
+# The analogue of the paper's P = (700, 700, 700). That gain plays one role in §5: continuous PD
+# is unstable there and, from the paper's start (theta + 0.001 rad on x_r(0)), falls within a
+# few steps (figure 6b), so that the intermittent controller has something to rescue. Its ratio
+# to the paper's stability edge (700 / 890 = 0.79) does not carry over: on flexgait's gaits PD
+# just below the edge settles onto another nearby cycle instead of falling (docs/floquet.md,
+# "Below the edge"). So the analogue is chosen by the role: the largest P on a grid of step
+# P_ANALOGUE_STEP down the diagonal (D = 10) whose run from the paper's start falls before
+# t = P_ANALOGUE_WITHIN periods (scan_p_analogue computes it). Values per named gait
+# (docs/intermittent.md, "The P analogue"):
+#   default:        edge P = 336; 240-330 do not fall (settle near x_r); 230 falls at 7.56 T,
+#                   220 at 5.96 T, 210 at 5.20 T, 200 at 4.72 T  ->  200 (0.60 of the edge)
+#   impact-landing: edge P = 771; 760 down to 250 do not fall in 15 cycles (the paper's 700
+#                   among them); 240 falls at 14.84 T, 230 at 14.32 T, 220 at 4.98 T  ->  220
+P_ANALOGUE_WITHIN = 5
+P_ANALOGUE_STEP = 10.0
+P_ANALOGUE = {"default": 200.0, "impact-landing": 220.0}
+
+
+def p_analogue(gait: str = "default") -> float:
+    """The P (every joint, N m/rad; D = 10) standing in for the paper's 700 on a named gait
+    (P_ANALOGUE, chosen by scan_p_analogue's rule)."""
+    key = "default" if gait is None else str(gait)
+    if key not in P_ANALOGUE:
+        raise ValueError(f"no documented P analogue for gait {gait!r}; known: {', '.join(P_ANALOGUE)} "
+                         "(compute one with scan_p_analogue)")
+    return P_ANALOGUE[key]
 
 
 def SMC(model, cycle, P, D, P_plus, D_plus, phi_on: float, w: float, basis: str = "onset", phi0: float = 0.0,
@@ -126,6 +154,57 @@ def run(model, cycle, law, cycles: int = 100, method: str = "cvode", perturbatio
 
 
 @dataclass
+class AnalogueScan:
+    """Continuous PD on the diagonal from the paper's start, P from high to low (N m/rad).
+
+    ``max_multiplier``: of the linearised cycle at each P; ``fall_time``: t_fall / T, NaN if the
+    run walked all ``cycles``; ``analogue``: the largest P whose run falls before ``within``
+    periods (NaN if none); ``settled``: the P where x_r is unstable (max multiplier > 1) yet the
+    run does not fall in ``cycles`` (it settles on, or drifts toward, another cycle)."""
+
+    P: np.ndarray
+    max_multiplier: np.ndarray
+    fall_time: np.ndarray
+    cycles: int
+    within: int
+    analogue: float
+
+    @property
+    def settled(self) -> np.ndarray:
+        return self.P[(self.max_multiplier > 1.0) & np.isnan(self.fall_time)]
+
+    def lines(self) -> list[str]:
+        out = []
+        for P, m, f in zip(self.P, self.max_multiplier, self.fall_time):
+            what = f"falls at {f:.2f} T" if np.isfinite(f) else f"walks {self.cycles} cycles"
+            out.append(f"P = {P:g}: max |multiplier| {m:.3f}, {what}")
+        return out
+
+
+def scan_p_analogue(model, cycle, P=None, within: int = P_ANALOGUE_WITHIN, cycles: int = 15, D: float = PAPER_D,
+                    workers: int = 2) -> AnalogueScan:
+    """The rule behind P_ANALOGUE: runs continuous PD (gait.TrackingLaw) from the paper's start at
+    each P of ``P`` (default: the diagonal from 350 down to 150 in steps of P_ANALOGUE_STEP) for
+    ``cycles`` cycles; the analogue is the largest P whose run falls before ``within`` periods."""
+    from .floquet import analyze_monodromy, monodromy_affine
+
+    P = np.arange(350.0, 149.0, -P_ANALOGUE_STEP) if P is None else np.sort(np.asarray(P, float))[::-1]
+    if cycles < within:
+        raise ValueError(f"cycles ({cycles}) must be >= within ({within})")
+    grid = _core.variational_grid(model, cycle, 0.0, VARIATIONAL_GRID_STEPS)
+    mult = np.array([analyze_monodromy(monodromy_affine(grid, p, D)).max_multiplier for p in P])
+
+    def one(p):
+        r = run(model, cycle, TrackingLaw(model, cycle, float(p), D), cycles, samples_per_cycle=20)
+        return float(r.result.t_final / cycle.period) if not r.survived else float("nan")
+
+    with ThreadPoolExecutor(max_workers=max(1, int(workers))) as pool:
+        fall = np.array(list(pool.map(one, P)))
+    quick = P[np.isfinite(fall) & (fall < within)]
+    return AnalogueScan(P, mult, fall, cycles, within, float(quick.max()) if len(quick) else float("nan"))
+
+
+@dataclass
 class WindowMap:
     """N_fall / cycles over (phi_on, w) for each controller (figure 10), with the linear
     prediction (max multiplier of the linearised controlled cycle) in the same layout."""
@@ -147,7 +226,8 @@ def window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=("SM
                method: str = "cvode", workers: int = 2, predict: bool = True) -> WindowMap:
     """Figure 10: for each (phi_on, w) and controller, one run of ``cycles`` cycles from the
     paper's single perturbed start (as the paper does), N_fall / cycles; runs in ``workers``
-    threads (the simulations release the GIL). Default grid: phi_on over the whole cycle (20),
+    threads (the simulations release the GIL); a run the integrator gives up on counts as
+    N_fall = 0. Default grid: phi_on over the whole cycle (20),
     w from 0.01 T to 0.15 T (20)."""
     T = cycle.period
     phi_on = np.linspace(0.0, 1.0, 20, endpoint=False) if phi_on is None else np.asarray(phi_on, float)
@@ -158,18 +238,32 @@ def window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=("SM
     out = WindowMap(phi_on, w, settings={"P": P, "D": D, "P_plus": P_plus, "D_plus": D_plus, "cycles": cycles,
                                          "basis": basis, "method": method})
     for name in controllers:
-        laws = [[_make(name, model, cycle, P, D, P_plus, D_plus, p, ww, basis) for ww in w] for p in phi_on]
-        flat = [law for row in laws for law in row]
+        _make(name, None, None, P, D, P_plus, D_plus, 0.0, 0.0, basis, check_only=True)
+        cells = [(p, ww) for p in phi_on for ww in w]
+
+        def one(cell):
+            # building an SMC (its projectors) and the runs release the GIL: both go to the threads
+            law = _make(name, model, cycle, P, D, P_plus, D_plus, cell[0], cell[1], basis)
+            m = linear_monodromy(model, cycle, law, grid=grid).max_multiplier if predict else float("nan")
+            try:
+                r = run(model, cycle, law, cycles, method, samples_per_cycle=20)
+            except RuntimeError:  # the integrator gave up (deep in a fall): the cell does not walk
+                return 0.0, m
+            return r.n_fall / cycles, m
+
         with ThreadPoolExecutor(max_workers=max(1, int(workers))) as pool:
-            runs = list(pool.map(lambda law: run(model, cycle, law, cycles, method), flat))
-        out.ratio[name] = np.array([r.n_fall / cycles for r in runs]).reshape(len(phi_on), len(w))
+            res = list(pool.map(one, cells))
+        out.ratio[name] = np.array([a for a, _ in res]).reshape(len(phi_on), len(w))
         if predict:
-            out.predicted[name] = np.array([linear_monodromy(model, cycle, law, grid=grid).max_multiplier
-                                            for law in flat]).reshape(len(phi_on), len(w))
+            out.predicted[name] = np.array([b for _, b in res]).reshape(len(phi_on), len(w))
     return out
 
 
-def _make(name, model, cycle, P, D, P_plus, D_plus, phi_on, w, basis):
+def _make(name, model, cycle, P, D, P_plus, D_plus, phi_on, w, basis, check_only=False):
+    if name not in ("SMC", "LCC"):
+        raise ValueError(f"controller must be 'SMC' or 'LCC', got {name!r}")
+    if check_only:
+        return None
     if name == "SMC":
         return SMC(model, cycle, P, D, P_plus, D_plus, phi_on, w, basis)
     if name == "LCC":

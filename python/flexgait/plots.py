@@ -223,3 +223,122 @@ def coefficient_trace_plot(t, c, strobe, n_modes=3, title="error on the Floquet 
     np.atleast_1d(axes)[0].set_title(title)
     fig.tight_layout()
     return fig
+
+
+def _shade_phases(ax, intervals, t_end, period, color="0.88"):
+    """Shades phase intervals (cycles, in [0, 1]) repeated over [0, t_end]."""
+    for k in range(int(np.ceil(t_end / period)) + 1):
+        for a, b in intervals:
+            ax.axvspan((k + a) * period, min((k + b) * period, t_end), color=color, lw=0)
+
+
+def intermittent_trace_figure(trace, title=None):
+    """One intermittent-control run from the paper's start (figures 8 and 9): HAT tilt and rate
+    errors, the c1..c3 coefficients on the continuous-PD Floquet basis (line: continuous; dots:
+    stroboscopic, t = kT), the vertical GRF of each foot, and the on-periods of U_int (bottom
+    trace). Grey bands: double support of x_r; a fall ends the traces at a red cross."""
+    plt = _plt()
+    tr = trace
+    fig, axes = plt.subplots(7, 1, figsize=(8, 11), sharex=True,
+                             gridspec_kw={"height_ratios": [1, 1, 1, 1, 1, 1.2, 0.4]})
+    T, t = tr.period, tr.t
+    rows = [(tr.err[:, 0], "θ̃ (rad)"), (tr.err[:, 9], "θ̃' (rad/s)")]
+    rows += [(tr.c[:, k], f"c{k + 1} (λ={abs(tr.multipliers[k]):.2f})") for k in range(tr.c.shape[1])]
+    for ax, (y, label) in zip(axes[:5], rows):
+        _shade_phases(ax, tr.double_support, t[-1], T)
+        ax.plot(t, y, lw=0.8, color="k")
+        ax.set_ylabel(label, fontsize=8)
+    for k, ax in enumerate(axes[2:5]):
+        ax.plot(t[tr.strobe], tr.c[tr.strobe, k], "o", color="tab:red", ms=3)
+    ax = axes[5]
+    _shade_phases(ax, tr.double_support, t[-1], T)
+    ax.plot(t, tr.grf[:, 0], color="tab:blue", lw=0.8, label="left")
+    ax.plot(t, tr.grf[:, 1], color="tab:red", lw=0.8, label="right")
+    ax.set_ylabel("vertical GRF (N)", fontsize=8)
+    ax.legend(fontsize=7, loc="upper right")
+    ax = axes[6]
+    ax.fill_between(t, 0, tr.on.astype(float), step="post", color="tab:green", lw=0)
+    ax.set_ylim(0, 1.2)
+    ax.set_yticks([])
+    ax.set_ylabel("on", fontsize=8)
+    ax.set_xlabel("t (s)")
+    if tr.fell:
+        for a in axes[:6]:
+            a.axvline(tr.fall_time, color="tab:red", lw=0.8, ls="--")
+        axes[0].plot([tr.fall_time], [tr.err[-1, 0]], "x", color="tab:red", ms=10, mew=2)
+    s = tr.settings
+    head = title or f"{tr.name}"
+    fig.suptitle(f"{head}: P = {tr.P:g}, P+ = {s['P_plus']:g}, D+ = {s['D_plus']:g}, φ_on = {s['phi_on']:g}, "
+                 f"w = {s['w']:g} s — {tr.outcome()}", fontsize=9)
+    fig.tight_layout()
+    return fig
+
+
+def figure8_smc(trace, title=None):
+    """Figure 8 (SMC) from an intermittent_study.trace of "SMC-onset" or "SMC-phase"."""
+    return intermittent_trace_figure(trace, title or f"figure 8 ({trace.name})")
+
+
+def figure9_lcc(trace, title=None):
+    """Figure 9 (LCC) from an intermittent_study.trace of "LCC"."""
+    return intermittent_trace_figure(trace, title or "figure 9 (LCC)")
+
+
+def figure10_window_map(study, title="figure 10: N_fall / cycles over (φ_on, w)"):
+    """One panel per controller of a WindowStudy: N_fall / cycles (red 0 to blue 1), the linear
+    prediction's stability boundary (max multiplier = 1, black contour; dashed side unstable is
+    not drawn separately) and the double-support phases of x_r (dotted boxes, each repeated half
+    a cycle on since the windows repeat every step)."""
+    plt = _plt()
+    wm = study.map
+    names = list(wm.ratio)
+    fig, axes = plt.subplots(1, len(names), figsize=(4.2 * len(names) + 1, 4), squeeze=False)
+    im = None
+    for ax, name in zip(axes[0], names):
+        im = ax.pcolormesh(wm.phi_on, wm.w, wm.ratio[name].T, vmin=0, vmax=1, cmap="RdBu", shading="nearest")
+        if name in wm.predicted and len(wm.phi_on) > 1 and len(wm.w) > 1:
+            ax.contour(wm.phi_on, wm.w, wm.predicted[name].T, levels=[1.0], colors="k", linewidths=1.2)
+        for a, b in study.ds_intervals:
+            ax.add_patch(plt.Rectangle((a, wm.w[0]), b - a, wm.w[-1] - wm.w[0], fill=False, ls=":", lw=1.2,
+                                       ec="k"))
+        ax.set_xlim(wm.phi_on[0] - 0.5 * _step(wm.phi_on), wm.phi_on[-1] + 0.5 * _step(wm.phi_on))
+        ax.set_title(f"{name}: min w {100 * study.min_w_fraction(name):.1f} % T", fontsize=9)
+        ax.set_xlabel("φ_on (cycles)")
+    axes[0][0].set_ylabel("w (s)")
+    fig.colorbar(im, ax=axes[0].tolist(), label="N_fall / cycles (black: linear prediction |λ| = 1)")
+    fig.suptitle(title, fontsize=10)
+    return fig
+
+
+def _step(a):
+    return float(a[1] - a[0]) if len(a) > 1 else 1.0
+
+
+def figure11_gain_map(study, title="figure 11: unstable (Pa, Pk, Ph) stabilized"):
+    """One 3-D panel per controller of a GainStudy: grey dots, the cells where continuous PD is
+    unstable; coloured circles, those the controller stabilized, by dist(x, x_r) (blue < 0.05,
+    green 0.05-0.1, red > 0.1); black crosses, cells the linear prediction calls stable."""
+    plt = _plt()
+    names = list(study.results)
+    fig = plt.figure(figsize=(4.4 * len(names), 4.4))
+    G = study.gains
+    for i, name in enumerate(names):
+        ax = fig.add_subplot(1, len(names), i + 1, projection="3d")
+        res = study.results[name]
+        ax.scatter(*G.T, s=4, c="0.75", depthshade=False)
+        st = res["survived"]
+        d = res["dist"]
+        lo, hi = study.settings.get("dist_classes", (0.05, 0.1))
+        for mask, color in ((st & (d < lo), "tab:blue"), (st & (d >= lo) & (d < hi), "tab:green"),
+                            (st & (d >= hi), "tab:red")):
+            if mask.any():
+                ax.scatter(*G[mask].T, s=30, c=color, depthshade=False)
+        pred = np.nan_to_num(res["predicted"], nan=np.inf) < 1.0
+        if pred.any():
+            ax.scatter(*G[pred].T, s=14, c="k", marker="x", depthshade=False)
+        ax.set_xlabel("Pa", fontsize=8)
+        ax.set_ylabel("Pk", fontsize=8)
+        ax.set_zlabel("Ph", fontsize=8)
+        ax.set_title(f"{name}: {int(st.sum())}/{len(G)} stabilized", fontsize=9)
+    fig.suptitle(title, fontsize=10)
+    return fig

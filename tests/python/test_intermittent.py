@@ -7,7 +7,7 @@ import flexgait as fg
 from flexgait import floquet, gait
 from flexgait import intermittent as it
 
-P_LOW = 200.0  # continuous PD is unstable here on the default gait: it falls in its 5th cycle
+P_LOW = it.p_analogue()  # 200: continuous PD is unstable here on the default gait and falls in its 5th cycle
 
 
 @pytest.fixture(scope="module")
