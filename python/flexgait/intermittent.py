@@ -213,6 +213,7 @@ class WindowMap:
     w: np.ndarray
     ratio: dict = field(default_factory=dict)        # controller -> (len(phi_on), len(w))
     predicted: dict = field(default_factory=dict)    # controller -> max multiplier, same shape
+    dist: dict = field(default_factory=dict)         # controller -> IntermittentRun.dist (NaN: fell)
     settings: dict = field(default_factory=dict)
 
     def min_stabilizing_w(self, controller: str) -> float:
@@ -248,14 +249,16 @@ def window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=("SM
             try:
                 r = run(model, cycle, law, cycles, method, samples_per_cycle=20)
             except RuntimeError:  # the integrator gave up (deep in a fall): the cell does not walk
-                return 0.0, m
-            return r.n_fall / cycles, m
+                return 0.0, m, float("nan")
+            return r.n_fall / cycles, m, r.dist
 
         with ThreadPoolExecutor(max_workers=max(1, int(workers))) as pool:
             res = list(pool.map(one, cells))
-        out.ratio[name] = np.array([a for a, _ in res]).reshape(len(phi_on), len(w))
+        shape = (len(phi_on), len(w))
+        out.ratio[name] = np.array([a for a, _, _ in res]).reshape(shape)
+        out.dist[name] = np.array([d for _, _, d in res]).reshape(shape)
         if predict:
-            out.predicted[name] = np.array([b for _, b in res]).reshape(len(phi_on), len(w))
+            out.predicted[name] = np.array([b for _, b, _ in res]).reshape(shape)
     return out
 
 

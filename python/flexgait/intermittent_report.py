@@ -132,10 +132,12 @@ def main(argv=None) -> int:
           + ", ".join(f"[{a:.3f}, {b:.3f}]" for a, b in ws.ds_intervals))
     for name in ws.map.ratio:
         i, n = ws.onsets_in_double_support(name)
-        ag = study.agreement(ws.map.predicted[name], ws.map.ratio[name] >= 1.0, cycles)
+        ag = study.agreement(ws.map.predicted[name], ws.returns(name), cycles)
         mw = ws.min_w_fraction(name)
         print(f"  {name:9s}: min stabilizing w {100 * mw:.1f} % T ({ws.map.min_stabilizing_w(name):.3f} s); "
-              f"{int((ws.map.ratio[name] >= 1).sum())}/{ws.map.ratio[name].size} cells walk; {i}/{n} of them with "
+              f"{int((ws.map.ratio[name] >= 1).sum())}/{ws.map.ratio[name].size} cells walk, "
+              f"{int(ws.returns(name).sum())} of them back to x_r (dist < 0.05; min w "
+              f"{100 * ws.min_w_fraction_returning(name):.1f} % T); {i}/{n} walking cells with "
               f"phi_on in double support (onsets " + ", ".join(f"{p:.3f}" for p in ws.stabilizing_onsets(name))
               + f"); linear prediction: {ag.line()}")
         pm = ws.map.predicted[name]
@@ -153,9 +155,9 @@ def main(argv=None) -> int:
     for name, res in gs.results.items():
         a, b, c = gs.dist_classes(name)
         st = gs.stabilized(name)
-        ag = study.agreement(res["predicted"], st, g_cycles)
+        ag = study.agreement(res["predicted"], gs.returns(name), g_cycles)
         reach = f"farthest {gs.reach[st].max():.0f} N m/rad from the stable region" if st.any() else "none"
-        print(f"  {name:9s}: stabilizes {int(st.sum())}/{len(gs.gains)} ({reach}); dist < 0.05: {a}, 0.05-0.1: {b}, "
+        print(f"  {name:9s}: walks {int(st.sum())}/{len(gs.gains)} ({reach}); back to x_r {int(gs.returns(name).sum())}; dist < 0.05: {a}, 0.05-0.1: {b}, "
               f"> 0.1: {c}; refused {int(res['refused'].sum())}; integrator stopped {int(res['solver_stopped'].sum())}; "
               f"linear: {ag.line()}")
 
@@ -169,7 +171,7 @@ def main(argv=None) -> int:
     print("  over every stabilized figure-11 run (medians):")
     for name, res in gs.results.items():
         st = gs.stabilized(name)
-        if st.any():
+        if st.any() and name != "PD":
             print(f"  {name:9s}: effort {np.median(res['effort'][st]):.4g}, power {np.median(res['power'][st]):.1f} W "
                   f"({int(st.sum())} runs)")
 

@@ -151,6 +151,15 @@ class WindowStudy:
         """The smallest w (as a fraction of T) at which some phi_on survives every cycle."""
         return self.map.min_stabilizing_w(name) / self.period
 
+    def returns(self, name: str) -> np.ndarray:
+        """Cells that walk every cycle and end near x_r (dist < DIST_CLASSES[0]): stabilized x_r
+        itself rather than walking on another cycle."""
+        return (self.map.ratio[name] >= 1.0) & (np.nan_to_num(self.map.dist[name], nan=np.inf) < DIST_CLASSES[0])
+
+    def min_w_fraction_returning(self, name: str) -> float:
+        ok = np.where(self.returns(name).any(axis=0))[0]
+        return float(self.map.w[ok[0]] / self.period) if len(ok) else float("nan")
+
     def onsets_in_double_support(self, name: str, tol: float = 0.01) -> tuple[int, int]:
         """(stabilizing cells whose phi_on lies in double support of x_r, or up to ``tol``
         cycles before it, all stabilizing cells). A window is applied every half cycle, so
@@ -177,7 +186,7 @@ def window_study(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=CO
                         workers)
         if out is None:
             out = WindowMap(wm.phi_on, wm.w, settings=dict(wm.settings, basis=None))
-        out.ratio[name], out.predicted[name] = wm.ratio[kind], wm.predicted[kind]
+        out.ratio[name], out.predicted[name], out.dist[name] = wm.ratio[kind], wm.predicted[kind], wm.dist[kind]
     mask, iv, share = double_support(model, cycle)
     return WindowStudy(out, iv, share, cycle.period, mask)
 
@@ -200,7 +209,12 @@ class GainStudy:
     results: dict = field(default_factory=dict)
 
     def stabilized(self, name: str) -> np.ndarray:
+        """Cells the run walks every cycle (the paper's criterion: no fall)."""
         return self.results[name]["survived"]
+
+    def returns(self, name: str) -> np.ndarray:
+        """Cells the run walks and ends near x_r (dist < DIST_CLASSES[0])."""
+        return self.stabilized(name) & (np.nan_to_num(self.results[name]["dist"], nan=np.inf) < DIST_CLASSES[0])
 
     def dist_classes(self, name: str) -> tuple[int, int, int]:
         """Stabilized cells with dist < 0.05, in [0.05, 0.1), >= 0.1."""
@@ -209,11 +223,13 @@ class GainStudy:
         return int((d < lo).sum()), int(((d >= lo) & (d < hi)).sum()), int((d >= hi).sum())
 
 
-def gain_study(model, cycle, Pa, Pk, Ph, D=PAPER_D, controllers=CONTROLLERS, settings: dict | None = None,
+def gain_study(model, cycle, Pa, Pk, Ph, D=PAPER_D, controllers=("PD",) + CONTROLLERS, settings: dict | None = None,
                cycles: int = 100, method: str = "cvode", workers: int = 2) -> GainStudy:
     """Figure 11: floquet.stability_map over Pa x Pk x Ph picks the cells where continuous PD is
     unstable; each controller (fixed ``settings``, default PAPER_SETTINGS) runs there from the
-    paper's start for ``cycles`` cycles, with its linear prediction."""
+    paper's start for ``cycles`` cycles, with its linear prediction. "PD" (continuous PD alone)
+    is the baseline: where it walks too, x_r is unstable but the start does not fall (it settles
+    on another cycle)."""
     from .floquet import stability_map
 
     grid = _core.variational_grid(model, cycle, 0.0, VARIATIONAL_GRID_STEPS)
@@ -234,7 +250,8 @@ def gain_study(model, cycle, Pa, Pk, Ph, D=PAPER_D, controllers=CONTROLLERS, set
         except ValueError:
             return dict(survived=False, n_fall=-1, dist=np.nan, effort=np.nan, power=np.nan, predicted=np.nan,
                         refused=True, solver_stopped=False)
-        pred = linear_monodromy(model, cycle, law, grid=grid).max_multiplier
+        pred = (linear_monodromy(model, cycle, law, grid=grid).max_multiplier if name != "PD"
+                else float(out.pd_max[np.flatnonzero((out.gains == g).all(axis=1))[0]]))
         try:
             r = run(model, cycle, law, cycles, method, samples_per_cycle=50)
         except RuntimeError:  # the integrator gave up (counted as not stabilized, in ``solver_stopped``)
@@ -265,11 +282,12 @@ def energetics(model, cycle, P, D=PAPER_D, cycles: int = 20, settings: dict | No
 
 @dataclass
 class Agreement:
-    """The linear prediction (stable: max multiplier < 1) against the runs (survived all
-    cycles), cell by cell: ``fraction`` agreeing, counts of the two kinds of disagreement and,
-    for the runs that survived against an unstable prediction, how many a run of ``cycles``
-    is too short to show (the 0.001 rad start grown by the predicted multiplier stays below
-    0.1 rad)."""
+    """The linear prediction (x_r stable: max multiplier < 1) against the runs (back to x_r:
+    walked every cycle and ended with dist < DIST_CLASSES[0]), cell by cell: ``fraction``
+    agreeing; ``stable_but_fell``: predicted stable, not back (the start left the linear basin:
+    fell, or settled on another cycle); ``unstable_but_walked``: predicted unstable, back, and of
+    these ``too_short``: a run of ``cycles`` too short to show the growth (the 0.001 rad start
+    grown by the predicted multiplier stays below 0.05)."""
 
     n: int
     agree: int
@@ -282,21 +300,21 @@ class Agreement:
         return self.agree / self.n if self.n else float("nan")
 
     def line(self) -> str:
-        return (f"{self.agree}/{self.n} agree ({100 * self.fraction:.0f} %); predicted stable but fell: "
-                f"{self.stable_but_fell}; predicted unstable but walked: {self.unstable_but_walked} "
-                f"({self.too_short} of them too short a run to show the growth, the rest settled off x_r)")
+        return (f"{self.agree}/{self.n} agree ({100 * self.fraction:.0f} %); predicted stable, not back: "
+                f"{self.stable_but_fell}; predicted unstable, back: {self.unstable_but_walked} "
+                f"({self.too_short} of them too short a run to show the growth)")
 
 
 def agreement(predicted, survived, cycles: int) -> Agreement:
-    """Agreement of predicted max multipliers with the runs' survival (arrays of one shape;
-    NaN predictions, e.g. refused cells, are left out)."""
+    """Agreement of predicted max multipliers with the runs' return to x_r (``survived``: bool
+    arrays of one shape; NaN predictions, e.g. refused cells, are left out)."""
     p = np.asarray(predicted, float).ravel()
     s = np.asarray(survived, bool).ravel()
     keep = np.isfinite(p)
     p, s = p[keep], s[keep]
     ps = p < 1.0
     walked = ~ps & s
-    short = walked & (1e-3 * p ** cycles < 0.1)
+    short = walked & (1e-3 * p ** cycles < DIST_CLASSES[0])
     return Agreement(int(len(p)), int((ps == s).sum()), int((ps & ~s).sum()), int(walked.sum()), int(short.sum()))
 
 
@@ -323,43 +341,50 @@ def claims(traces: dict, ws: WindowStudy | None, gs: GainStudy | None, headline:
                          holds=("yes" if holds_smc and holds_lcc else "partly" if holds_smc else "no"),
                          why="; ".join(why) or "as the paper"))
     if ws is not None:
-        parts, mins = [], {}
+        parts, walk, back = [], {}, {}
         for name in ws.map.ratio:
-            mins[name] = ws.min_w_fraction(name)
+            walk[name], back[name] = ws.min_w_fraction(name), ws.min_w_fraction_returning(name)
             i, n = ws.onsets_in_double_support(name)
-            parts.append(f"{name}: min w {100 * mins[name]:.1f} % T, {i}/{n} stabilizing cells with phi_on in DS")
+            parts.append(f"{name}: min w {100 * walk[name]:.1f} % T walking ({100 * back[name]:.1f} % T returning "
+                         f"to x_r), {i}/{n} walking cells with phi_on in DS")
         ours = "; ".join(parts) + f"; double support {100 * ws.ds_share:.1f} % T per step"
-        s_min, l_min = mins.get(headline, np.nan), mins.get("LCC", np.nan)
+
+        def shorter(d):
+            a, b = d.get(headline, np.nan), d.get("LCC", np.nan)
+            return bool(np.isfinite(a) and (not np.isfinite(b) or a < b))
+
         in_ds = all(ws.onsets_in_double_support(n)[0] == ws.onsets_in_double_support(n)[1]
                     for n in (headline, "LCC") if n in ws.map.ratio)
-        shorter = bool(np.isfinite(s_min) and (not np.isfinite(l_min) or s_min < l_min))
-        why = []
-        if not shorter:
-            why.append(f"{headline} does not need a shorter window than LCC here")
+        why = [f"shorter SMC window: by N_fall {'yes' if shorter(walk) else 'no'}, by returning to x_r "
+               f"{'yes' if shorter(back) else 'no'}"]
         if not in_ds:
-            why.append("some onsets outside double support stabilize too (a window that starts before "
-                       "heel contact reaches into it, or the unstable mode is reachable in single support)")
+            why.append("onsets outside double support walk too (many of them on another cycle, not x_r)")
+        ok = shorter(back) and in_ds
         rows.append(dict(item=6, claim="phi_on in double support; min w SMC ~3.5 % T < LCC ~7 % T; DS ~10 % T",
                          paper="SMC 3.5 %, LCC 7 %, DS 10 %", ours=ours,
-                         holds="yes" if shorter and in_ds else "partly" if shorter or in_ds else "no",
-                         why="; ".join(why) or "as the paper"))
+                         holds="yes" if ok else "partly" if shorter(back) or shorter(walk) or in_ds else "no",
+                         why="; ".join(why)))
     if gs is not None:
-        parts, n_st, reach = [], {}, {}
+        pd_walks = gs.stabilized("PD") if "PD" in gs.results else np.zeros(len(gs.gains), bool)
+        parts, n_st, n_back, reach = [], {}, {}, {}
         for name in gs.results:
             st = gs.stabilized(name)
-            n_st[name] = int(st.sum())
+            n_st[name], n_back[name] = int(st.sum()), int((gs.returns(name) & ~pd_walks).sum())
             reach[name] = float(gs.reach[st].max()) if st.any() else float("nan")
             a, b, c = gs.dist_classes(name)
-            parts.append(f"{name}: {n_st[name]}/{len(gs.gains)} cells, farthest {reach[name]:.0f} N m/rad from "
-                         f"the stable region, dist classes {a}/{b}/{c}")
+            parts.append(f"{name}: walks {n_st[name]}/{len(gs.gains)}, returns to x_r where PD falls "
+                         f"{n_back[name]}, farthest {reach[name]:.0f} N m/rad from the stable region, dist classes "
+                         f"{a}/{b}/{c}")
         ours = "; ".join(parts)
-        wider = n_st.get(headline, 0) > n_st.get("LCC", 0)
-        near = (np.isnan(reach.get("LCC", np.nan)) or reach.get("LCC", np.nan) < reach.get(headline, np.nan))
-        why = [] if wider else [f"LCC stabilizes as many cells as {headline} or more on this gait"]
-        if wider and not near:
-            why.append("LCC reaches as far from the stable region as SMC")
+        wider_walk = n_st.get(headline, 0) > n_st.get("LCC", 0)
+        wider_back = n_back.get(headline, 0) > n_back.get("LCC", 0)
+        why = [f"wider by the paper's criterion (no fall): {'yes' if wider_walk else 'no'}; by returning to x_r "
+               f"where PD alone falls: {'yes' if wider_back else 'no'}"]
+        if "PD" in gs.results:
+            why.append(f"continuous PD alone walks in {int(pd_walks.sum())} of these unstable cells (it settles "
+                       "on another cycle), so 'no fall' overstates what a controller adds there")
         rows.append(dict(item=7, claim="SMC stabilizes a wider part of the unstable P space than LCC; LCC only "
                          "near the stable region; SMC's far orbits distorted", paper="SMC >> LCC",
-                         ours=ours, holds="yes" if wider and near else "partly" if wider else "no",
-                         why="; ".join(why) or "as the paper"))
+                         ours=ours, holds="yes" if wider_walk and wider_back else "partly" if wider_back or
+                         wider_walk else "no", why="; ".join(why)))
     return rows

@@ -229,7 +229,8 @@ def _shade_phases(ax, intervals, t_end, period, color="0.88"):
     """Shades phase intervals (cycles, in [0, 1]) repeated over [0, t_end]."""
     for k in range(int(np.ceil(t_end / period)) + 1):
         for a, b in intervals:
-            ax.axvspan((k + a) * period, min((k + b) * period, t_end), color=color, lw=0)
+            if (k + a) * period < t_end:
+                ax.axvspan((k + a) * period, min((k + b) * period, t_end), color=color, lw=0)
 
 
 def intermittent_trace_figure(trace, title=None):
@@ -285,10 +286,10 @@ def figure9_lcc(trace, title=None):
 
 
 def figure10_window_map(study, title="figure 10: N_fall / cycles over (φ_on, w)"):
-    """One panel per controller of a WindowStudy: N_fall / cycles (red 0 to blue 1), the linear
-    prediction's stability boundary (max multiplier = 1, black contour; dashed side unstable is
-    not drawn separately) and the double-support phases of x_r (dotted boxes, each repeated half
-    a cycle on since the windows repeat every step)."""
+    """One panel per controller of a WindowStudy: N_fall / cycles (red 0 to blue 1), dots on the
+    cells that walk but end off x_r (dist >= 0.05: on another cycle), the linear prediction's
+    stability boundary (max multiplier = 1, black contour) and the double-support phases of x_r
+    (dotted boxes; the windows repeat every half cycle, so both count)."""
     plt = _plt()
     wm = study.map
     names = list(wm.ratio)
@@ -296,6 +297,10 @@ def figure10_window_map(study, title="figure 10: N_fall / cycles over (φ_on, w)
     im = None
     for ax, name in zip(axes[0], names):
         im = ax.pcolormesh(wm.phi_on, wm.w, wm.ratio[name].T, vmin=0, vmax=1, cmap="RdBu", shading="nearest")
+        off = (wm.ratio[name] >= 1.0) & ~study.returns(name)
+        if off.any():
+            P_, W_ = np.meshgrid(wm.phi_on, wm.w, indexing="ij")
+            ax.plot(P_[off], W_[off], ".", color="w", ms=4)
         if name in wm.predicted and len(wm.phi_on) > 1 and len(wm.w) > 1:
             ax.contour(wm.phi_on, wm.w, wm.predicted[name].T, levels=[1.0], colors="k", linewidths=1.2)
         for a, b in study.ds_intervals:
