@@ -331,8 +331,8 @@ def claims(traces: dict, ws: WindowStudy | None, gs: GainStudy | None, headline:
         holds_smc, holds_lcc = not h.fell, lcc.fell
         why = []
         if not holds_lcc:
-            why.append("LCC also stabilizes: on this gait the joints can pull the state back to x_r inside one "
-                       "window (docs/intermittent.md)")
+            why.append(f"LCC walks too ({lcc.outcome()}): where the unstable mode lies in the joint states "
+                       "during the window, pulling the joints to x_r removes it (docs/intermittent.md)")
         if "SMC-onset" in smc and smc["SMC-onset"].fell:
             why.append("the paper's onset basis fails: the unstable eigenvector turns across the window "
                        "(heel-contact/toe-off jumps), so the frozen projector pushes along the wrong direction")

@@ -1,0 +1,73 @@
+"""The intermittent-control report, its figures, the impact-landing gait and the P analogue."""
+
+import os
+import re
+
+import numpy as np
+import pytest
+
+import flexgait as fg
+from flexgait import gait, intermittent_report, plots
+from flexgait import intermittent as it
+from flexgait import intermittent_study as study
+
+
+@pytest.fixture(scope="module")
+def cycle(model):
+    return gait.reference_cycle(model, gait.default_gait())
+
+
+def test_the_analogue_is_the_documented_p_and_follows_its_rule(model, cycle):
+    assert it.p_analogue() == it.p_analogue("default") == 200.0
+    assert it.p_analogue("impact-landing") == 220.0
+    with pytest.raises(ValueError, match="no documented P analogue"):
+        it.p_analogue("knee-bend")
+    # the rule on the two P around it: 210 falls after 5 T, 200 before
+    scan = it.scan_p_analogue(model, cycle, [210.0, 200.0], cycles=it.P_ANALOGUE_WITHIN + 1)
+    assert scan.analogue == 200.0
+    assert scan.fall_time[0] > it.P_ANALOGUE_WITHIN > scan.fall_time[1]
+    assert np.all(scan.max_multiplier > 1.0) and len(scan.settled) == 0
+
+
+def test_impact_landing_loads_by_name_and_is_on_its_orbit(model):
+    ref = gait.gait_from_argument(model, "impact-landing")
+    assert ref.period == pytest.approx(1.135)
+    assert gait.impact_landing_gait().hat_start is not None
+    orbit = gait.constraint_orbit(model, ref)
+    assert orbit.converged and "after 0 Newton iterations" in orbit.message
+    assert gait.gait_from_argument(model, "default").period == gait.default_gait().period
+
+
+def test_figure_functions_write_files(model, cycle, tmp_path):
+    plt = plots._plt()
+    tr = study.trace(model, cycle, "LCC", it.p_analogue(), cycles=2, samples_per_cycle=50)
+    assert not tr.fell and tr.on.any() and tr.c.shape == (len(tr.t), 3) and tr.grf.shape == (len(tr.t), 2)
+    pd = study.trace(model, cycle, "PD", 150.0, cycles=5, samples_per_cycle=50)
+    assert pd.fell and pd.t[-1] <= pd.fall_time < pd.t[-1] + cycle.period / 50  # the trace ends at the fall
+    ws = study.window_study(model, cycle, it.p_analogue(), phi_on=[0.003, 0.5], w=[0.05, 0.1], controllers=("LCC",),
+                            cycles=2)
+    assert ws.ds_share == pytest.approx(0.103, abs=0.01) and ws.map.dist["LCC"].shape == (2, 2)
+    figs = {"f8.png": plots.figure8_smc(tr), "f9.png": plots.figure9_lcc(pd), "f10.png": plots.figure10_window_map(ws)}
+    for name, fig in figs.items():
+        fig.savefig(tmp_path / name, dpi=40)
+        plt.close(fig)
+        assert (tmp_path / name).stat().st_size > 1000
+
+
+def test_report_at_a_tiny_size(tmp_path, capsys):
+    args = ["--quick", "--phi", "2", "--w", "2", "--cycles", "6", "--gain-axis", "2", "--gain-cycles", "6",
+            "--trace-cycles", "6", "--figures", str(tmp_path)]
+    assert intermittent_report.main(args) == 0
+    out = capsys.readouterr().out
+    assert "documented P = 200" in out and "-> analogue by the rule: 200 (matches)" in out
+    assert re.search(r"SMC-onset: falls at 5\.\d\d T", out)
+    assert re.search(r"SMC-phase: walks 6 cycles \(dist \d\.\de-0\d\)", out)
+    assert re.search(r"LCC      : walks 6 cycles", out)
+    assert re.search(r"double support of x_r 10\.\d % T per step", out)
+    for item in ("[5]", "[6]", "[7]"):
+        assert item in out
+    assert re.search(r"\[5\].*\n.*\n.*SMC-phase: walks 6 cycles.*\n\s+holds: partly", out)
+    assert not re.search(r"\bnan\b.*linear max", out)
+    for f in ("fig8_smc_onset.png", "fig8_smc_phase.png", "fig9_lcc.png", "fig10_window_map.png",
+              "fig11_gain_map.png"):
+        assert os.path.getsize(tmp_path / f) > 1000
