@@ -71,6 +71,19 @@ def _check_law(law):
         raise TypeError(f"law must be a torque law that follows a cycle (TrackingLaw, SMC, LCC), got {type(law).__name__}")
 
 
+def _grid(v, name: str) -> np.ndarray:
+    """A non-empty 1-D grid of finite numbers; TypeError/ValueError naming ``name``."""
+    if isinstance(v, (str, bytes)):
+        raise TypeError(f"{name} must be a 1-D sequence of numbers, got {type(v).__name__}")
+    try:
+        a = np.atleast_1d(np.asarray(v, dtype=float))
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a 1-D sequence of numbers, got {type(v).__name__}") from None
+    if a.ndim != 1 or a.size == 0 or not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be a non-empty 1-D grid of finite numbers, got {v!r}")
+    return a
+
+
 def _phi0_of(law) -> float:
     return float(law.phi0 if hasattr(law, "phi0") else law.base.phi0)
 
@@ -182,9 +195,9 @@ def run(model, cycle, law, cycles: int = 100, method: str = "cvode", perturbatio
 class AnalogueScan:
     """Continuous PD on the diagonal from the paper's start, P from high to low (N m/rad).
 
-    ``max_multiplier``: of the linearised cycle at each P; ``fall_time``: t_fall / T, NaN if the
-    run walked all ``cycles``; ``analogue``: the largest P whose run falls before ``within``
-    periods (NaN if none); ``settled``: the P where x_r is unstable (max multiplier > 1) yet the
+    ``max_multiplier``: of the linearised cycle at each P; ``fall_time``: t_fall / T, or
+    ``cycles`` if the run walked them all (``fell`` says which); ``analogue``: the largest P whose
+    run falls before ``within`` periods (None if none); ``settled``: the P where x_r is unstable (max multiplier > 1) yet the
     run does not fall in ``cycles`` (it settles on, or drifts toward, another cycle)."""
 
     P: np.ndarray
@@ -192,16 +205,20 @@ class AnalogueScan:
     fall_time: np.ndarray
     cycles: int
     within: int
-    analogue: float
+    analogue: float | None
+
+    @property
+    def fell(self) -> np.ndarray:
+        return self.fall_time < self.cycles
 
     @property
     def settled(self) -> np.ndarray:
-        return self.P[(self.max_multiplier > 1.0) & np.isnan(self.fall_time)]
+        return self.P[(self.max_multiplier > 1.0) & ~self.fell]
 
     def lines(self) -> list[str]:
         out = []
-        for P, m, f in zip(self.P, self.max_multiplier, self.fall_time):
-            what = f"falls at {f:.2f} T" if np.isfinite(f) else f"walks {self.cycles} cycles"
+        for P, m, f, fell in zip(self.P, self.max_multiplier, self.fall_time, self.fell):
+            what = f"falls at {f:.2f} T" if fell else f"walks {self.cycles} cycles"
             out.append(f"P = {P:g}: max |multiplier| {m:.3f}, {what}")
         return out
 
@@ -213,7 +230,13 @@ def scan_p_analogue(model, cycle, P=None, within: int = P_ANALOGUE_WITHIN, cycle
     ``cycles`` cycles; the analogue is the largest P whose run falls before ``within`` periods."""
     from .floquet import analyze_monodromy, monodromy_affine
 
-    P = np.arange(350.0, 149.0, -P_ANALOGUE_STEP) if P is None else np.sort(np.asarray(P, float))[::-1]
+    _check_cycle(cycle)
+    P = np.arange(350.0, 149.0, -P_ANALOGUE_STEP) if P is None else np.sort(_grid(P, "P"))[::-1]
+    if not np.all(P >= 0):
+        raise ValueError(f"P must be >= 0, got {P}")
+    for name, v in (("within", within), ("cycles", cycles), ("workers", workers)):
+        if not (isinstance(v, (int, np.integer)) and not isinstance(v, bool) and v >= 1):
+            raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
     if cycles < within:
         raise ValueError(f"cycles ({cycles}) must be >= within ({within})")
     grid = _core.variational_grid(model, cycle, 0.0, VARIATIONAL_GRID_STEPS)
@@ -221,12 +244,12 @@ def scan_p_analogue(model, cycle, P=None, within: int = P_ANALOGUE_WITHIN, cycle
 
     def one(p):
         r = run(model, cycle, TrackingLaw(model, cycle, float(p), D), cycles, samples_per_cycle=20)
-        return float(r.result.t_final / cycle.period) if not r.survived else float("nan")
+        return float(r.result.t_final / cycle.period) if not r.survived else float(cycles)
 
-    with ThreadPoolExecutor(max_workers=max(1, int(workers))) as pool:
+    with ThreadPoolExecutor(max_workers=int(workers)) as pool:
         fall = np.array(list(pool.map(one, P)))
-    quick = P[np.isfinite(fall) & (fall < within)]
-    return AnalogueScan(P, mult, fall, cycles, within, float(quick.max()) if len(quick) else float("nan"))
+    quick = P[fall < within]
+    return AnalogueScan(P, mult, fall, cycles, within, float(quick.max()) if len(quick) else None)
 
 
 @dataclass

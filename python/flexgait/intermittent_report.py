@@ -21,11 +21,16 @@ import numpy as np
 
 from . import gait, intermittent, plots
 from . import intermittent_study as study
-from ._cli import add_reference_arguments, reference_orbit
+from ._cli import (ArgumentParser, InputError, add_reference_arguments, check_reference_arguments, check_writable_dir,
+                   reference_orbit, run)
 
 # preset: (phi_on cells, w cells, figure-10 cycles, gain cells per axis, figure-11 cycles, trace/energetics cycles)
 PRESETS = {"quick": (8, 5, 15, 4, 10, 10), "medium": (10, 8, 50, 5, 30, 30), "full": (20, 20, 100, 8, 100, 100)}
 PAPER_P = 700.0  # the paper's (700, 700, 700)
+
+
+def _g(v) -> str:
+    return "none" if v is None else f"{v:g}"
 
 
 def _estimate(cells, cycles, per_cycle, workers):
@@ -33,7 +38,7 @@ def _estimate(cells, cycles, per_cycle, workers):
 
 
 def main(argv=None) -> int:
-    ap = argparse.ArgumentParser(prog="python -m flexgait.intermittent_report", description=__doc__.split("\n\n")[0])
+    ap = ArgumentParser(prog="python -m flexgait.intermittent_report", description=__doc__.split("\n\n")[0])
     add_reference_arguments(ap)
     size = ap.add_mutually_exclusive_group()
     size.add_argument("--quick", action="store_true", help="coarse grids, few cycles (~3 min on 2 cores)")
@@ -45,18 +50,27 @@ def main(argv=None) -> int:
                        ("cycles", "cycles per figure-10 run"), ("gain-axis", "gain cells per axis of figure 11"),
                        ("gain-cycles", "cycles per figure-11 run"), ("trace-cycles", "cycles of figures 8-9 runs")):
         ap.add_argument("--" + name, type=int, help=what + " (overrides the preset)")
-    args = ap.parse_args(argv)
+    return run(_report, argv, ap)
+
+
+def _report(args) -> int:
+    # Every input first: nothing is computed with one that cannot be used.
+    model, ref = check_reference_arguments(args)
+    if args.P is not None and not (np.isfinite(args.P) and args.P >= 0):
+        raise InputError(f"--P must be finite and >= 0, got {args.P}")
+    if args.workers < 1:
+        raise InputError(f"--workers must be >= 1, got {args.workers}")
+    if args.figures:
+        check_writable_dir(args.figures, "--figures")
     preset = "quick" if args.quick else "full" if args.full else "medium"
     n_phi, n_w, cycles, n_axis, g_cycles, tr_cycles = PRESETS[preset]
     n_phi, n_w, cycles = args.phi or n_phi, args.w or n_w, args.cycles or cycles
     n_axis, g_cycles, tr_cycles = args.gain_axis or n_axis, args.gain_cycles or g_cycles, args.trace_cycles or tr_cycles
     if min(n_phi, n_w, cycles, n_axis, g_cycles, tr_cycles) < 1:
-        print("error: sizes must be >= 1", file=sys.stderr)
-        return 2
-    found = reference_orbit(args)
-    if isinstance(found, int):
-        return found
-    model, ref, orbit = found
+        raise InputError("sizes (--phi, --w, --cycles, --gain-axis, --gain-cycles, --trace-cycles) must be >= 1")
+    orbit = reference_orbit(model, ref, args)
+    if isinstance(orbit, int):
+        return orbit
     cycle = gait.reference_cycle(model, ref, orbit)
     T = cycle.period
     t_start = time.time()
@@ -78,20 +92,20 @@ def main(argv=None) -> int:
               f"continuous-PD run falls before {intermittent.P_ANALOGUE_WITHIN} T; check here:")
         for line in scan.lines():
             print("  " + line)
-        print(f"  -> analogue by the rule: {scan.analogue:g} ({'matches' if scan.analogue == P else 'DIFFERS'})")
+        print(f"  -> analogue by the rule: {_g(scan.analogue)} ({'matches' if scan.analogue == P else 'DIFFERS'})")
     else:
         scan = intermittent.scan_p_analogue(model, cycle, workers=args.workers)
         P = scan.analogue
         for line in scan.lines():
             print("  " + line)
-        print(f"  -> analogue P = {P:g}; unstable but not falling in {scan.cycles} cycles: "
-              + (f"{scan.settled.min():g}-{scan.settled.max():g}" if len(scan.settled) else "none"))
-        if not np.isfinite(P):
+        if P is None:
             print("error: no P in the scan falls within the limit; give --P", file=sys.stderr)
             return 1
+        print(f"  -> analogue P = {P:g}; unstable but not falling in {scan.cycles} cycles: "
+              + (f"{scan.settled.min():g}-{scan.settled.max():g}" if len(scan.settled) else "none"))
     if preset == "full" and args.P is None and gname in intermittent.P_ANALOGUE:
         scan = intermittent.scan_p_analogue(model, cycle, workers=args.workers)
-        print(f"  full scan, 350 down to 150: analogue {scan.analogue:g}; unstable but not falling in {scan.cycles} "
+        print(f"  full scan, 350 down to 150: analogue {_g(scan.analogue)}; unstable but not falling in {scan.cycles} "
               "cycles (the settled band): " + (f"{scan.settled.min():g}-{scan.settled.max():g}" if len(scan.settled)
                                                else "none"))
 

@@ -351,6 +351,7 @@ def gait_entries():
         "flexgait.gait.load_gait": Entry(fn(gait.load_gait), {
             "path": Arg("path", lambda f: f.files["gait.json"], names=("file", "JSON", "period", "joints"))}),
         "flexgait.gait.default_gait": Entry(fn(gait.default_gait), {}),
+        "flexgait.gait.impact_landing_gait": Entry(fn(gait.impact_landing_gait), {}),
         "flexgait.gait.gait_from_argument": Entry(fn(gait.gait_from_argument), {
             "model": M, "name": Arg("path", None, names=("file", "JSON", "period", "joints", "gait"))}),
         "flexgait.gait.constraint_orbit": Entry(fn(gait.constraint_orbit), {
@@ -451,6 +452,14 @@ def intermittent_entries():
             "method": Arg("str", "cvode"), "perturbation": Arg("arr", np.r_[0.001, np.zeros(17)], (18,)),
             "samples_per_cycle": Arg("int", 20)}, examples=3, legit_runtime=True),
         "flexgait.intermittent.WindowMap": Exempt("a plain record of window_map's results"),
+        "flexgait.intermittent.AnalogueScan": Exempt("a plain record of scan_p_analogue's results"),
+        "flexgait.intermittent.AnalogueScan.lines": Entry(method(
+            lambda f: it.AnalogueScan(np.array([200.0]), np.array([6.6]), np.array([4.7]), 15, 5, 200.0),
+            "lines"), {}),
+        "flexgait.intermittent.p_analogue": Entry(fn(it.p_analogue), {"gait": Arg("str", "default", names=("gait",))}),
+        "flexgait.intermittent.scan_p_analogue": Entry(fn(it.scan_p_analogue), {
+            "model": M, "cycle": CYC, "P": Arg("seq", [150.0]), "within": Arg("int", 5), "cycles": Arg("int", 5),
+            "D": DGAINS, "workers": Arg("int", 1)}, examples=2, legit_runtime=True),
         "flexgait.intermittent.WindowMap.min_stabilizing_w": Entry(method(lambda f: f.wmap, "min_stabilizing_w"), {
             "controller": Arg("str", "LCC", names=("controller", "LCC", "SMC"))}),
         "flexgait.intermittent.window_map": Entry(fn(it.window_map), {
