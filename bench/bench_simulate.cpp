@@ -1,9 +1,14 @@
 // 113.5 s of simulated time (100 gait cycles of T = 1.135 s, the protocol of the paper's
-// figure 10) of the model under PD torques, standing (the reference gait is not there yet):
-// forward Euler at dt = 1e-5 s against CVODE. Medians of repeated runs.
+// figure 10): the model standing under PD torques, then walking on the default gait under
+// TrackingLaw (P = 1500, D = 10, from x_r(0) with theta + 0.001 rad, the paper's start), with
+// the law's time-only part from the cycle's table and, as the peer, directly evaluated;
+// forward Euler at dt = 1e-5 s and CVODE, and where CVODE's time goes. Medians of repeated runs.
 #include <flexgait/flexgait.hpp>
 
+#include <sundials/sundials_dense.h>
+
 #include <algorithm>
+#include <chrono>
 #include <cstdio>
 #include <cstdlib>
 #include <vector>
@@ -17,10 +22,11 @@ struct Run {
   SimulationResult result;
 };
 
-Run median_run(const Model& m, const PDControl& law, const Vec18& x0, const SimulationOptions& o, int reps) {
+template <class Law>
+Run median_run(const Model& m, const Law& law, const Vec18& x0, const SimulationOptions& o, int reps, double t_end = 113.5) {
   std::vector<Run> runs;
   for (int i = 0; i < reps; ++i) {
-    SimulationResult r = simulate(m, law, x0, 0.0, 113.5, o);
+    SimulationResult r = simulate(m, law, x0, 0.0, t_end, o);
     runs.push_back({r.wall_time, std::move(r)});
   }
   std::sort(runs.begin(), runs.end(), [](const Run& a, const Run& b) { return a.wall < b.wall; });
@@ -33,6 +39,65 @@ void report(const char* name, const Run& r, double target) {
               name, r.wall, target, r.wall <= target ? "met" : "NOT met", s.n_steps, s.n_steps / r.wall,
               static_cast<double>(s.n_rhs) / static_cast<double>(std::max(1L, s.n_steps)), s.n_jacobian,
               status_name(s.status));
+}
+
+// Median over 7 batches of the time per call of body(i), in seconds.
+template <class F> double per_call(F&& body, int n) {
+  std::vector<double> batches;
+  for (int b = 0; b < 7; ++b) {
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int i = 0; i < n; ++i) body(i);
+    batches.push_back(std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count() / n);
+  }
+  std::sort(batches.begin(), batches.end());
+  return batches[batches.size() / 2];
+}
+
+volatile double sink = 0.0;
+
+// Where a CVODE run's wall time goes: the counts of its callbacks times their cost per call,
+// measured here on the run's own samples; the rest is CVODE itself (Newton iterations' dense
+// back-substitutions, step control, interpolation, root finding).
+template <class Law> void cvode_breakdown(const Model& m, const Law& law, const Run& run) {
+  const SimulationResult& r = run.result;
+  const std::vector<Vec18>& xs = r.x;
+  const std::size_t n = xs.size();
+  const double t_f = per_call([&](int i) { sink += rhs<double>(m, law, xs[i % n], r.t[i % n])(12); }, 20000);
+  const double t_j = per_call([&](int i) { sink += rhs_jacobian(m, law, xs[i % n], r.t[i % n])(12, 3); }, 2000);
+  const double t_g = per_call([&](int i) { sink += detail::contact_heights(m, xs[i % n])[0] + detail::fall_margins(m, xs[i % n], FallCriteria{})[0]; }, 20000);
+  // CVODE's dense linear solver: M = I - gamma J, then SUNDlsMat_denseGETRF; each Newton
+  // iteration one SUNDlsMat_denseGETRS.
+  const Mat18 J = rhs_jacobian(m, law, xs[n / 2], r.t[n / 2]);
+  Mat18 M;
+  double* cols[kNx];
+  sunindextype piv[kNx];
+  Vec18 b;
+  const double t_lu = per_call([&](int) {
+    M = Mat18::Identity() - 1e-4 * J;
+    for (int c = 0; c < kNx; ++c) cols[c] = M.data() + kNx * c;
+    SUNDlsMat_denseGETRF(cols, kNx, kNx, piv);
+    sink += M(3, 3);
+  }, 20000);
+  const double t_bs = per_call([&](int) {
+    b.setConstant(1.0);
+    SUNDlsMat_denseGETRS(cols, kNx, piv, b.data());
+    sink += b(3);
+  }, 20000);
+  const double w = run.wall;
+  const double parts[5] = {r.n_rhs * t_f, r.n_jacobian * t_j, r.n_linear_setups * t_lu, r.n_nonlinear_iterations * t_bs,
+                           r.n_root_evaluations * t_g};
+  const char* names[5] = {"f(x, t)", "exact Jacobian (AD)", "LU of I - gamma J", "Newton back-substitutions",
+                          "event (root) functions"};
+  const long counts[5] = {r.n_rhs, r.n_jacobian, r.n_linear_setups, r.n_nonlinear_iterations, r.n_root_evaluations};
+  const double costs[5] = {t_f, t_j, t_lu, t_bs, t_g};
+  double sum = 0.0;
+  std::printf("  where CVODE's %.3f s go (%ld steps, %ld error-test failures):\n", w, r.n_steps, r.n_error_test_failures);
+  for (int i = 0; i < 5; ++i) {
+    std::printf("    %-28s %9ld calls x %8.2f us = %7.3f s (%4.1f %%)\n", names[i], counts[i], costs[i] * 1e6, parts[i],
+                100 * parts[i] / w);
+    sum += parts[i];
+  }
+  std::printf("    %-28s %43.3f s (%4.1f %%)\n", "the rest (CVODE itself)", w - sum, 100 * (w - sum) / w);
 }
 
 }  // namespace
@@ -58,5 +123,37 @@ int main(int argc, char** argv) {
   report("CVODE BDF rtol 1e-8", c, 0.3);
   const double dx = (e.result.x_final - c.result.x_final).cwiseAbs().maxCoeff();
   std::printf("ratio Euler / CVODE wall = %.1f; final states differ by %.2e (max abs)\n", e.wall / c.wall, dx);
-  return e.result.success() && c.result.success() ? 0 : 1;
+
+  // Walking: the default gait under TrackingLaw.
+  const JointReference ref = load_gait(FLEXGAIT_DEFAULT_GAIT);
+  const PeriodicOrbit orbit = constraint_orbit(m, ref);
+  const ReferenceCycle cycle = reference_cycle(m, ref, orbit);
+  const TrackingLaw walk_direct(m, cycle, {1500, 1500, 1500}, {10, 10, 10});
+  TrackingLaw walk = walk_direct;
+  walk.use_table();
+  Vec18 xw = cycle.state(0.0);
+  xw(kTheta) += 0.001;
+  const double t_walk = 100 * cycle.period;
+  std::printf("\n100 walking cycles (%.1f s) on the default gait under TrackingLaw (P = 1500, D = 10) from x_r(0) + 0.001 rad "
+              "on theta; table built by reference_cycle: max relative error %.2g; median of %d runs (direct: 1 run)\n",
+              t_walk, cycle.feedforward_table ? cycle.feedforward_table->max_relative_error : -1.0, reps);
+  const Run ew = median_run(m, walk, xw, euler, reps, t_walk);
+  report("walk Euler, table", ew, 4.0);
+  const Run ewd = median_run(m, walk_direct, xw, euler, 1, t_walk);
+  report("walk Euler, direct", ewd, 4.0);
+  std::printf("  per Euler step: table %.0f ns, direct %.0f ns, standing PD %.0f ns (same run); table / standing = %.2f\n",
+              1e9 * ew.wall / ew.result.n_steps, 1e9 * ewd.wall / ewd.result.n_steps, 1e9 * e.wall / e.result.n_steps,
+              (ew.wall / ew.result.n_steps) / (e.wall / e.result.n_steps));
+  std::printf("cvode tolerances: rtol %g, atol %g, dense direct solver, exact (AD) Jacobian\n", cvode.rtol, cvode.atol);
+  const Run cw = median_run(m, walk, xw, cvode, reps, t_walk);
+  report("walk CVODE, table", cw, 0.8);
+  cvode_breakdown(m, walk, cw);
+  const Run cwd = median_run(m, walk_direct, xw, cvode, 1, t_walk);
+  report("walk CVODE, direct", cwd, 0.8);
+  cvode_breakdown(m, walk_direct, cwd);
+  std::printf("final states, table vs direct: Euler %.2e, CVODE %.2e (max abs); Euler vs CVODE %.2e\n",
+              (ew.result.x_final - ewd.result.x_final).cwiseAbs().maxCoeff(),
+              (cw.result.x_final - cwd.result.x_final).cwiseAbs().maxCoeff(),
+              (ew.result.x_final - cw.result.x_final).cwiseAbs().maxCoeff());
+  return e.result.success() && c.result.success() && ew.result.success() && cw.result.success() ? 0 : 1;
 }

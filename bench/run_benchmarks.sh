@@ -1,6 +1,8 @@
 #!/usr/bin/env bash
 # Runs the micro-benchmarks with repetitions and prints the median real time per call:
-# f(x, t) and one Euler step (bench_rhs), and, when bench_pinocchio was built, Pinocchio's ABA
+# f(x, t), one Euler step and the exact Jacobian standing under PD and walking under
+# TrackingLaw, with their ratios and targets (bench_rhs); 100 cycles standing and walking
+# (bench_simulate); the Floquet routes (bench_floquet); and, when bench_pinocchio was built, Pinocchio's ABA
 # and the flexgait f(x, t) / ABA ratio measured in that one run.
 #
 # Usage: bench/run_benchmarks.sh [build-dir] [repetitions] [extra Google Benchmark flags...]
@@ -50,10 +52,36 @@ else:
 EOF
 }
 
-run rhs "$bench_rhs" --benchmark_filter='^BM_(rhs_pd_contact|euler_step)$' "$@"
-printf 'repetitions: %s (median real time per call)\n' "$reps"
-printf '  %-40s %10s ns\n' "f(x, t), PD + contact (bench_rhs)" "$(median_ns rhs BM_rhs_pd_contact)"
-printf '  %-40s %10s ns\n' "one Euler step (bench_rhs)" "$(median_ns rhs BM_euler_step)"
+run rhs "$bench_rhs" --benchmark_filter='^BM_(rhs_pd_contact|euler_step|rhs_jacobian|rhs_tracking_walk|rhs_tracking_walk_direct|euler_step_tracking_walk|euler_step_tracking_walk_direct|tracking_time_part_table|tracking_time_part_direct|rhs_jacobian_tracking_walk)$' "$@"
+printf 'repetitions: %s (median real time per call; ratios within this one run)\n' "$reps"
+row() { printf '  %-52s %10s ns\n' "$1" "$(median_ns rhs "$2")"; }
+row "f(x, t), standing, PD + contact" BM_rhs_pd_contact
+row "one Euler step, standing, PD" BM_euler_step
+row "exact Jacobian, standing, PD" BM_rhs_jacobian
+row "f(x, t), walking, TrackingLaw (table)" BM_rhs_tracking_walk
+row "f(x, t), walking, TrackingLaw (direct)" BM_rhs_tracking_walk_direct
+row "one Euler step, walking, TrackingLaw (table)" BM_euler_step_tracking_walk
+row "one Euler step, walking, TrackingLaw (direct)" BM_euler_step_tracking_walk_direct
+row "time-only part: table" BM_tracking_time_part_table
+row "time-only part: direct (reference + inverse dyn.)" BM_tracking_time_part_direct
+row "exact Jacobian, walking, TrackingLaw (table)" BM_rhs_jacobian_tracking_walk
+# ratio LABEL NUMERATOR DENOMINATOR [TARGET]
+ratio() {
+  python3 -c '
+import sys
+label, a, b, target = sys.argv[1], float(sys.argv[2]), float(sys.argv[3]), sys.argv[4]
+r = a / b
+line = "  %-52s %10.2f" % (label, r)
+if target:
+    line += "   (target <= %s: %s)" % (target, "met" if r <= float(target) else "NOT met")
+print(line)
+' "$1" "$(median_ns rhs "$2")" "$(median_ns rhs "$3")" "${4:-}"
+}
+ratio "Euler step walking (table) / standing PD" BM_euler_step_tracking_walk BM_euler_step 1.3
+ratio "Euler step walking (direct) / standing PD" BM_euler_step_tracking_walk_direct BM_euler_step
+ratio "time-only part, direct / table" BM_tracking_time_part_direct BM_tracking_time_part_table
+ratio "exact Jacobian / f(x, t), walking (table)" BM_rhs_jacobian_tracking_walk BM_rhs_tracking_walk
+ratio "exact Jacobian / f(x, t), standing PD" BM_rhs_jacobian BM_rhs_pd_contact
 
 if [[ -x $build/bench/bench_simulate ]]; then
   echo

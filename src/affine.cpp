@@ -19,39 +19,61 @@ VariationalGrid variational_grid(const Model& model, const ReferenceCycle& cycle
   g.steps = steps;
   g.D0.resize(steps + 1);
   g.J_inv.resize(steps + 1);
-  const TrackingLaw zero_gains(model, cycle, {}, {}, phi0);
+  TrackingLaw zero_gains(model, cycle, {}, {}, phi0);
+  zero_gains.table = nullptr;  // the direct evaluation: the grid is built once per gait
   for (int k = 0; k <= steps; ++k) {
     const double t = g.period * k / steps;
     const Vec18 x = cycle.state(t, phi0);
     g.D0[k] = rhs_jacobian(model, zero_gains, x, t);
     g.J_inv[k] = mass_matrix<double>(model, Vec9(x.head<9>())).inverse();
+    // monodromy_affine solves on the blocks of D = [[0, I], [A21, A22]].
+    if (!g.D0[k].topLeftCorner<9, 9>().isZero(0.0) || !g.D0[k].topRightCorner<9, 9>().isIdentity(0.0))
+      throw std::logic_error("variational_grid: the Jacobian's top rows are not [0, I]");
   }
   return g;
 }
 
 namespace {
 
-Mat18 jacobian_at(const VariationalGrid& g, int k, const Vec9& P, const Vec9& D) {
-  Mat18 A = g.D0[k];
-  A.bottomLeftCorner<9, 9>() -= g.J_inv[k] * P.asDiagonal();
-  A.bottomRightCorner<9, 9>() -= g.J_inv[k] * D.asDiagonal();
-  return A;
+using Rows9x18 = Eigen::Matrix<double, 9, 18>;
+
+// The gain-dependent bottom rows [A21, A22] of D(t_k) = D0 - [[0, 0], [J^-1 P, J^-1 D]]; the
+// top rows of every D are [0, I] (dq/dt = omega), checked when the grid is built.
+void bottom_rows(const VariationalGrid& g, int k, const Vec9& P, const Vec9& D, Rows9x18& B) {
+  const Mat18& D0 = g.D0[static_cast<std::size_t>(k)];
+  const Mat9& Ji = g.J_inv[static_cast<std::size_t>(k)];
+  for (int j = 0; j < 9; ++j) {
+    B.col(j) = D0.block<9, 1>(9, j) - P(j) * Ji.col(j);
+    B.col(9 + j) = D0.block<9, 1>(9, 9 + j) - D(j) * Ji.col(j);
+  }
 }
 
-// Trapezoidal rule over the grid points 0, stride, 2 stride, ...
-Mat18 trapezoid(const VariationalGrid& g, const Vec9& P, const Vec9& D, int stride) {
-  const double h = g.period * stride / g.steps;
-  const Mat18 I = Mat18::Identity();
-  Mat18 X = I;
-  Mat18 A0 = jacobian_at(g, 0, P, D);
-  for (int k = stride; k <= g.steps; k += stride) {
-    const Mat18 A1 = jacobian_at(g, k, P, D);
-    const Mat18 rhs = (I + 0.5 * h * A0) * X;
-    X = Eigen::PartialPivLU<Mat18>(I - 0.5 * h * A1).solve(rhs);
-    A0 = A1;
+// One trapezoidal step (I - a A1) X_new = (I + a A0) X, a = h/2, on the blocks: with
+// R = (I + a A0) X, i.e. R1 = X1 + a X2 and R2 = X2 + a B0 X, the first block row gives
+// Y1 = R1 + a Y2 and the second (I - a A22 - a^2 A21) Y2 = R2 + a A21 R1: a 9x9 solve
+// instead of the 18x18 one.
+struct BlockTrapezoid {
+  Rows9x18 X1 = Rows9x18::Zero(), X2 = Rows9x18::Zero();
+  BlockTrapezoid() {
+    X1.leftCols<9>().setIdentity();
+    X2.rightCols<9>().setIdentity();
   }
-  return X;
-}
+  void step(double a, const Rows9x18& B0, const Rows9x18& B1) {
+    Rows9x18 R1 = X1 + a * X2;
+    Rows9x18 R2 = X2;
+    R2.noalias() += a * (B0.leftCols<9>().lazyProduct(X1) + B0.rightCols<9>().lazyProduct(X2));
+    R2.noalias() += a * B1.leftCols<9>().lazyProduct(R1);
+    Mat9 S = -a * B1.rightCols<9>() - (a * a) * B1.leftCols<9>();
+    S.diagonal().array() += 1.0;
+    X2 = Eigen::PartialPivLU<Mat9>(S).solve(R2);
+    X1 = R1 + a * X2;
+  }
+  Mat18 matrix() const {
+    Mat18 X;
+    X << X1, X2;
+    return X;
+  }
+};
 
 }  // namespace
 
@@ -59,8 +81,24 @@ Mat18 monodromy_affine(const VariationalGrid& g, const Vec9& P, const Vec9& D) {
   detail::require_finite(P, "P", coordinate_name);
   detail::require_finite(D, "D", coordinate_name);
   if (g.steps == 0) throw std::invalid_argument("monodromy_affine: empty grid");
-  // The trapezoidal error is even in h: (4 X_h - X_2h) / 3 cancels its leading term.
-  return (4.0 * trapezoid(g, P, D, 1) - trapezoid(g, P, D, 2)) / 3.0;
+  // The trapezoidal rule on every grid point and on every other one, in one pass over the grid
+  // (each point's bottom rows formed once); the error is even in h: (4 X_h - X_2h) / 3
+  // cancels its leading term.
+  const double a = 0.5 * g.period / g.steps;
+  BlockTrapezoid fine, coarse;
+  Rows9x18 B_prev2, B_prev, B;
+  bottom_rows(g, 0, P, D, B_prev);
+  B_prev2 = B_prev;
+  for (int k = 1; k <= g.steps; ++k) {
+    bottom_rows(g, k, P, D, B);
+    fine.step(a, B_prev, B);
+    if (k % 2 == 0) {
+      coarse.step(2.0 * a, B_prev2, B);
+      B_prev2 = B;
+    }
+    B_prev = B;
+  }
+  return (4.0 * fine.matrix() - coarse.matrix()) / 3.0;
 }
 
 std::vector<double> max_multiplier_map(const VariationalGrid& g, const std::vector<double>& Pa, const std::vector<double>& Pk,

@@ -60,6 +60,7 @@ ReferenceCycle reference_cycle(const Model& model, const JointReference& ref, co
     c.fit_residual[1] = std::max(c.fit_residual[1], std::abs(c.x_wave(t) - wave));
     c.fit_residual[2] = std::max(c.fit_residual[2], std::abs(c.y(t) - x(kY)));
   }
+  c.feedforward_table = std::make_shared<const FeedforwardTable>(feedforward_table(model, c));
   return c;
 }
 

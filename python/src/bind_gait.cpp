@@ -146,6 +146,12 @@ void bind_gait(py::module_& mod) {
       .def_readonly("speed", &ReferenceCycle::speed)
       .def_readonly("x_start", &ReferenceCycle::x_start)
       .def_property_readonly("samples", [](const ReferenceCycle& c) { return c.theta.intervals(); })
+      .def_property_readonly("feedforward_table_error", [](const ReferenceCycle& c) -> py::object {
+        if (!c.feedforward_table) return py::none();
+        const FeedforwardTable& t = *c.feedforward_table;
+        return py::dict(py::arg("q") = t.max_error[0], py::arg("qd") = t.max_error[1], py::arg("u_ff") = t.max_error[2],
+                        py::arg("relative") = t.max_relative_error);
+      }, "the feed-forward table's largest error against the direct evaluation (rad, rad/s, N m, relative), or None")
       .def_property_readonly("fit_residual", [](const ReferenceCycle& c) {
         return py::dict(py::arg("theta") = c.fit_residual[0], py::arg("x") = c.fit_residual[1], py::arg("y") = c.fit_residual[2]);
       })
@@ -168,16 +174,23 @@ void bind_gait(py::module_& mod) {
   }, py::arg("model"), py::arg("reference"), py::arg("orbit"), py::arg("samples"), py::arg("options"));
 
   py::class_<TrackingLaw>(mod, "TrackingLaw")
-      .def(py::init([](const Model& m, const ReferenceCycle& c, const py::object& P, const py::object& D, double phi0) {
+      .def(py::init([](const Model& m, const ReferenceCycle& c, const py::object& P, const py::object& D, double phi0,
+                       bool table) {
              TrackingLaw law(m, c, {}, {}, phi0);
+             if (table && !law.use_table())
+               throw py::value_error("TrackingLaw: table=True but the cycle has no feed-forward table for this model");
              law.P = gains_arg(P, "P");
              law.D = gains_arg(D, "D");
              if (law.P.head<3>().any() || law.D.head<3>().any())
                throw py::value_error("TrackingLaw: the HAT is unactuated (eq. 2.7): the first three entries of P and D must be 0");
              return law;
            }),
-           py::arg("model"), py::arg("cycle"), py::arg("P"), py::arg("D"), py::arg("phi0") = 0.0, py::keep_alive<1, 2>(),
-           py::keep_alive<1, 3>())
+           py::arg("model"), py::arg("cycle"), py::arg("P"), py::arg("D"), py::arg("phi0") = 0.0, py::kw_only(),
+           py::arg("table") = false, py::keep_alive<1, 2>(), py::keep_alive<1, 3>(),
+           "U = U_ff(t + T phi0) + P (qbar - q) + D (qbar' - omega), eq. (2.6)-(2.7), HAT rows 0. The time-only part "
+           "is evaluated directly at every call; table=True reads it from the cycle's feed-forward table (4x cheaper per "
+           "walking step; U_ff within 7e-9 N m of the direct evaluation, docs/model.md).")
+      .def_property_readonly("tabulated", &TrackingLaw::tabulated, "True when the time-only part is read from the table")
       .def_readonly("P", &TrackingLaw::P)
       .def_readonly("D", &TrackingLaw::D)
       .def_readonly("phi0", &TrackingLaw::phi0)

@@ -266,6 +266,8 @@ PYBIND11_MODULE(_core, mod) {
       .def_readonly("n_jacobian", &SimulationResult::n_jacobian)
       .def_readonly("n_error_test_failures", &SimulationResult::n_error_test_failures)
       .def_readonly("n_nonlinear_iterations", &SimulationResult::n_nonlinear_iterations)
+      .def_readonly("n_linear_setups", &SimulationResult::n_linear_setups)
+      .def_readonly("n_root_evaluations", &SimulationResult::n_root_evaluations)
       .def_readonly("wall_time", &SimulationResult::wall_time)
       .def_property_readonly("success", &SimulationResult::success);
 

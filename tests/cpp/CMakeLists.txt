@@ -11,6 +11,7 @@ add_executable(flexgait_tests
   test_gait.cpp
   test_floquet.cpp
   test_rules.cpp
+  test_speed_equivalence.cpp
 )
 target_link_libraries(flexgait_tests PRIVATE flexgait::flexgait Catch2::Catch2)
 target_compile_definitions(flexgait_tests PRIVATE FLEXGAIT_DEFAULT_GAIT="${PROJECT_SOURCE_DIR}/python/flexgait/gaits/default.json")

@@ -9,24 +9,45 @@ namespace flexgait {
 
 // Eq. (2.6)-(2.7): U = U_ff(t + T phi0) + P (qbar - q) + D (qbar' - omega), with P, D diagonal
 // and zero on the HAT rows; x_r(t; phi0) solves the full model for any gains (eq. 2.8).
+//
+// The time-only part (U_ff and qbar, qbar' of the joints) is by default evaluated directly at
+// every call: Fourier series, HAT tables, inverse dynamics. use_table() (Python: table=True)
+// reads it from the cycle's FeedforwardTable instead, when the cycle has one built for this
+// model: 4x cheaper per walking step, agreeing with the direct evaluation to 7e-9 N m in U_ff and
+// 1e-11 relative over a 10-cycle Euler run (docs/model.md, "Integrators";
+// tests/cpp/test_speed_equivalence.cpp) — close to, but not at, round-off, hence an option.
 struct TrackingLaw {
   const Model* model;
   const ReferenceCycle* cycle;
   double phi0 = 0.0;
   Vec9 P = Vec9::Zero(), D = Vec9::Zero();
+  const FeedforwardTable* table = nullptr;  // owned by *cycle; nullptr (default): direct evaluation
 
   TrackingLaw(const Model& m, const ReferenceCycle& c, const JointGains& p, const JointGains& d, double phase0 = 0.0)
       : model(&m), cycle(&c), phi0(phase0), P(gain_diagonal(p)), D(gain_diagonal(d)) {}
 
   double period() const { return cycle->period; }
+  // Reads the time-only part from the cycle's table when it has one for this model; returns
+  // whether it does (else the law stays direct).
+  bool use_table() {
+    table = cycle->feedforward_table && cycle->feedforward_table->built_for(*model) ? cycle->feedforward_table.get() : nullptr;
+    return table != nullptr;
+  }
+  bool tabulated() const { return table != nullptr; }
 
   template <class S, class Dx> Vector9<S> torque(const Eigen::MatrixBase<Dx>& x, double t) const {
+    Vector9<S> U;
+    for (int i = 0; i < 3; ++i) U(i) = S(0.0);
+    if (table) {
+      Vec6 q, qd, uff;
+      table->evaluate(t + cycle->period * phi0, q, qd, uff);
+      for (int i = 3; i < kNq; ++i) U(i) = uff(i - 3) + P(i) * (q(i - 3) - x(i)) + D(i) * (qd(i - 3) - x(kNq + i));
+      return U;
+    }
     Vec9 q, qd, qdd;
     cycle->evaluate(t + cycle->period * phi0, q, qd, qdd);
     const Vec9 uff = inverse_dynamics<double>(*model, q, qd, qdd);
     // The HAT is unactuated (eq. 2.8: U_ff vanishes there on x_r, up to the table's error).
-    Vector9<S> U;
-    for (int i = 0; i < 3; ++i) U(i) = S(0.0);
     for (int i = 3; i < kNq; ++i) U(i) = uff(i) + P(i) * (q(i) - x(i)) + D(i) * (qd(i) - x(kNq + i));
     return U;
   }

@@ -4,7 +4,10 @@
 #pragma once
 
 #include "flexgait/gait/periodic_orbit.hpp"
+#include "flexgait/gait/feedforward_table.hpp"
 #include "flexgait/gait/periodic_table.hpp"
+
+#include <memory>
 
 namespace flexgait {
 
@@ -17,6 +20,10 @@ struct ReferenceCycle {
   PeriodicTable theta, y, x_wave;
   // Largest |table - orbit| of theta (rad), x, y (m), measured midway between the knots.
   double fit_residual[3] = {0, 0, 0};
+  // The time-only part of TrackingLaw as one table (feedforward_table.hpp), built by
+  // reference_cycle() for its model; TrackingLaw reads it on request (use_table()).
+  // Code that edits the fields above afterwards rebuilds it (or resets it: direct evaluation).
+  std::shared_ptr<const FeedforwardTable> feedforward_table;
 
   // qbar, qbar', qbar'' at time t (eq. 2.3); x_r(t; phi0) uses t + T phi0.
   void evaluate(double t, Vec9& q, Vec9& qd, Vec9& qdd) const {

@@ -178,6 +178,10 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
     res.n_error_test_failures += v;
     CVodeGetNumNonlinSolvIters(mem, &v);
     res.n_nonlinear_iterations += v;
+    CVodeGetNumLinSolvSetups(mem, &v);
+    res.n_linear_setups += v;
+    CVodeGetNumGEvals(mem, &v);
+    res.n_root_evaluations += v;
   };
   double t = t0;
   Vec18 x = x0;

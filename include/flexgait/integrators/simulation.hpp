@@ -125,6 +125,8 @@ struct SimulationResult {
   long n_jacobian = 0;     // evaluations of df/dx
   long n_error_test_failures = 0;
   long n_nonlinear_iterations = 0;
+  long n_linear_setups = 0;      // CVODE: LU factorisations of I - gamma J
+  long n_root_evaluations = 0;   // CVODE: evaluations of the event (root) functions
   double wall_time = 0.0;  // s
   bool success() const { return status == Status::kSuccess; }
 };

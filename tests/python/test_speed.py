@@ -1,0 +1,45 @@
+"""TrackingLaw's time-only part from the cycle's feed-forward table against the direct evaluation
+(tests/cpp/test_speed_equivalence.cpp has the 10-cycle runs)."""
+
+import numpy as np
+import pytest
+
+import flexgait as fg
+from flexgait import _core, gait
+
+
+@pytest.fixture(scope="module")
+def default_cycle(model):
+    return gait.reference_cycle(model, gait.default_gait())
+
+
+def test_table_agrees_with_direct_evaluation_through_the_seam(model, default_cycle):
+    cycle = default_cycle
+    err = cycle.feedforward_table_error
+    assert err is not None and err["relative"] < 1e-10 and err["q"] < 1e-13
+    fast = gait.TrackingLaw(model, cycle, 1500.0, 10.0, table=True)
+    direct = gait.TrackingLaw(model, cycle, 1500.0, 10.0)
+    assert fast.tabulated and not direct.tabulated
+    T = cycle.period
+    t = np.concatenate([np.linspace(0.998 * T, 1.002 * T, 2001), np.linspace(0.0, T, 2001)])
+    x = cycle.state(t)
+    worst = 0.0
+    for ti, xi in zip(t, x):
+        uf, ud = _core.torque(fast, xi, ti), _core.torque(direct, xi, ti)
+        assert not uf[:3].any()
+        worst = max(worst, np.abs(uf - ud).max())
+    assert worst < 2e-11 * model.body_weight
+    # eq. (2.8) on the same grid
+    assert np.abs(cycle.feedforward(model, t)[:, :3]).max() < 1e-6 * model.body_weight
+
+
+def test_two_walking_cycles_table_vs_direct(model, default_cycle):
+    cycle = default_cycle
+    x0 = cycle.state(0.0)
+    x0[0] += 0.001
+    runs = [fg.simulate(model, x0, (0, 2 * cycle.period), gait.TrackingLaw(model, cycle, 1500.0, 10.0, table=e), "euler")
+            for e in (True, False)]
+    assert all(r.success for r in runs)
+    a, b = (np.asarray(r.x) for r in runs)
+    scale = np.maximum(np.abs(b).max(axis=0), 1.0)
+    assert (np.abs(a - b).max(axis=0) / scale).max() <= 3e-11
