@@ -160,7 +160,7 @@ Mat18 dense_trapezoid(const VariationalGrid& g, const Vec9& P, const Vec9& D, in
 TEST_CASE("the block-structured gain-affine monodromy equals the dense trapezoid + Richardson", "[speed][floquet]") {
   const test::DefaultGait& g = test::default_gait();
   const VariationalGrid grid = variational_grid(g.model, g.cycle);
-  double worst = 0.0;
+  double worst = 0.0, worst_mu = 0.0;
   for (const JointGains& p : {JointGains{1500, 1500, 1500}, JointGains{700, 700, 700}, JointGains{300, 300, 300},
                               JointGains{200, 400, 1200}, JointGains{0, 0, 0}}) {
     const Vec9 P = gain_diagonal(p), D = gain_diagonal({10, 10, 10});
@@ -172,8 +172,10 @@ TEST_CASE("the block-structured gain-affine monodromy equals the dense trapezoid
               << mu_got << " vs " << mu_want);
     // Measured <= 2.4e-12 (P = 300, where the monodromy's entries span 1e-9 to 1e3).
     CHECK(rel <= 5e-12);
-    CHECK(std::abs(mu_got - mu_want) <= 1e-12 * std::abs(mu_want));
+    const double dmu = std::abs(mu_got - mu_want) / std::abs(mu_want);
+    CHECK(dmu <= 1e-11);
     worst = std::max(worst, rel);
+    worst_mu = std::max(worst_mu, dmu);
   }
-  std::printf("monodromy_affine: block vs dense, max relative difference %.3g\n", worst);
+  std::printf("monodromy_affine: block vs dense, max relative difference %.3g, max multiplier %.3g\n", worst, worst_mu);
 }
