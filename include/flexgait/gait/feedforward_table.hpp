@@ -8,10 +8,11 @@
 // of degree kDegree over 18 outputs (vectorised, no allocation).
 //
 // Accuracy (measured at build time, max_error): qbar to 4e-15 rad, qbar' to 5e-14 rad/s, U_ff
-// to 7e-9 N m (7e-11 of its largest value) on the default walking gait — not round-off: near
-// the heel strikes the HAT velocities vary within a knot interval on the contact's time scale
-// (~25 us), and U_ff's terms quadratic in them are of degree 12 there; degree 13 or two pieces
-// per interval gain one decade only. So the table is an explicit option of TrackingLaw, not its
+// to 7e-9 N m (7e-11 of its largest value) on the default walking gait, largest just after the
+// heel strikes — not round-off, and not the HAT accelerations' round-off either (taking those
+// from the HAT tables' own arithmetic changed nothing); degree 13 or two pieces per interval gain
+// one decade only. The cause is not pinned down (a candidate: U_ff's terms quadratic in the HAT
+// rates, of degree 12 within an interval). So the table is an explicit option of TrackingLaw, not its
 // default (tracking.hpp).
 #pragma once
 
