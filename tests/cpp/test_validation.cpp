@@ -176,7 +176,7 @@ TEST_CASE("the gain-affine path validates gains, grids and D; a worker's excepti
   CHECK_THROWS_WITH(max_multiplier_map(g, {1500}, {1500}, {1500}, 10.0, -1), Catch::Contains("threads"));
   // A grid whose Jacobians are not finite makes analyze_monodromy throw inside the workers.
   VariationalGrid poisoned = g;
-  for (auto& D0 : poisoned.D0) D0(0, 0) = kNan;
+  for (auto& D0 : poisoned.D0) D0(9, 0) = kNan;  // a gain-dependent row: the top rows are [0, I] by construction
   const std::vector<double> axis = {0, 500, 1000, 1500};
   CHECK_THROWS_WITH(max_multiplier_map(poisoned, axis, axis, axis, 10.0, 4), Catch::Contains("monodromy has a non-finite entry"));
   CHECK_THROWS_WITH(max_multiplier_map(poisoned, axis, axis, axis, 10.0, 0), Catch::Contains("monodromy"));

@@ -132,6 +132,8 @@ struct SimulationResult {
   long n_error_test_failures = 0;
   long n_nonlinear_iterations = 0;
   long n_switches = 0;     // switching times of the law landed on (and, CVODE, restarted at)
+  long n_linear_setups = 0;      // CVODE: LU factorisations of I - gamma J
+  long n_root_evaluations = 0;   // CVODE: evaluations of the event (root) functions
   double wall_time = 0.0;  // s
   bool success() const { return status == Status::kSuccess; }
 };
