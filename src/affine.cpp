@@ -1,11 +1,13 @@
 #include "flexgait/floquet/affine.hpp"
 
 #include "flexgait/floquet/analysis.hpp"
+#include "flexgait/integrators/simulation.hpp"
 #include "flexgait/model/state_derivative.hpp"
 
 #include <Eigen/LU>
 
 #include <atomic>
+#include <limits>
 #include <exception>
 #include <mutex>
 #include <string>
@@ -115,7 +117,8 @@ Mat18 monodromy_affine(const VariationalGrid& g, const Vec9& P, const Vec9& D) {
 }
 
 std::vector<double> max_multiplier_map(const VariationalGrid& g, const std::vector<double>& Pa, const std::vector<double>& Pk,
-                                       const std::vector<double>& Ph, double D, int threads) {
+                                       const std::vector<double>& Ph, double D, int threads,
+                                       const std::function<bool()>& interrupt, bool* interrupted) {
   const std::pair<const char*, const std::vector<double>*> axes[3] = {{"Pa", &Pa}, {"Pk", &Pk}, {"Ph", &Ph}};
   for (const auto& [name, axis] : axes) {
     if (axis->empty()) throw std::invalid_argument(std::string(name) + " must not be empty");
@@ -126,16 +129,23 @@ std::vector<double> max_multiplier_map(const VariationalGrid& g, const std::vect
   if (threads < 0) throw std::invalid_argument("threads must be >= 0 (0: all cores), got " + std::to_string(threads));
   require_built(g);
   const std::size_t n = Pa.size() * Pk.size() * Ph.size();
-  std::vector<double> out(n, 0.0);
+  std::vector<double> out(n, std::numeric_limits<double>::quiet_NaN());
+  std::atomic<bool> stop{false};
   if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads), n));
   std::atomic<std::size_t> next{0};
   // The first exception of any worker stops the others and is rethrown to the caller.
   std::exception_ptr error;
   std::mutex error_mutex;
-  auto work = [&]() {
+  auto work = [&](bool caller) {
+    detail::InterruptPoll poll(interrupt, 1);
     try {
       for (std::size_t i; (i = next++) < n;) {
+        if (caller && poll()) {
+          stop = true;
+          next = n;
+          break;
+        }
         const std::size_t ih = i % Ph.size(), ik = (i / Ph.size()) % Pk.size(), ia = i / (Ph.size() * Pk.size());
         const Mat18 Phi = monodromy_affine(g, gain_diagonal({Pa[ia], Pk[ik], Ph[ih]}), gain_diagonal({D, D, D}));
         out[i] = analyze_monodromy(Phi).max_multiplier;
@@ -147,10 +157,11 @@ std::vector<double> max_multiplier_map(const VariationalGrid& g, const std::vect
     }
   };
   std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(work);
-  work();
+  for (int k = 1; k < threads; ++k) pool.emplace_back(work, false);
+  work(true);
   for (auto& th : pool) th.join();
   if (error) std::rethrow_exception(error);
+  if (interrupted) *interrupted = stop;
   return out;
 }
 

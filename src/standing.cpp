@@ -24,7 +24,7 @@ template <class F> double bisect(F&& f, double lo, double hi) {
 double support_height(const Model& model, Vec9 q) {
   const Vec9 w = Vec9::Zero();
   q(kY) = 0.0;
-  Eigen::Matrix<double, 4, 2> pos, vel;
+  Eigen::Matrix<double, kNumContacts, 2> pos, vel;
   contact_points<double>(model, q, w, pos, vel);
   // y shifts every contact point by the same amount: put the lowest one at the ground, then
   // lower the body until the vertical force (monotone in the shift) carries the weight.

@@ -234,11 +234,20 @@ class StabilityMap:
 def stability_map(model, cycle, Pa, Pk, Ph, D: float = PAPER_D, phi0: float = 0.0, steps: int = VARIATIONAL_GRID_STEPS,
                   threads: int = 0, grid: VariationalGrid | None = None) -> StabilityMap:
     """The maximum multiplier over the grid of gains (N m/rad), in parallel over the cores,
-    by the gain-affine fast path (docs/floquet.md)."""
+    by the gain-affine fast path (docs/floquet.md). Ctrl-C stops it within about 10 ms and
+    raises KeyboardInterrupt whose ``partial`` attribute is the StabilityMap of the cells
+    finished so far (NaN where not computed)."""
     Pa, Pk, Ph = (_vector(v, name) for v, name in ((Pa, "Pa"), (Pk, "Pk"), (Ph, "Ph")))
     grid = grid or variational_grid(model, cycle, phi0, steps)
-    values = _core.max_multiplier_map(grid, Pa, Pk, Ph, D, threads)
-    return StabilityMap(Pa, Pk, Ph, values, D, phi0)
+    values, interrupted = _core.max_multiplier_map(grid, Pa, Pk, Ph, D, threads)
+    smap = StabilityMap(Pa, Pk, Ph, values, D, phi0)
+    if interrupted:
+        done = int(np.isfinite(values).sum())
+        err = KeyboardInterrupt(f"stability map interrupted: {done} of {values.size} cells computed; the partial map "
+                                "(NaN where not computed) is this exception's .partial")
+        err.partial = smap
+        raise err
+    return smap
 
 
 @dataclass

@@ -154,7 +154,7 @@ PYBIND11_MODULE(_core, mod) {
   mod.def("body_points", &body_points_dict, py::arg("model"), py::arg("q"));
 
   mod.def("contact_points", [](const Model& m, const Array& q, const Array& w) {
-    Eigen::Matrix<double, 4, 2> pos, vel;
+    Eigen::Matrix<double, kNumContacts, 2> pos, vel;
     const Vec9 qv = vec<9>(q, "q"), wv = vec<9>(w, "omega");
     contact_points<double>(m, qv, wv, pos, vel);
     return py::make_tuple(pos, vel);
@@ -164,15 +164,15 @@ PYBIND11_MODULE(_core, mod) {
     const py::ssize_t n = batch_rows(q, 9, "q");
     if (batch_rows(w, 9, "omega") != n) throw py::value_error("q and omega must have the same shape");
     const py::ssize_t rows = n == 0 ? 1 : n;
-    Array out = n == 0 ? new_array({4, 2}) : new_array({n, 4, 2});
+    Array out = n == 0 ? new_array({kNumContacts, 2}) : new_array({n, kNumContacts, 2});
     double* o = out.mutable_data();
     {
       py::gil_scoped_release release;
       for (py::ssize_t i = 0; i < rows; ++i) {
         const ContactForces F = contact_forces<double>(m, row<9>(q, i), row<9>(w, i));
-        for (int c = 0; c < 4; ++c) {
-          o[8 * i + 2 * c] = F(c, 0);
-          o[8 * i + 2 * c + 1] = F(c, 1);
+        for (int c = 0; c < kNumContacts; ++c) {
+          o[2 * kNumContacts * i + 2 * c] = F(c, 0);
+          o[2 * kNumContacts * i + 2 * c + 1] = F(c, 1);
         }
       }
     }
@@ -370,13 +370,16 @@ PYBIND11_MODULE(_core, mod) {
   mod.def("max_multiplier_map", [](const VariationalGrid& g, std::vector<double> Pa, std::vector<double> Pk, std::vector<double> Ph,
                                    double D, int threads) {
     std::vector<double> out;
+    bool interrupted = false;
     {
       py::gil_scoped_release release;
-      out = max_multiplier_map(g, Pa, Pk, Ph, D, threads);
+      out = max_multiplier_map(g, Pa, Pk, Ph, D, threads, python_interrupt(), &interrupted);
     }
+    // Ctrl-C: the caller raises KeyboardInterrupt with the cells that were finished.
+    if (interrupted) PyErr_Clear();
     Array a = new_array({static_cast<py::ssize_t>(Pa.size()), static_cast<py::ssize_t>(Pk.size()), static_cast<py::ssize_t>(Ph.size())});
     std::copy(out.begin(), out.end(), a.mutable_data());
-    return a;
+    return py::make_tuple(a, interrupted);
   }, py::arg("grid"), py::arg("Pa"), py::arg("Pk"), py::arg("Ph"), py::arg("D") = kPaperD, py::arg("threads") = 0);
   bind_law<PDControl>(mod);
 

@@ -198,3 +198,44 @@ def test_ctrl_c_stops_a_long_run(method):
     assert child.returncode == 3, out
     assert "interrupted after" in out
     assert waited < 2.0  # the 60-cycle run itself takes 5-60 s
+
+
+_CTRL_C_MAP_CHILD = textwrap.dedent("""
+    import sys, time
+    import numpy as np
+    import flexgait as fg
+    from flexgait import floquet, gait
+    model = fg.make_model()
+    cycle = gait.reference_cycle(model, gait.default_gait())
+    grid = floquet.variational_grid(model, cycle)
+    axis = np.linspace(0.0, 1500.0, 16)
+    print("ready", flush=True)
+    t0 = time.perf_counter()
+    try:
+        floquet.stability_map(model, cycle, axis, axis, axis, grid=grid)  # 4096 cells: ~15 s on 2 cores
+    except KeyboardInterrupt as err:
+        m = err.partial.max_multiplier
+        done = np.isfinite(m)
+        print(f"interrupted after {time.perf_counter() - t0:.2f} s with {done.sum()} cells", flush=True)
+        # the kept cells are the map's own values
+        a = floquet.stability_map(model, cycle, err.partial.Pa[[0]], err.partial.Pk[[0]], err.partial.Ph[[0]], grid=grid)
+        ok = (not done[0, 0, 0]) or abs(a.max_multiplier[0, 0, 0] - m[0, 0, 0]) < 1e-12
+        sys.exit(3 if ok and 0 < done.sum() < m.size else 4)
+    print("finished", flush=True)
+""")
+
+
+def test_ctrl_c_keeps_the_finished_cells_of_a_stability_map():
+    child = subprocess.Popen([sys.executable, "-c", _CTRL_C_MAP_CHILD], stdout=subprocess.PIPE, text=True, cwd="/tmp",
+                             env=dict(os.environ))
+    try:
+        assert child.stdout.readline().strip() == "ready"
+        time.sleep(1.5)
+        sent = time.perf_counter()
+        child.send_signal(signal.SIGINT)
+        out, _ = child.communicate(timeout=60)
+        waited = time.perf_counter() - sent
+    finally:
+        child.kill()
+    assert child.returncode == 3, out
+    assert "interrupted after" in out and waited < 3.0

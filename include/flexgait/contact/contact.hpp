@@ -10,8 +10,8 @@ namespace flexgait {
 // Position (m) and velocity (m/s) of each contact point, and the data needed to map a force at
 // the point to generalized forces.
 template <class S> struct ContactKinematics {
-  Vector2<S> position[4], velocity[4];
-  S cf[4], sf[4];  // cos, sin of the point's direction from the ankle
+  Vector2<S> position[kNumContacts], velocity[kNumContacts];
+  S cf[kNumContacts], sf[kNumContacts];  // cos, sin of the point's direction from the ankle
 };
 
 template <class S> ContactKinematics<S> contact_kinematics(const Model& model, const ChainState<S>& cs) {
@@ -74,7 +74,7 @@ void contact_forces_chain(const Model& model, const ChainState<S>& cs, Vector2<S
   const ContactKinematics<S> k = contact_kinematics(model, cs);
   const double rho[2] = {p.length_thigh, p.length_shank};
   const double r[2] = {model.heel_radius_, model.toe_radius_};
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < kNumContacts; ++i) {
     force[i] = contact_force<S>(p, k.position[i](1), k.velocity[i](0), k.velocity[i](1));
     if (!wz) continue;
     const S& fx = force[i](0);
@@ -92,26 +92,26 @@ void contact_forces_chain(const Model& model, const ChainState<S>& cs, Vector2<S
 
 // Contact forces (N), one row per point (heel_left, toe_left, heel_right, toe_right).
 template <class S, class Dq, class Dw>
-Eigen::Matrix<S, 4, 2> contact_forces(const Model& model, const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dw>& w) {
+Eigen::Matrix<S, kNumContacts, 2> contact_forces(const Model& model, const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dw>& w) {
   detail::require_finite(q, "q", coordinate_name);
   detail::require_finite(w, "omega", detail::rate_name);
   const ChainState<S> cs = chain_state<S>(model, q, w);
-  Vector2<S> f[4];
+  Vector2<S> f[kNumContacts];
   contact_forces_chain<S>(model, cs, f, nullptr);
-  Eigen::Matrix<S, 4, 2> out;
-  for (int i = 0; i < 4; ++i) out.row(i) = f[i].transpose();
+  Eigen::Matrix<S, kNumContacts, 2> out;
+  for (int i = 0; i < kNumContacts; ++i) out.row(i) = f[i].transpose();
   return out;
 }
 
 // Positions (m) and velocities (m/s) of the four contact points, rows as contact_forces.
 template <class S, class Dq, class Dw>
 void contact_points(const Model& model, const Eigen::MatrixBase<Dq>& q, const Eigen::MatrixBase<Dw>& w,
-                    Eigen::Matrix<S, 4, 2>& position, Eigen::Matrix<S, 4, 2>& velocity) {
+                    Eigen::Matrix<S, kNumContacts, 2>& position, Eigen::Matrix<S, kNumContacts, 2>& velocity) {
   detail::require_finite(q, "q", coordinate_name);
   detail::require_finite(w, "omega", detail::rate_name);
   const ChainState<S> cs = chain_state<S>(model, q, w);
   const ContactKinematics<S> k = contact_kinematics(model, cs);
-  for (int i = 0; i < 4; ++i) {
+  for (int i = 0; i < kNumContacts; ++i) {
     position.row(i) = k.position[i].transpose();
     velocity.row(i) = k.velocity[i].transpose();
   }
@@ -126,7 +126,7 @@ Vector9<S> ground_reaction(const Model& model, const Eigen::MatrixBase<Dq>& q, c
   const ChainState<S> cs = chain_state<S>(model, q, w);
   S wz[9];
   for (auto& v : wz) v = S(0.0);
-  Vector2<S> f[4];
+  Vector2<S> f[kNumContacts];
   contact_forces_chain<S>(model, cs, f, wz);
   return -chain_force_to_q<S>(wz);
 }

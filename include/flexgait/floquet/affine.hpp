@@ -7,6 +7,7 @@
 
 #include "flexgait/control/tracking.hpp"
 
+#include <functional>
 #include <vector>
 
 namespace flexgait {
@@ -34,8 +35,11 @@ Mat18 monodromy_affine(const VariationalGrid& grid, const Vec9& P, const Vec9& D
 // Largest multiplier modulus (unit one excluded) over a grid of (Pa, Pk, Ph), D the same on
 // every joint; values[(ia * nk + ik) * nh + ih]. Runs on `threads` threads (0: all cores); an
 // exception in any of them (e.g. a failed eigen-decomposition) reaches the caller. The axes must
-// be non-empty, their gains and D finite and >= 0.
+// be non-empty, their gains and D finite and >= 0. `interrupt` is asked between cells on the
+// calling thread (every ~10 ms); when it returns true the map stops, *interrupted is set and
+// the cells not computed are NaN (the finished ones are kept).
 std::vector<double> max_multiplier_map(const VariationalGrid& grid, const std::vector<double>& Pa, const std::vector<double>& Pk,
-                                       const std::vector<double>& Ph, double D = kPaperD, int threads = 0);
+                                       const std::vector<double>& Ph, double D = kPaperD, int threads = 0,
+                                       const std::function<bool()>& interrupt = {}, bool* interrupted = nullptr);
 
 }  // namespace flexgait

@@ -160,7 +160,7 @@ void chain_rhs(const Model& m, const ChainState<S>& cs, const Eigen::MatrixBase<
   chain_gravity(m, cs, kz);
   q_force_to_chain<S>(U, rhs);
   for (int i = 0; i < 9; ++i) rhs[i] -= bz[i] + kz[i];
-  Vector2<S> f_local[4];
+  Vector2<S> f_local[kNumContacts];
   contact_forces_chain<S>(m, cs, force ? force : f_local, rhs);
 }
 

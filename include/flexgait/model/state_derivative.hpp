@@ -15,7 +15,7 @@ using ADScalar = Eigen::AutoDiffScalar<Eigen::Matrix<double, kNx, 1>>;
 // What an integrator watches at each evaluation of f, for free: the contact forces (a point is
 // in contact exactly when its Fy > 0) and the heights of the hip and knees (falls).
 struct Monitor {
-  Vec2 force[4];
+  Vec2 force[kNumContacts];
   double hip_y;
   double knee_y[2];
 };
@@ -28,12 +28,12 @@ Vector18<S> state_derivative_unchecked(const Model& model, const Eigen::MatrixBa
   const auto w = x.template tail<kNq>();
   const ChainState<S> cs = chain_state<S>(model, q, w);
   S rhs[9], zdd[9];
-  Vector2<S> force[4];
+  Vector2<S> force[kNumContacts];
   detail::chain_rhs<S>(model, cs, U, rhs, force);
   if constexpr (std::is_same_v<S, double>) {
     if (monitor) {
       const auto& p = model.parameters();
-      for (int i = 0; i < 4; ++i) monitor->force[i] = force[i];
+      for (int i = 0; i < kNumContacts; ++i) monitor->force[i] = force[i];
       monitor->hip_y = cs.z[1] - p.com_hat * cs.c[2];
       for (int side = 0; side < 2; ++side)
         monitor->knee_y[side] = monitor->hip_y - p.length_thigh * cs.c[chain::leg(side, 0)];

@@ -29,7 +29,7 @@ using Mat9 = Matrix9<double>;
 using Mat18 = Eigen::Matrix<double, 18, 18>;
 using Mat9x18 = Eigen::Matrix<double, 9, 18>;
 // One row per contact point (kHeelLeft, kToeLeft, kHeelRight, kToeRight), columns (Fx, Fy) in N.
-using ContactForces = Eigen::Matrix<double, 4, 2>;
+using ContactForces = Eigen::Matrix<double, kNumContacts, 2>;
 
 // q = (theta, x, y, ankle_l, knee_l, hip_l, ankle_r, knee_r, hip_r), eq. (2.1).
 enum Coordinate : int {
