@@ -35,37 +35,29 @@ inline Vec18 random_contact_state(const Model& model, std::mt19937& rng, double 
   return x;
 }
 
-// The provisional knee-bend reference with its constraint-model orbit and x_r, built once.
-struct KneeBend {
+// A reference with its constraint-model orbit and x_r, built once per kind.
+struct CycleFixture {
   Model model;
   JointReference ref;
   PeriodicOrbit orbit;
   ReferenceCycle cycle;
-  KneeBend() : ref(knee_bend_reference(model)) {
+  explicit CycleFixture(JointReference (*make)(const Model&)) : ref(make(model)) {
     orbit = constraint_orbit(model, ref);
     cycle = reference_cycle(model, ref, orbit);
   }
 };
+using KneeBend = CycleFixture;
+using DefaultGait = CycleFixture;
 
+// The provisional knee-bend reference.
 inline const KneeBend& knee_bend() {
-  static const KneeBend kb;
+  static const CycleFixture kb([](const Model& m) { return knee_bend_reference(m); });
   return kb;
 }
 
-// flexgait's default walking gait (python/flexgait/gaits/default.json) with its orbit and x_r.
-struct DefaultGait {
-  Model model;
-  JointReference ref;
-  PeriodicOrbit orbit;
-  ReferenceCycle cycle;
-  DefaultGait() : ref(load_gait(FLEXGAIT_DEFAULT_GAIT)) {
-    orbit = constraint_orbit(model, ref);
-    cycle = reference_cycle(model, ref, orbit);
-  }
-};
-
+// flexgait's default walking gait (python/flexgait/gaits/default.json).
 inline const DefaultGait& default_gait() {
-  static const DefaultGait g;
+  static const CycleFixture g([](const Model&) { return load_gait(FLEXGAIT_DEFAULT_GAIT); });
   return g;
 }
 

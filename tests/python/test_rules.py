@@ -182,20 +182,26 @@ _CTRL_C_CHILD = textwrap.dedent("""
 """)
 
 
-@pytest.mark.parametrize("method", ["euler", "cvode"])
-def test_ctrl_c_stops_a_long_run(method):
-    child = subprocess.Popen([sys.executable, "-c", _CTRL_C_CHILD, method], stdout=subprocess.PIPE, text=True,
-                             cwd="/tmp", env=dict(os.environ))
+def _interrupt(code: str, *args: str, after: float) -> tuple[int, str, float]:
+    """Runs ``code`` in a child Python, sends it SIGINT ``after`` seconds after it prints
+    "ready", returns (exit code, its output, seconds from the signal to its exit)."""
+    child = subprocess.Popen([sys.executable, "-c", code, *args], stdout=subprocess.PIPE, text=True, cwd="/tmp",
+                             env=dict(os.environ))
     try:
         assert child.stdout.readline().strip() == "ready"
-        time.sleep(1.0)
+        time.sleep(after)
         sent = time.perf_counter()
         child.send_signal(signal.SIGINT)
-        out, _ = child.communicate(timeout=30)
-        waited = time.perf_counter() - sent
+        out, _ = child.communicate(timeout=60)
+        return child.returncode, out, time.perf_counter() - sent
     finally:
         child.kill()
-    assert child.returncode == 3, out
+
+
+@pytest.mark.parametrize("method", ["euler", "cvode"])
+def test_ctrl_c_stops_a_long_run(method):
+    code, out, waited = _interrupt(_CTRL_C_CHILD, method, after=1.0)
+    assert code == 3, out
     assert "interrupted after" in out
     assert waited < 2.0  # the 60-cycle run itself takes 5-60 s
 
@@ -226,16 +232,6 @@ _CTRL_C_MAP_CHILD = textwrap.dedent("""
 
 
 def test_ctrl_c_keeps_the_finished_cells_of_a_stability_map():
-    child = subprocess.Popen([sys.executable, "-c", _CTRL_C_MAP_CHILD], stdout=subprocess.PIPE, text=True, cwd="/tmp",
-                             env=dict(os.environ))
-    try:
-        assert child.stdout.readline().strip() == "ready"
-        time.sleep(1.5)
-        sent = time.perf_counter()
-        child.send_signal(signal.SIGINT)
-        out, _ = child.communicate(timeout=60)
-        waited = time.perf_counter() - sent
-    finally:
-        child.kill()
-    assert child.returncode == 3, out
+    code, out, waited = _interrupt(_CTRL_C_MAP_CHILD, after=1.5)
+    assert code == 3, out
     assert "interrupted after" in out and waited < 3.0

@@ -147,14 +147,10 @@ void cvode_setup(CvodeSession& cv, CvodeData<Law>& data, double t0, double rtol,
 template <class Law>
 SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18& x0, double t0, double t1,
                                  const SimulationOptions& opt) {
-  detail::validate_simulation(x0, t0, t1, opt);
-  detail::require_same_model(model, law);
-  const auto wall0 = std::chrono::steady_clock::now();
   SimulationResult res;
-  const std::vector<double> samples = detail::sample_times(t0, t1, opt);
-  res.t.reserve(samples.size());
-  res.x.reserve(samples.size());
-  const std::vector<double> stops = detail::stop_times(switching_times(law, t0, t1), t0, t1);
+  std::vector<double> samples, stops;
+  detail::begin_run(model, law, x0, t0, t1, opt, res, samples, stops);
+  const auto wall0 = std::chrono::steady_clock::now();
 
   detail::CvodeData<Law> data{&model, &law, &opt, {}, 0, nullptr};
   detail::CvodeSession cv;

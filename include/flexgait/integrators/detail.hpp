@@ -101,5 +101,18 @@ inline std::string divergence_message(const Vec18& x, double t) {
 
 inline const char* interrupted_message() { return "interrupted"; }
 
+// What every integrator does first: check the arguments, then the sample times (storage
+// reserved in res) and the stop times (the law's switches, then t1).
+template <class Law>
+void begin_run(const Model& model, const Law& law, const Vec18& x0, double t0, double t1, const SimulationOptions& opt,
+               SimulationResult& res, std::vector<double>& samples, std::vector<double>& stops) {
+  validate_simulation(x0, t0, t1, opt);
+  require_same_model(model, law);
+  samples = sample_times(t0, t1, opt);
+  res.t.reserve(samples.size());
+  res.x.reserve(samples.size());
+  stops = stop_times(switching_times(law, t0, t1), t0, t1);
+}
+
 }  // namespace detail
 }  // namespace flexgait

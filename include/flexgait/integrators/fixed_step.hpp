@@ -15,15 +15,11 @@ namespace flexgait {
 template <class Law>
 SimulationResult integrate_fixed_step(const Model& model, const Law& law, const Vec18& x0, double t0, double t1,
                                       const SimulationOptions& opt) {
-  detail::validate_simulation(x0, t0, t1, opt);
-  detail::require_same_model(model, law);
+  SimulationResult res;
+  std::vector<double> samples, stops;
+  detail::begin_run(model, law, x0, t0, t1, opt, res, samples, stops);
   const auto wall0 = std::chrono::steady_clock::now();
   const bool rk4 = opt.method == Method::kRK4;
-  SimulationResult res;
-  const std::vector<double> samples = detail::sample_times(t0, t1, opt);
-  res.t.reserve(samples.size());
-  res.x.reserve(samples.size());
-  const std::vector<double> stops = detail::stop_times(switching_times(law, t0, t1), t0, t1);
 
   Monitor mon, mon_new;
   Vec18 x = x0;
