@@ -2,7 +2,8 @@
 # The main job: set up, install the Python package, show the default model standing still, the
 # default walking gait's design measures, then run the desired-gait machinery (constraint-model
 # orbit, x_r, U_ff, checks) and the Floquet analysis (multipliers, root locus, stability map) on
-# it, figures in figures/. Later issues turn this into the paper's reproduction.
+# it, and the intermittent controllers (SMC, LCC; figures 8-11 on coarse grids), figures in
+# figures/. Later work turns this into the paper's one-command reproduction.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
@@ -19,3 +20,5 @@ echo
 python3 -m flexgait.reference_report "${normative[@]}" --figures "$out/reference"
 echo
 python3 -m flexgait.floquet_report --figures "$out/floquet"
+echo
+python3 -m flexgait.intermittent_report --quick --figures "$out/intermittent"
