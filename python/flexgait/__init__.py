@@ -13,6 +13,7 @@ Every function takes the model first and NumPy arrays; the same names exist in C
 from __future__ import annotations
 
 import json
+import pickle
 import os
 from typing import Any, Mapping
 
@@ -229,20 +230,25 @@ def simulate(model: Model, x0, t_span, law, method: str | None = None, *, option
     ``n_steps``, ``n_rhs``, ``n_jacobian``, ``wall_time`` (s). The GIL is released while it
     runs; Ctrl-C stops it within about 10 ms and raises KeyboardInterrupt.
     """
-    opt = SimulationOptions() if options is None else _copy_options(options)
     if method is not None:
         option_values["method"] = method
-    for key, value in option_values.items():
-        if key not in _SIMULATION_OPTION_NAMES:
-            raise TypeError(f"simulate: unknown option '{key}'; options are {', '.join(sorted(_SIMULATION_OPTION_NAMES))}")
-        setattr(opt, key, value)
+    opt = _options(SimulationOptions, options, option_values, "simulate")
     return _core.simulate(model, x0, t_span, law, opt)
 
 
-def _copy_options(options):
-    import copy
-
-    return copy.deepcopy(options)
+def _options(cls, options, values: dict, caller: str):
+    """A copy of ``options`` (an instance of the option class ``cls``, or None for its defaults)
+    with ``values`` set; an unknown name is a TypeError naming ``caller`` and the known ones. The
+    option classes' own setters check types and ranges."""
+    if options is not None and not isinstance(options, cls):
+        raise TypeError(f"{caller}: options must be a {cls.__name__} or None, got {type(options).__name__}")
+    opt = cls() if options is None else pickle.loads(pickle.dumps(options))
+    names = {n for n, v in vars(cls).items() if isinstance(v, property)}  # every field is a property
+    for key, value in values.items():
+        if key not in names:
+            raise TypeError(f"{caller}: unknown option '{key}'; options are {', '.join(sorted(names))}")
+        setattr(opt, key, value)
+    return opt
 
 
 def _options_table(info) -> str:
@@ -253,7 +259,6 @@ def _options_table(info) -> str:
     return "\n    ".join(lines)
 
 
-_SIMULATION_OPTION_NAMES = {i["name"] for i in SimulationOptions.info()} | {"method", "t_eval", "fall"}
 simulate.__doc__ = simulate.__doc__.replace("{options_table}", _options_table(SimulationOptions.info()))
 
 

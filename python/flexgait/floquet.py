@@ -8,7 +8,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _core
+from . import _core, _options
 from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, MonodromyOptions, VariationalGrid, impedance_split, monodromy_affine, variational_grid
 
 __all__ = ["floquet", "monodromy", "analyze_monodromy", "impedance_split", "FloquetAnalysis",
@@ -25,18 +25,7 @@ def monodromy(model, law, x0, t0: float, period: float, method: str = "variation
     one-period flow map, 36 runs). ``options`` (MonodromyOptions) or its fields as keywords:
     rtol, atol, fd_step, max_steps. Returns (Phi (18, 18), info dict with n_steps, n_jacobian,
     n_segments, wall_time, x_end)."""
-    return _core.monodromy(model, law, x0, t0, period, method, _monodromy_options(options, option_values))
-
-
-def _monodromy_options(options, values) -> MonodromyOptions:
-    opt = MonodromyOptions() if options is None else MonodromyOptions(
-        **{i["name"]: getattr(options, i["name"]) for i in MonodromyOptions.info()})
-    names = {i["name"] for i in MonodromyOptions.info()}
-    for key, value in values.items():
-        if key not in names:
-            raise TypeError(f"unknown monodromy option '{key}'; options are {', '.join(sorted(names))}")
-        setattr(opt, key, value)
-    return opt
+    return _core.monodromy(model, law, x0, t0, period, method, _options(MonodromyOptions, options, option_values, "monodromy"))
 
 
 class FloquetAnalysis:

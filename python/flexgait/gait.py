@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _core, _fspath
+from . import _core, _fspath, _options
 from ._core import (PAPER_PERIOD, REFERENCE_SAMPLES, ConstraintModelLaw, FourierSeries, JointReference, OrbitOptions,
                     PeriodicOrbit, ReferenceCycle, TrackingLaw, fit_fourier, knee_bend_reference)
 
@@ -231,21 +231,10 @@ def constraint_orbit(model, reference: JointReference, hat_guess=None, options: 
     stands, moving forward at ``start_speed``. ``options`` (OrbitOptions) or its fields as
     keywords; ``transient_cycles`` left at -1 runs none from ``hat_start`` (a point of the
     orbit) and 10 otherwise."""
-    opt = OrbitOptions(**_options_dict(options)) if options is not None else OrbitOptions()
-    for key, value in option_values.items():
-        if not hasattr(opt, key):
-            raise TypeError(f"constraint_orbit: unknown option '{key}'; options are "
-                            f"{', '.join(i['name'] for i in OrbitOptions.info())}, fall")
-        setattr(opt, key, value)
+    opt = _options(OrbitOptions, options, option_values, "constraint_orbit")
     if hat_guess is not None:
         hat_guess = np.asarray(hat_guess, float)
     return _core.constraint_orbit(model, reference, hat_guess, opt)
-
-
-def _options_dict(options):
-    d = {i["name"]: getattr(options, i["name"]) for i in type(options).info()}
-    d["fall"] = options.fall
-    return d
 
 
 def reference_cycle(model, reference: JointReference, orbit: PeriodicOrbit | None = None,
