@@ -35,7 +35,7 @@ __all__ = [
     "ground_reaction", "contact_forces", "contact_points", "forward_dynamics", "inverse_dynamics",
     "state_derivative", "state_jacobian", "rhs", "rhs_jacobian", "body_points", "center_of_mass",
     "standing_state", "standing_control", "simulate", "FallCriteria", "Event", "SimulationResult", "SimulationOptions", "MonodromyOptions",
-    "OrbitOptions", "PythonLaw", "PAPER_PERIOD",
+    "OrbitOptions", "PythonLaw", "PAPER_PERIOD", "load",
 ]
 
 
@@ -234,6 +234,16 @@ def simulate(model: Model, x0, t_span, law, method: str | None = None, *, option
         option_values["method"] = method
     opt = _options(SimulationOptions, options, option_values, "simulate")
     return _core.simulate(model, x0, t_span, law, opt)
+
+
+def load(path: str | os.PathLike):
+    """A flexgait result file (NetCDF written by a ``flexgait`` command or flexgait.results.save)
+    as an xarray Dataset, in memory: named coordinates with units, the study configuration and
+    provenance in ``.attrs`` (flexgait.results). FileNotFoundError if missing, ValueError if
+    it is not a flexgait result file."""
+    from . import results
+
+    return results.load(_fspath(path, "path"))
 
 
 def _options(cls, options, values: dict, caller: str):

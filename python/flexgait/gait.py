@@ -37,6 +37,11 @@ DEFAULT_GAIT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gaits",
 IMPACT_LANDING_GAIT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gaits", "impact_landing.json")
 
 
+# Normative joint-angle curves of measured walking shipped with the package (data/README.md:
+# source and licence), read by read_normative_csv; what the reports overlay.
+NORMATIVE_DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "data", "normative-sagittal-gait.csv")
+
+
 def default_gait() -> JointReference:
     """flexgait's default walking gait (docs/default_gait.md): the gait every command uses
     unless given another."""

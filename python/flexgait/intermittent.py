@@ -25,7 +25,7 @@ from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, IntermittentLaw, TrackingLaw
 
 _trapezoid = getattr(np, "trapezoid", None) or getattr(np, "trapz")  # renamed in NumPy 2
 
-__all__ = ["SMC", "LCC", "IntermittentLaw", "linear_monodromy", "IntermittentRun", "run", "WindowMap", "window_map",
+__all__ = ["SMC", "LCC", "IntermittentLaw", "linear_monodromy", "IntermittentRun", "run", "WindowMap", "window_map", "window_run",
            "PAPER_SETTINGS", "P_ANALOGUE", "P_ANALOGUE_WITHIN", "P_ANALOGUE_STEP", "p_analogue", "AnalogueScan",
            "scan_p_analogue"]
 
@@ -306,13 +306,8 @@ def window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=("SM
 
         def one(cell):
             # building an SMC (its projectors) and the runs release the GIL: both go to the threads
-            law = _make(name, model, cycle, P, D, P_plus, D_plus, cell[0], cell[1], basis)
-            m = linear_monodromy(model, cycle, law, grid=grid).max_multiplier if predict else float("nan")
-            try:
-                r = run(model, cycle, law, cycles, method, samples_per_cycle=20)
-            except RuntimeError:  # the integrator gave up (deep in a fall): the cell does not walk
-                return 0.0, m, float("nan")
-            return r.n_fall / cycles, m, r.dist
+            return window_run(model, cycle, grid, name if name == "LCC" else f"SMC-{basis}", P, D, P_plus, D_plus,
+                              cell[0], cell[1], cycles, method)
 
         with ThreadPoolExecutor(max_workers=max(1, int(workers))) as pool:
             res = list(pool.map(one, cells))
@@ -322,6 +317,21 @@ def window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=("SM
         if predict:
             out.predicted[name] = np.array([b for _, b, _ in res]).reshape(shape)
     return out
+
+
+def window_run(model, cycle, grid, controller: str, P, D, P_plus, D_plus, phi_on: float, w: float, cycles: int,
+               method: str = "cvode") -> tuple[float, float, float]:
+    """One cell of figure 10: (N_fall / cycles, the linear prediction's max multiplier — NaN
+    without ``grid`` —, dist) of ``controller`` ("LCC", "SMC-onset", "SMC-phase") run from the
+    paper's start; a run the integrator gives up on (deep in a fall) does not walk."""
+    kind, _, basis = controller.partition("-")
+    law = _make(kind, model, cycle, P, D, P_plus, D_plus, phi_on, w, basis or "onset")
+    m = linear_monodromy(model, cycle, law, grid=grid).max_multiplier if grid is not None else float("nan")
+    try:
+        r = run(model, cycle, law, cycles, method, samples_per_cycle=20)
+    except RuntimeError:
+        return 0.0, m, float("nan")
+    return r.n_fall / cycles, m, r.dist
 
 
 def _make(name, model, cycle, P, D, P_plus, D_plus, phi_on, w, basis, check_only=False):

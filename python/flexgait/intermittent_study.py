@@ -28,7 +28,7 @@ from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, TrackingLaw
 from .intermittent import LCC, PAPER_SETTINGS, SMC, WindowMap, linear_monodromy, run, window_map
 
 __all__ = ["CONTROLLERS", "HIGH_GAIN_P", "DIST_CLASSES", "make_law", "double_support", "Trace", "trace",
-           "WindowStudy", "window_study", "GainStudy", "gain_study", "energetics", "Agreement", "agreement", "claims"]
+           "WindowStudy", "window_study", "GainStudy", "gain_study", "gain_run", "energetics", "Agreement", "agreement", "claims"]
 
 CONTROLLERS = ("SMC-onset", "SMC-phase", "LCC")
 # The paper's stiff continuous PD, against which the intermittent controllers' costs are compared.
@@ -245,26 +245,34 @@ def gain_study(model, cycle, Pa, Pk, Ph, D=PAPER_D, controllers=("PD",) + CONTRO
 
     def one(args):
         name, g = args
-        try:
-            law = make_law(name, model, cycle, g, D, s)
-        except ValueError:
-            return dict(survived=False, n_fall=-1, dist=np.nan, effort=np.nan, power=np.nan, predicted=np.nan,
-                        refused=True, solver_stopped=False)
-        pred = (linear_monodromy(model, cycle, law, grid=grid).max_multiplier if name != "PD"
-                else float(out.pd_max[np.flatnonzero((out.gains == g).all(axis=1))[0]]))
-        try:
-            r = run(model, cycle, law, cycles, method, samples_per_cycle=50)
-        except RuntimeError:  # the integrator gave up (counted as not stabilized, in ``solver_stopped``)
-            return dict(survived=False, n_fall=-2, dist=np.nan, effort=np.nan, power=np.nan, predicted=pred,
-                        refused=False, solver_stopped=True)
-        return dict(survived=r.survived, n_fall=r.n_fall, dist=r.dist, effort=r.effort, power=r.power,
-                    predicted=pred, refused=False, solver_stopped=False)
+        pd_max = float(out.pd_max[np.flatnonzero((out.gains == g).all(axis=1))[0]])
+        return gain_run(model, cycle, grid, name, g, D, s, cycles, method, pd_max)
 
     for name in controllers:
         with ThreadPoolExecutor(max_workers=max(1, int(workers))) as pool:
             rows = list(pool.map(one, [(name, g) for g in out.gains]))
         out.results[name] = {k: np.array([row[k] for row in rows]) for k in rows[0]} if rows else {}
     return out
+
+
+def gain_run(model, cycle, grid, name: str, gains, D, settings: dict, cycles: int, method: str = "cvode",
+             pd_max: float = float("nan")) -> dict:
+    """One cell of figure 11: controller ``name`` (make_law) at ``gains`` from the paper's start,
+    with its linear prediction (continuous PD: ``pd_max``, its max multiplier): survived,
+    n_fall, dist, effort, power, predicted, refused, solver_stopped (see GainStudy)."""
+    try:
+        law = make_law(name, model, cycle, gains, D, settings)
+    except ValueError:
+        return dict(survived=False, n_fall=-1, dist=np.nan, effort=np.nan, power=np.nan, predicted=np.nan,
+                    refused=True, solver_stopped=False)
+    pred = linear_monodromy(model, cycle, law, grid=grid).max_multiplier if name != "PD" else float(pd_max)
+    try:
+        r = run(model, cycle, law, cycles, method, samples_per_cycle=50)
+    except RuntimeError:  # the integrator gave up (counted as not stabilized, in ``solver_stopped``)
+        return dict(survived=False, n_fall=-2, dist=np.nan, effort=np.nan, power=np.nan, predicted=pred,
+                    refused=False, solver_stopped=True)
+    return dict(survived=r.survived, n_fall=r.n_fall, dist=r.dist, effort=r.effort, power=r.power,
+                predicted=pred, refused=False, solver_stopped=False)
 
 
 def energetics(model, cycle, P, D=PAPER_D, cycles: int = 20, settings: dict | None = None,
@@ -318,6 +326,10 @@ def agreement(predicted, survived, cycles: int) -> Agreement:
     return Agreement(int(len(p)), int((ps == s).sum()), int((ps & ~s).sum()), int(walked.sum()), int(short.sum()))
 
 
+def _pct(fraction: float) -> str:
+    return f"{100 * fraction:.1f} % T" if np.isfinite(fraction) else "none on the grid"
+
+
 def claims(traces: dict, ws: WindowStudy | None, gs: GainStudy | None, headline: str = "SMC-phase") -> list[dict]:
     """CLAIMS.md items 5-7 from computed results: each a dict (item, claim, paper, ours, holds,
     why). ``traces``: name -> Trace at the paper's settings; ``headline``: the SMC basis the
@@ -345,7 +357,7 @@ def claims(traces: dict, ws: WindowStudy | None, gs: GainStudy | None, headline:
         for name in ws.map.ratio:
             walk[name], back[name] = ws.min_w_fraction(name), ws.min_w_fraction_returning(name)
             i, n = ws.onsets_in_double_support(name)
-            parts.append(f"{name}: min w {100 * walk[name]:.1f} % T walking ({100 * back[name]:.1f} % T returning "
+            parts.append(f"{name}: min w {_pct(walk[name])} walking ({_pct(back[name])} returning "
                          f"to x_r), {i}/{n} walking cells with phi_on in DS")
         ours = "; ".join(parts) + f"; double support {100 * ws.ds_share:.1f} % T per step"
 

@@ -264,6 +264,8 @@ def flexgait_entries():
         "flexgait.standing_state": Entry(fn(fg.standing_state), {"model": M, "q": Arg("arr", np.zeros(9), (9,))}),
         "flexgait.standing_control": Entry(fn(fg.standing_control), {
             "model": M, "x": Arg("arr", lambda f: f.stand, (18,)), "P": GAINS, "D": DGAINS}),
+        "flexgait.load": Entry(fn(fg.load), {
+            "path": Arg("path", lambda f: _result_file(f), names=("file", "result", "NetCDF", "path"))}),
         "flexgait.simulate": Entry(fn(fg.simulate), {
             "model": M, "x0": X18, "t_span": Arg("seq", (0.0, 0.002)), "law": law, "method": Arg("str", "rk4"),
             "t_eval": Arg("arr", np.array([0.0, 0.001]), (2,)), "dt": Arg("num", 1e-3), "rtol": Arg("num", 1e-6),
@@ -431,6 +433,15 @@ def floquet_entries():
     }
 
 
+def _result_file(f) -> str:
+    from flexgait import results
+
+    path = f.out + ".nc"
+    if not os.path.isfile(path):
+        results.save(results.stability_map_dataset(f.smap), path)
+    return path
+
+
 def intermittent_entries():
     win = {"P_plus": GAINS, "D_plus": DGAINS, "phi_on": Arg("num", 0.003), "w": Arg("num", 0.1)}
     return {
@@ -462,6 +473,11 @@ def intermittent_entries():
             "D": DGAINS, "workers": Arg("int", 1)}, examples=2, legit_runtime=True),
         "flexgait.intermittent.WindowMap.min_stabilizing_w": Entry(method(lambda f: f.wmap, "min_stabilizing_w"), {
             "controller": Arg("str", "LCC", names=("controller", "LCC", "SMC"))}),
+        "flexgait.intermittent.window_run": Entry(fn(it.window_run), {
+            "model": M, "cycle": CYC, "grid": Arg("obj", lambda f: f.grid, names=("grid",)),
+            "controller": Arg("str", "LCC", names=("controller", "LCC", "SMC")), "P": Arg("gains", 200.0), "D": DGAINS,
+            "P_plus": GAINS, "D_plus": DGAINS, "phi_on": Arg("num", 0.003), "w": Arg("num", 0.1),
+            "cycles": Arg("int", 1), "method": Arg("str", "cvode")}, examples=2, legit_runtime=True),
         "flexgait.intermittent.window_map": Entry(fn(it.window_map), {
             "model": M, "cycle": CYC, "P": Arg("gains", 200.0), "phi_on": Arg("seq", [0.003]), "w": Arg("seq", [0.1]),
             "controllers": Arg("seq", ("LCC",), names=("controller",)), "cycles": Arg("int", 1), "workers": Arg("int", 1),

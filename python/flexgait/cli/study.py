@@ -1,0 +1,351 @@
+"""Study files: the one list of every setting a ``flexgait`` command reads, with its default,
+unit, rule and meaning (``SETTINGS``), and the resolution of a TOML study file plus ``--set``
+overrides into a checked configuration.
+
+A study file is TOML with the sections of SETTINGS::
+
+    [gait]
+    name = "impact-landing"
+    [gains]
+    P = [700, 700, 700]
+    [stability_map]
+    points = 16
+
+Defaults that exist elsewhere in flexgait (the paper's D, the intermittent settings, the
+variational grid, the reference samples, the integrator options) are read from there, never
+retyped. ``--set section.key=value`` takes a TOML value (``--set gains.P=700``,
+``--set gait.name=knee-bend``); a bare word is a string.
+"""
+
+from __future__ import annotations
+
+import difflib
+import math
+import os
+from dataclasses import dataclass
+from typing import Any, Callable
+
+from .. import _core
+from .._cli import InputError
+
+try:
+    import tomllib
+except ModuleNotFoundError:  # Python < 3.11
+    import tomli as tomllib  # type: ignore[no-redef]
+
+
+@dataclass(frozen=True)
+class Setting:
+    key: str            # "section.name"
+    default: Any
+    unit: str
+    doc: str
+    check: Callable     # value -> normalised value, ValueError naming the rule if not
+
+
+# --- rules -----------------------------------------------------------------------------------
+
+def _number(v) -> float:
+    if isinstance(v, bool) or not isinstance(v, (int, float)):
+        raise ValueError(f"must be a number, got {_kind(v)}")
+    v = float(v)
+    if not math.isfinite(v):
+        raise ValueError(f"must be finite, got {v}")
+    return v
+
+
+def _kind(v) -> str:
+    return {str: "a string", bool: "a boolean", list: "a list", dict: "a table"}.get(type(v), type(v).__name__)
+
+
+def real(low: float | None = None, high: float | None = None, open_low=False, open_high=False):
+    def check(v):
+        v = _number(v)
+        if low is not None and (v < low or (open_low and v == low)):
+            raise ValueError(f"must be {'>' if open_low else '>='} {low:g}, got {v:g}")
+        if high is not None and (v > high or (open_high and v == high)):
+            raise ValueError(f"must be {'<' if open_high else '<='} {high:g}, got {v:g}")
+        return v
+    check.rule = ("number" + (f" {'>' if open_low else '>='} {low:g}" if low is not None else "")
+                  + (f", {'<' if open_high else '<='} {high:g}" if high is not None else ""))
+    return check
+
+
+def integer(low: int, high: int | None = None):
+    def check(v):
+        if isinstance(v, bool) or not isinstance(v, int):
+            raise ValueError(f"must be an integer, got {_kind(v) if not isinstance(v, float) else v}")
+        if v < low or (high is not None and v > high):
+            raise ValueError(f"must be between {low} and {high}, got {v}" if high is not None else
+                             f"must be >= {low}, got {v}")
+        return v
+    check.rule = f"integer >= {low}" + (f", <= {high}" if high is not None else "")
+    return check
+
+
+def text(v):
+    if not isinstance(v, str):
+        raise ValueError(f"must be a string, got {_kind(v)}")
+    return v
+
+
+text.rule = "string"
+
+
+def choice(*options):
+    def check(v):
+        v = text(v)
+        if v not in options:
+            close = difflib.get_close_matches(v, options, 1)
+            raise ValueError(f"must be one of {', '.join(options)}, got {v!r}"
+                             + (f" (did you mean {close[0]!r}?)" if close else ""))
+        return v
+    check.rule = "one of " + ", ".join(options)
+    return check
+
+
+def boolean(v):
+    if not isinstance(v, bool):
+        raise ValueError(f"must be true or false, got {_kind(v)}")
+    return v
+
+
+boolean.rule = "true or false"
+
+
+def triple(low: float = 0.0):
+    """A number for all three joints or [ankle, knee, hip]."""
+    one = real(low)
+
+    def check(v):
+        if isinstance(v, list):
+            if len(v) != 3:
+                raise ValueError(f"must be a number or [ankle, knee, hip], got a list of {len(v)}")
+            return [one(x) for x in v]
+        x = one(v)
+        return [x, x, x]
+    check.rule = f"number >= {low:g} or [ankle, knee, hip]"
+    return check
+
+
+def numbers(length: int | None = None):
+    def check(v):
+        if not isinstance(v, list) or not v or (length is not None and len(v) != length):
+            raise ValueError(f"must be a list of {length or 'one or more'} numbers, got {_kind(v)}"
+                             + (f" of {len(v)}" if isinstance(v, list) else ""))
+        return [_number(x) for x in v]
+    check.rule = f"list of {length or 'numbers'}" + (" numbers" if length else "")
+    return check
+
+
+def names(options):
+    one = choice(*options)
+
+    def check(v):
+        if not isinstance(v, list) or not v:
+            raise ValueError(f"must be a non-empty list of {', '.join(options)}, got {_kind(v)}")
+        return [one(x) for x in v]
+    check.rule = "list of " + ", ".join(options)
+    return check
+
+
+def p_value(v):
+    """The intermittent experiments' P: "analogue" (flexgait.intermittent.p_analogue) or a gain."""
+    if v == "analogue":
+        return v
+    return triple()(v)
+
+
+p_value.rule = "\"analogue\", a number or [ankle, knee, hip]"
+
+
+# --- the list ---------------------------------------------------------------------------------
+
+def _settings() -> tuple[Setting, ...]:
+    from ..gait import NAMED_GAITS
+    from ..intermittent import PAPER_SETTINGS
+    from ..intermittent_study import CONTROLLERS
+    from .reproduce import PRESET_DOCS
+
+    S = PAPER_SETTINGS
+    laws = ("PD",) + CONTROLLERS
+    sim = _core.SimulationOptions()  # the integrator defaults live in the core's option list
+    return (
+        Setting("body.parameters", "", "", "body/contact parameter file (JSON or TOML); \"\": table 1 of the paper", text),
+        Setting("gait.name", "default", "", "a shipped gait (" + ", ".join(NAMED_GAITS) + ") or a gait file", text),
+        Setting("gait.speed", 0.0, "m/s", "initial forward speed of the constraint-orbit guess", real()),
+        Setting("gait.hat_samples", _core.REFERENCE_SAMPLES, "1", "knots of the HAT table per period",
+                integer(16, 1 << 20)),
+        Setting("gains.P", [1500.0] * 3, "N m/rad", "proportional gains (ankle, knee, hip)", triple()),
+        Setting("gains.D", _core.PAPER_D, "N m s/rad", "derivative gain on every joint", real(0.0)),
+        Setting("integrator.method", "cvode", "", "euler (the paper's), rk4 or cvode", choice("euler", "rk4", "cvode")),
+        Setting("integrator.dt", sim.dt, "s", "fixed step of euler and rk4", real(0.0, open_low=True)),
+        Setting("integrator.rtol", sim.rtol, "1", "CVODE relative tolerance", real(0.0, open_low=True)),
+        Setting("integrator.atol", sim.atol, "1", "CVODE absolute tolerance", real(0.0, open_low=True)),
+        Setting("simulate.controller", "PD", "", "torque law: PD (U_ff + PD about x_r) or an intermittent one",
+                choice(*laws)),
+        Setting("simulate.cycles", 10, "cycles", "gait cycles to simulate", integer(1, 100000)),
+        Setting("simulate.perturbation", 0.001, "rad", "added to theta of x_r(0) at the start (the paper's 0.001)",
+                real(-0.5, 0.5)),
+        Setting("simulate.samples_per_cycle", 200, "1", "samples stored per cycle", integer(2, 100000)),
+        Setting("floquet.phi0", 0.0, "1", "phase of the Poincare section", real(0.0, 1.0, open_high=True)),
+        Setting("floquet.steps", _core.VARIATIONAL_GRID_STEPS, "1", "grid steps per period of the fast monodromy path",
+                integer(100, 1_000_000)),
+        Setting("stability_map.lower", 0.0, "N m/rad", "lowest P of each axis", real(0.0)),
+        Setting("stability_map.upper", 1500.0, "N m/rad", "highest P of each axis", real(0.0)),
+        Setting("stability_map.points", 16, "1", "points per axis (the paper's 16: 100 N m/rad apart on [0, 1500])",
+                integer(1, 200)),
+        Setting("root_locus.start", [1500.0] * 3, "N m/rad", "gains at p = 0", numbers(3)),
+        Setting("root_locus.direction", [1.0] * 3, "1", "gains = start - p * direction", numbers(3)),
+        Setting("root_locus.p_from", -1500.0, "N m/rad", "first p", real()),
+        Setting("root_locus.p_to", 1500.0, "N m/rad", "last p", real()),
+        Setting("root_locus.points", 301, "1", "gain sets along the line", integer(2, 100000)),
+        Setting("intermittent.P", "analogue", "N m/rad",
+                "low stiffness the controllers act at; \"analogue\": the gait's analogue of the paper's 700",
+                p_value),
+        Setting("intermittent.P_plus", S["P_plus"], "N m/rad", "P+ of U_int (eq. 5.5)", real(0.0)),
+        Setting("intermittent.D_plus", S["D_plus"], "N m s/rad", "D+ of U_int (eq. 5.5)", real(0.0)),
+        Setting("intermittent.phi_on", S["phi_on"], "1", "phase the window opens", real(0.0, 1.0, open_high=True)),
+        Setting("intermittent.w", S["w"], "s", "window length", real(0.0, open_low=True)),
+        Setting("intermittent.controllers", list(CONTROLLERS), "", "controllers compared", names(laws)),
+        Setting("intermittent.cycles", 100, "cycles", "cycles per run (the paper's 100)", integer(1, 100000)),
+        Setting("window_map.phi_points", 20, "1", "phi_on cells (from the paper's 0.003 over the cycle)",
+                integer(1, 1000)),
+        Setting("window_map.w_points", 20, "1", "w cells", integer(1, 1000)),
+        Setting("window_map.w_from", 0.01, "T", "shortest w, as a fraction of T", real(0.0, 0.5, open_low=True)),
+        Setting("window_map.w_to", 0.15, "T", "longest w, as a fraction of T", real(0.0, 0.5, open_low=True,
+                                                                                     open_high=True)),
+        Setting("gain_map.lower", 0.0, "N m/rad", "lowest P of each axis", real(0.0)),
+        Setting("gain_map.upper", 1500.0, "N m/rad", "highest P of each axis", real(0.0)),
+        Setting("gain_map.points", 8, "1", "points per axis", integer(1, 100)),
+        Setting("sweep.workers", 0, "1", "local worker processes (0: every core)", integer(0, 1024)),
+        Setting("sweep.scheduler", "", "", "address of a Dask scheduler to run the cells on (tcp://host:8786)", text),
+        Setting("sweep.dask", "", "", "\"local\": a Dask LocalCluster of sweep.workers processes", choice("", "local")),
+        *(Setting(f"reproduce.{k}", None, "1", f"{doc} (default: the preset's)", integer(1, 100000))
+          for k, doc in PRESET_DOCS.items()),
+        Setting("output.folder", "results", "", "folder of the result files and figures", text),
+        Setting("output.svg", False, "", "also write SVG figures", boolean),
+    )
+
+
+_CACHE: dict = {}
+
+
+def settings() -> tuple[Setting, ...]:
+    if "s" not in _CACHE:
+        _CACHE["s"] = _settings()
+    return _CACHE["s"]
+
+
+def defaults() -> dict:
+    """The default configuration as nested sections."""
+    out: dict = {}
+    for s in settings():
+        sec, name = s.key.split(".")
+        out.setdefault(sec, {})[name] = s.default
+    return out
+
+
+def parse_value(text_value: str):
+    """A ``--set`` value: TOML (numbers, lists, booleans, quoted strings), else the bare string."""
+    try:
+        return tomllib.loads(f"v = {text_value}")["v"]
+    except tomllib.TOMLDecodeError:
+        return text_value
+
+
+def _flatten(data: dict, origin: str, prefix: str = "") -> dict:
+    out = {}
+    for k, v in data.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict) and not prefix:
+            out.update(_flatten(v, origin, key + "."))
+        elif not prefix:
+            raise InputError(f"{origin}: '{key}' must be a section ([{key}]), got {_kind(v)}")
+        else:
+            out[key] = v
+    return out
+
+
+def resolve(study: str | os.PathLike | None = None, overrides: list[str] = ()) -> dict:
+    """The configuration: defaults, then the study file, then ``--set`` items, each checked.
+    InputError names the file, the key and the rule."""
+    known = {s.key: s for s in settings()}
+    given: dict = {}
+    if study is not None:
+        path = os.fspath(study)
+        if not os.path.isfile(path):
+            raise InputError(f"study file not found: {path!r}")
+        try:
+            with open(path, "rb") as fh:
+                data = tomllib.load(fh)
+        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
+            raise InputError(f"{path}: not valid TOML: {err}") from None
+        for key, value in _flatten(data, path).items():
+            given[key] = (value, path)
+    for item in overrides:
+        key, sep, value = item.partition("=")
+        if not sep or not key.strip():
+            raise InputError(f"--set {item!r}: expected section.key=value")
+        given[key.strip()] = (parse_value(value.strip()), "--set")
+    config = defaults()
+    for key, (value, origin) in given.items():
+        if key not in known:
+            close = difflib.get_close_matches(key, known, 1)
+            raise InputError(f"{origin}: unknown study key '{key}'" + (f" (did you mean '{close[0]}'?)" if close else
+                                                                     "; see --help for the keys"))
+        try:
+            v = known[key].check(value)
+        except ValueError as err:
+            raise InputError(f"{origin}: {key} {err}") from None
+        sec, name = key.split(".")
+        config[sec][name] = v
+    _cross_checks(config)
+    return config
+
+
+def _cross_checks(c: dict) -> None:
+    for sec in ("stability_map", "gain_map"):
+        if c[sec]["upper"] < c[sec]["lower"]:
+            raise InputError(f"{sec}.upper ({c[sec]['upper']:g}) must be >= {sec}.lower ({c[sec]['lower']:g})")
+    if c["window_map"]["w_to"] < c["window_map"]["w_from"]:
+        raise InputError("window_map.w_to must be >= window_map.w_from")
+    if c["sweep"]["scheduler"] and c["sweep"]["dask"]:
+        raise InputError("sweep.scheduler and sweep.dask: give one (a scheduler address, or \"local\")")
+
+
+def to_toml(config: dict) -> str:
+    """The configuration as a TOML study file (every key, None ones commented out)."""
+    doc = {s.key: s for s in settings()}
+    lines = []
+    for sec, values in config.items():
+        lines.append(f"[{sec}]")
+        for name, v in values.items():
+            s = doc.get(f"{sec}.{name}")
+            note = f"  # {s.doc}" + (f" [{s.unit}]" if s and s.unit else "") if s else ""
+            lines.append(f"# {name} = (the library's default){note}" if v is None else f"{name} = {_toml(v)}{note}")
+        lines.append("")
+    return "\n".join(lines)
+
+
+def _toml(v) -> str:
+    if isinstance(v, bool):
+        return "true" if v else "false"
+    if isinstance(v, str):
+        return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
+    if isinstance(v, list):
+        return "[" + ", ".join(_toml(x) for x in v) + "]"
+    if isinstance(v, float):
+        return repr(v)
+    return str(v)
+
+
+def help_table(sections) -> str:
+    """The keys of ``sections`` with unit, default and rule, for --help."""
+    rows = []
+    for s in settings():
+        if s.key.split(".")[0] in sections:
+            unit = f" [{s.unit}]" if s.unit and s.unit != "1" else ""
+            default = "unset" if s.default is None else _toml(s.default)
+            rows.append(f"  {s.key}{unit} = {default}\n      {s.doc} ({getattr(s.check, 'rule', '')})")
+    return "\n".join(rows)

@@ -1,0 +1,269 @@
+"""The flexgait command: study files and --set, one-line errors, result files, resumable sweeps
+(Ctrl-C and a killed worker), executors that give identical numbers, the report read from files."""
+
+import os
+import pathlib
+import shutil
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+import flexgait as fg
+from flexgait import floquet, gait, results, sweeps
+from flexgait.cli import study
+
+ROOT = pathlib.Path(__file__).resolve().parents[2]
+CMD = [sys.executable, "-m", "flexgait.cli"]
+
+
+def flexgait(*args, cwd=None, timeout=300):
+    return subprocess.run(CMD + [str(a) for a in args], capture_output=True, text=True, cwd=cwd, timeout=timeout)
+
+
+@pytest.fixture(scope="module")
+def cycle():
+    model = fg.make_model()
+    ref = gait.default_gait()
+    return model, gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
+
+
+# --- configuration ------------------------------------------------------------------------------
+
+def test_defaults_come_from_the_library():
+    from flexgait.intermittent import PAPER_SETTINGS
+
+    c = study.defaults()
+    assert c["gains"]["D"] == fg.PAPER_D
+    assert c["integrator"]["dt"] == fg.SimulationOptions().dt
+    assert c["floquet"]["steps"] == floquet.VARIATIONAL_GRID_STEPS
+    assert {k: c["intermittent"][k] for k in PAPER_SETTINGS} == PAPER_SETTINGS
+
+
+def test_study_file_then_set(tmp_path):
+    f = tmp_path / "s.toml"
+    f.write_text('[gains]\nP = 700\n[gait]\nname = "impact-landing"\n[stability_map]\npoints = 4\n')
+    c = study.resolve(f, ["stability_map.points=5", "gains.D=12.5", "gait.name=knee-bend"])
+    assert c["gains"]["P"] == [700.0] * 3 and c["gains"]["D"] == 12.5
+    assert c["stability_map"]["points"] == 5 and c["gait"]["name"] == "knee-bend"
+
+
+def test_print_config_round_trips(tmp_path):
+    c = study.resolve(None, ["gains.P=[300, 400, 500]", "intermittent.controllers=['LCC']", "output.svg=true"])
+    f = tmp_path / "resolved.toml"
+    f.write_text(study.to_toml(c))
+    assert study.resolve(f) == c
+
+
+@pytest.mark.parametrize("setting, words", [
+    ("gains.Q=1", ["unknown study key 'gains.Q'", "gains.P"]),
+    ("gains.P=-1", ["gains.P", ">= 0"]),
+    ("gains.P=[1, 2]", ["gains.P", "[ankle, knee, hip]"]),
+    ("gains.D=nan", ["gains.D", "finite"]),
+    ("stability_map.points=0", ["stability_map.points", "between 1"]),
+    ("stability_map.points=2.5", ["stability_map.points", "integer"]),
+    ("integrator.method=euler2", ["integrator.method", "did you mean 'euler'"]),
+    ("floquet.phi0=1.0", ["floquet.phi0", "< 1"]),
+    ("intermittent.w=0", ["intermittent.w", "> 0"]),
+    ("nosection", ["section.key=value"]),
+])
+def test_bad_setting_is_one_line_and_exit_2(setting, words):
+    r = flexgait("floquet", "--set", setting)
+    assert r.returncode == 2, r.stderr
+    line = r.stderr.strip()
+    assert "\n" not in line and "Traceback" not in r.stderr
+    for w in words:
+        assert w in line, line
+
+
+def test_bad_files_are_one_line(tmp_path):
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[gains\nP = 1")
+    flat = tmp_path / "flat.toml"
+    flat.write_text("P = 700\n")
+    for args, word in ((["missing.toml"], "study file not found"), ([bad], "not valid TOML"),
+                       ([flat], "'P' must be a section"),
+                       (["--set", "gait.name=nowhere.json"], "nowhere.json"),
+                       (["--set", "body.parameters=nowhere.toml"], "nowhere.toml")):
+        r = flexgait("floquet", *args, "--out", tmp_path / "o")
+        assert r.returncode == 2 and word in r.stderr and "Traceback" not in r.stderr, (args, r.stderr)
+    r = flexgait("report", tmp_path / "none.nc")
+    assert r.returncode == 2 and "no result file" in r.stderr
+
+
+def test_help_states_units_and_defaults():
+    r = flexgait("simulate", "--help")
+    assert r.returncode == 0
+    assert "gains.P [N m/rad] = [1500.0, 1500.0, 1500.0]" in r.stdout
+    assert "integrator.dt [s] = 1e-05" in r.stdout
+    assert flexgait("--help").returncode == 0
+
+
+def test_console_script_installed():
+    exe = shutil.which("flexgait", path=os.path.dirname(sys.executable))
+    if exe is None:
+        pytest.skip("flexgait runs from the source tree (not installed): no console script")
+    r = subprocess.run([exe, "--version"], capture_output=True, text=True)
+    assert r.returncode == 0 and fg.__version__ in r.stdout
+
+
+# --- result files ---------------------------------------------------------------------------------
+
+def test_simulate_writes_a_self_describing_file(tmp_path):
+    r = flexgait("simulate", "--set", "simulate.cycles=1", "--set", "simulate.samples_per_cycle=40",
+                 "--set", "gains.P=200", "--set", "simulate.controller=LCC", "--out", tmp_path)
+    assert r.returncode == 0, r.stderr
+    ds = fg.load(tmp_path / "simulation.nc")
+    assert ds.attrs["kind"] == "simulation" and ds.attrs["flexgait_version"] == fg.__version__
+    assert ds.attrs["git_commit"] and ds.attrs["wall_time_s"] > 0
+    assert list(ds["state"].values) == list(fg.STATES) and ds["time"].attrs["units"] == "s"
+    assert ds["x"].shape == (41, 18) and np.isfinite(ds["x"].values).all()
+    assert study.tomllib.loads(ds.attrs["config"])["simulate"]["controller"] == "LCC"
+    on = ds["on"].values.astype(bool)
+    assert 0 < on.sum() < len(on)  # the LCC's windows are recorded
+    assert (tmp_path / "figures" / "fig2_simulation_stick.png").is_file()
+
+
+def test_load_refuses_other_files(tmp_path):
+    p = tmp_path / "x.nc"
+    p.write_text("not netcdf")
+    with pytest.raises(ValueError, match="not a flexgait result file"):
+        fg.load(p)
+    with pytest.raises(FileNotFoundError):
+        fg.load(tmp_path / "none.nc")
+
+
+def test_datasets_round_trip(cycle, tmp_path):
+    model, cyc = cycle
+    grid = floquet.variational_grid(model, cyc, 0.0, 200)
+    locus = floquet.root_locus(model, cyc, p=np.linspace(0.0, 1500.0, 6), grid=grid)
+    path = results.save(results.root_locus_dataset(locus, 10.0), tmp_path / "l.nc")
+    back = results.root_locus_from(fg.load(path))
+    np.testing.assert_array_equal(back.multipliers, locus.multipliers)
+    assert [e["kind"] for e in back.events] == [e["kind"] for e in locus.events]
+
+
+# --- sweeps ---------------------------------------------------------------------------------------
+
+def _map(folder, points, *extra, timeout=300):
+    return flexgait("stability-map", "--set", f"stability_map.points={points}", "--set", "floquet.steps=400",
+                    "--out", folder, "--quiet", *extra, timeout=timeout)
+
+
+def _library_map(points):
+    model = fg.make_model()
+    ref = gait.default_gait()
+    cyc = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
+    a = np.linspace(0.0, 1500.0, points)
+    return floquet.stability_map(model, cyc, a, a, a, steps=400).max_multiplier
+
+
+def test_sweep_executors_and_worker_counts_agree(tmp_path):
+    ref = _library_map(4)
+    for name, extra in (("one", ["--workers", "1"]), ("two", ["--workers", "2"]), ("dask", ["--dask", "local",
+                                                                                          "--workers", "2"])):
+        r = _map(tmp_path / name, 4, *extra)
+        assert r.returncode == 0, r.stderr
+        got = fg.load(tmp_path / name / "stability_map.nc")["max_multiplier"].values
+        np.testing.assert_array_equal(got, ref, err_msg=name)  # bit for bit
+        assert not (tmp_path / name / "stability_map.cells").exists()
+
+
+def _start_and_wait_for_cells(folder, points, n_cells):
+    proc = subprocess.Popen(CMD + ["stability-map", "--set", f"stability_map.points={points}", "--set",
+                                   "floquet.steps=400", "--out", str(folder), "--quiet", "--workers", "2"],
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    cells = folder / "stability_map.cells"
+    t0 = time.time()
+    while time.time() - t0 < 120:
+        if cells.is_dir() and len(list(cells.glob("*.npz"))) >= n_cells:
+            return proc, cells
+        if proc.poll() is not None:
+            break
+        time.sleep(0.02)
+    proc.kill()
+    raise AssertionError(f"no {n_cells} cells stored: {proc.communicate()}")
+
+
+def _children(pid):
+    path = f"/proc/{pid}/task/{pid}/children"
+    with open(path) as fh:
+        return [int(p) for p in fh.read().split()]
+
+
+@pytest.mark.parametrize("how", ["sigint", "kill_worker"])
+def test_interrupted_sweep_resumes_to_the_same_result(tmp_path, how):
+    points = 14  # cells of ~0.2 s each on 2 workers: interrupted well before the end
+    proc, cells = _start_and_wait_for_cells(tmp_path, points, 2)
+    if how == "sigint":
+        proc.send_signal(signal.SIGINT)
+    else:
+        workers = [c for c in _children(proc.pid)]
+        assert workers, "no worker processes"
+        for w in workers:  # the spawn pool's resource tracker is a child too; any worker death breaks the pool
+            os.kill(w, signal.SIGKILL)
+    out, err = proc.communicate(timeout=60)
+    stored = len(list(cells.glob("*.npz")))
+    if how == "sigint":
+        assert proc.returncode == 130 and "run the same command again to resume" in err, err
+    else:
+        assert proc.returncode == 1 and "died" in err and "run again to resume" in err, err
+    assert 2 <= stored < points and not (tmp_path / "stability_map.nc").exists()
+    assert not list(cells.glob("*.part"))  # only whole cells
+    r = _map(tmp_path, points)
+    assert r.returncode == 0, r.stderr
+    np.testing.assert_array_equal(fg.load(tmp_path / "stability_map.nc")["max_multiplier"].values,
+                                  _library_map(points))
+
+
+def test_store_refuses_another_study(tmp_path):
+    sweeps.CellStore(tmp_path / "c", {"a": 1})
+    with pytest.raises(sweeps.SweepFailed, match="another study"):
+        sweeps.CellStore(tmp_path / "c", {"a": 2})
+
+
+# --- report -----------------------------------------------------------------------------------------
+
+def test_claims_are_read_from_the_files(cycle, tmp_path):
+    """The table's numbers follow the file: change a multiplier in floquet.nc, the row changes."""
+    from flexgait.cli import experiments, report
+
+    config = study.resolve(None, ["floquet.steps=400"])
+    res = {"floquet": experiments.floquet_at(config, {"P1500": 1500.0, "P700": 700.0})}
+    rows = report.claim_rows(res)
+    assert [r["item"] for r in rows] == list(range(1, 8))
+    assert rows[0]["holds"] == "not yet built" and "P = 700: dominant" in rows[3]["ours"]
+    ds = res["floquet"].copy(deep=True)
+    i = list(ds["gain_set"].values).index("P700")
+    ds["multiplier_real"].values[i, :] = 0.0
+    ds["multiplier_imag"].values[i, :] = 0.0
+    ds["multiplier_real"].values[i, 5], ds["multiplier_imag"].values[i, 5] = 1.5, 0.25
+    ds["multiplier_real"].values[i, 6], ds["multiplier_imag"].values[i, 6] = 1.5, -0.25
+    ds["unit_index"].values[i] = 0
+    path = results.save(ds, tmp_path / "floquet.nc")
+    row = report.claim_rows({"floquet": fg.load(path)})[3]
+    assert "1.500+0.250i" in row["ours"] and row["holds"] == "yes"
+    md, html, _ = report.write_report(str(tmp_path), {"floquet": fg.load(path)}, [], {"preset": "test"})
+    text = open(md).read()
+    assert "| 4 |" in text and "1.500+0.250i" in text and "not yet built" in text
+    assert "<table>" in open(html).read()
+
+
+def test_examples_studies_run_at_a_tiny_size(tmp_path):
+    studies = sorted((ROOT / "examples" / "studies").glob("*.toml"))
+    assert {s.stem for s in studies} >= {"simulate", "floquet", "stability_map", "root_locus", "intermittent"}
+    tiny = {"simulate": ["--set", "simulate.cycles=1"], "floquet": ["--set", "floquet.steps=200"],
+            "stability_map": ["--set", "stability_map.points=2", "--set", "floquet.steps=200", "--workers", "1"],
+            "root_locus": ["--set", "root_locus.points=5", "--set", "floquet.steps=200"],
+            "intermittent": ["--set", "intermittent.cycles=1", "--set", "window_map.phi_points=1",
+                             "--set", "window_map.w_points=1", "--workers", "1"]}
+    for s in studies:
+        command = s.stem.replace("_", "-")
+        assert f"flexgait {command} examples/studies/{s.name}" in s.read_text(), "the file says how to run it"
+        extra = ["--experiment", "window-map"] if s.stem == "intermittent" else []
+        r = flexgait(command, s, *tiny.get(s.stem, []), *extra, "--out", tmp_path / s.stem)
+        assert r.returncode == 0, (s, r.stderr)
+        assert list((tmp_path / s.stem).glob("*.nc")), s
