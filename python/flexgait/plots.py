@@ -424,10 +424,12 @@ def root_locus_plot(locus, title="figure 4: root locus of the Floquet multiplier
         line.set_gid(f"locus-event-{k}")
         if len(z):
             top = z[np.argmax(z.imag)]
-            ax.annotate(str(k), (top.real, top.imag), xytext=(4, 4), textcoords="offset points", fontsize=8, color=color)
+            # events often sit together (at +1, say): their numbers go round the marker by turns
+            off = ((5, 4), (5, -11), (-11, 4), (-11, -11))[(k - 1) % 4]
+            ax.annotate(str(k), (top.real, top.imag), xytext=off, textcoords="offset points", fontsize=8, color=color)
         xe = float(e["gains"][0]) if diagonal else float(e["p"])
         ax2.axvline(xe, color=color, lw=1.2 if strong else 0.6, ls="-" if strong else ":")
-        ax2.annotate(str(k), (xe, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10 - 9 * (k % 2)),
+        ax2.annotate(str(k), (xe, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10 - 9 * ((k - 1) % 3)),
                      textcoords="offset points", fontsize=8, color=color)
     ax.set_xlim(-lim, lim)
     ax.set_ylim(-lim, lim)
@@ -572,7 +574,9 @@ def figure10_window_map(study, title="figure 10: N_fall / cycles over (φ_on, w)
             ax.add_patch(plt.Rectangle((a, wm.w[0]), b - a, wm.w[-1] - wm.w[0], fill=False, ls=":", lw=1.2,
                                        ec="k"))
         ax.set_xlim(wm.phi_on[0] - 0.5 * _step(wm.phi_on), wm.phi_on[-1] + 0.5 * _step(wm.phi_on))
-        _set_round_ticks(ax, "x", wm.phi_on.min(), wm.phi_on.max(), 5)
+        # phases: round ticks anywhere on the cells drawn, within one cycle (0 for a grid from 0.003)
+        lo, hi = ax.get_xlim()
+        _set_round_ticks(ax, "x", max(lo, 0.0), min(hi, 1.0), 5)
         w_min = study.min_w_fraction(name)
         ax.set_title(f"{name}: min w " + (f"{100 * w_min:.1f} % T" if np.isfinite(w_min) else "none on this grid"), fontsize=9)
         ax.set_xlabel("φ_on (cycles)")
@@ -723,7 +727,7 @@ def _output(path):
 
 
 def animate(model, result, path, *, fps: float = 25.0, law=None, speed: float = 1.0, t_range=None,
-            size=(640, 360), grf_scale: float | None = None, title: str = "") -> Animation:
+            size=(640, 360), grf_scale: float | None = None, title: str = "", progress=None) -> Animation:
     """Writes a stick-figure animation of ``result`` (a SimulationResult from flexgait.simulate,
     or an IntermittentRun) to ``path``: .gif through Pillow, .mp4 through ffmpeg (on PATH).
 
@@ -735,7 +739,9 @@ def animate(model, result, path, *, fps: float = 25.0, law=None, speed: float = 
     weight as 0.4 m), the time, and the camera centred on the hip. With ``law`` (an
     IntermittentLaw, flexgait.intermittent.SMC or LCC, or any law with ``in_window``), a lamp
     at the top right is green while U_int acts and a strip at the bottom shows the on-periods
-    with the frame's time. ``size``: (width, height) in pixels. Returns an Animation.
+    with the frame's time. ``size``: (width, height) of the frames in pixels (an MP4 pads odd
+    sides by one: H.264 wants even ones). ``progress``: None or a callable, called as
+    progress(frames done, frames) after each frame (a progress bar). Returns an Animation.
 
     A bad argument (empty result, non-finite states, fps or speed not > 0, a path not .gif or
     .mp4, .mp4 without ffmpeg, a folder that does not exist or cannot be written) is a
@@ -748,6 +754,8 @@ def animate(model, result, path, *, fps: float = 25.0, law=None, speed: float = 
     t_all, x_all = _samples(result)
     fps = _positive(fps, "fps")
     speed = _positive(speed, "speed")
+    if progress is not None and not callable(progress):
+        raise ValueError(f"progress must be None or a callable, got {type(progress).__name__}")
     if law is not None and not callable(getattr(law, "in_window", None)):
         raise ValueError(f"law must be an intermittent law with in_window (flexgait.intermittent.SMC or LCC), got "
                          f"{type(law).__name__}")
@@ -786,6 +794,7 @@ def animate(model, result, path, *, fps: float = 25.0, law=None, speed: float = 
     on = np.asarray(law.in_window(tf), dtype=bool) if law is not None else None
 
     dpi = 100
+    k = max(0.5, min(w_px / 640, h_px / 360))  # text and lines keep their share of a smaller frame
     fig = Figure(figsize=(w_px / dpi, h_px / dpi), dpi=dpi)  # not pyplot's: nothing to close, no global state
     canvas = FigureCanvasAgg(fig)
     strip = 0.07 if law is not None else 0.0
@@ -797,29 +806,29 @@ def animate(model, result, path, *, fps: float = 25.0, law=None, speed: float = 
     ax.set_ylim(y_lo, y_hi)
     xs_all = np.concatenate([v[:, 0] for v in pts.values()])
     g0, g1 = math.floor(xs_all.min() - half_width) - 1, math.ceil(xs_all.max() + half_width) + 1
-    ax.plot([g0, g1], [0.0, 0.0], color="k", lw=1.0)
+    ax.plot([g0, g1], [0.0, 0.0], color="k", lw=1.0 * k)
     marks = np.arange(math.floor(g0 * 10), math.ceil(g1 * 10) + 1) / 10.0
     ax.add_collection(LineCollection([((m, 0.0), (m, -0.03 if round(m * 10) % 10 else -0.06)) for m in marks],
                                      colors="0.4", linewidths=0.6))
     for m in range(g0, g1 + 1):
-        ax.text(m, -0.08, f"{m} m", ha="center", va="top", fontsize=7, color="0.4", clip_on=True)
-    hat, = ax.plot([], [], color="0.15", lw=3.0, solid_capstyle="round")
-    limbs = {side: ax.plot([], [], color=c, lw=2.0, solid_joinstyle="round")[0] for side, c in _LIMB_COLOR.items()}
+        ax.text(m, -0.08, f"{m} m", ha="center", va="top", fontsize=7 * k, color="0.4", clip_on=True)
+    hat, = ax.plot([], [], color="0.15", lw=3.0 * k, solid_capstyle="round")
+    limbs = {side: ax.plot([], [], color=c, lw=2.0 * k, solid_joinstyle="round")[0] for side, c in _LIMB_COLOR.items()}
     arrows = []
     for _ in contact:
-        a = FancyArrowPatch((0, 0), (0, 0), arrowstyle="-|>", mutation_scale=10, color=_GRF_COLOR, lw=1.6)
+        a = FancyArrowPatch((0, 0), (0, 0), arrowstyle="-|>", mutation_scale=10 * k, color=_GRF_COLOR, lw=1.6 * k)
         ax.add_patch(a)
         arrows.append(a)
-    clock = ax.text(0.02, 0.96, "", transform=ax.transAxes, ha="left", va="top", fontsize=10, family="monospace")
+    clock = ax.text(0.02, 0.96, "", transform=ax.transAxes, ha="left", va="top", fontsize=10 * k, family="monospace")
     ax.text(0.02, 0.87, f"arrows: GRF ({fmt_number(round(100 * grf_scale * float(model.body_weight)))} cm = body weight)",
-            transform=ax.transAxes, ha="left", va="top", fontsize=7, color=_GRF_COLOR)
+            transform=ax.transAxes, ha="left", va="top", fontsize=7 * k, color=_GRF_COLOR)
     if title:
-        ax.text(0.5, 0.96, title, transform=ax.transAxes, ha="center", va="top", fontsize=9)
+        ax.text(0.5, 0.96, title, transform=ax.transAxes, ha="center", va="top", fontsize=9 * k)
     lamp = cursor = None
     if law is not None:
-        lamp = Rectangle((0.93, 0.86), 0.045, 0.08, transform=ax.transAxes, facecolor="w", edgecolor="0.3", lw=1.0)
+        lamp = Rectangle((0.93, 0.86), 0.045, 0.08, transform=ax.transAxes, facecolor="w", edgecolor="0.3", lw=1.0 * k)
         ax.add_patch(lamp)
-        ax.text(0.92, 0.90, "U_int", transform=ax.transAxes, ha="right", va="center", fontsize=9)
+        ax.text(0.92, 0.90, "U_int", transform=ax.transAxes, ha="right", va="center", fontsize=9 * k)
         tl = fig.add_axes((0.02, 0.015, 0.96, strip - 0.025))
         tl.set_xlim(t0, t1 if t1 > t0 else t0 + dt)
         tl.set_ylim(0, 1)
@@ -827,7 +836,7 @@ def animate(model, result, path, *, fps: float = 25.0, law=None, speed: float = 
         tl.set_yticks([])
         ts = np.linspace(t0, max(t1, t0 + dt), 4000)
         tl.fill_between(ts, 0, 1, where=np.asarray(law.in_window(ts), dtype=bool), color="tab:green", lw=0, step="mid")
-        cursor = tl.axvline(t0, color="k", lw=1.5)
+        cursor = tl.axvline(t0, color="k", lw=1.5 * k)
     ax.set_xlim(-half_width, half_width)
 
     frames, proc, box = [], None, None
@@ -861,15 +870,23 @@ def animate(model, result, path, *, fps: float = 25.0, law=None, speed: float = 
                 box = (int(math.ceil(bb.x0)) + inset, int(math.ceil(H - bb.y1)) + inset,
                        int(math.floor(bb.x1)) - inset, int(math.floor(H - bb.y0)) - inset)
             if proc is not None:
-                proc.stdin.write(np.ascontiguousarray(rgb).tobytes())
+                try:
+                    proc.stdin.write(np.ascontiguousarray(rgb).tobytes())
+                except BrokenPipeError:  # ffmpeg stopped early; its own message says why
+                    break
             else:
                 from PIL import Image
 
                 # the fast octree palette: Pillow's default median cut takes most of the time
                 frames.append(Image.fromarray(np.array(rgb)).quantize(256, method=Image.Quantize.FASTOCTREE))
+            if progress is not None:
+                progress(i + 1, n)
         size_px = (rgb.shape[1], rgb.shape[0])
         if proc is not None:
-            proc.stdin.close()
+            try:
+                proc.stdin.close()
+            except BrokenPipeError:
+                pass
             err = proc.stderr.read().decode(errors="replace")
             if proc.wait() != 0:
                 raise ValueError(f"ffmpeg could not write {path!r}: {err.strip()}")

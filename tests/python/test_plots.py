@@ -1,6 +1,9 @@
 """Figures fit to print (plain numbers, round ticks, no overlap, the locus's events marked) and
 the stick-figure animation (frames, on-window lamp, bad input)."""
 
+import os
+import shutil
+import sys
 import types
 
 import numpy as np
@@ -195,7 +198,9 @@ def _lamp_colour(frame, box):
 def test_animate_writes_the_frames_with_the_controller_lamp(model, lcc_run, tmp_path):
     law, r = lcc_run
     path = tmp_path / "walk.gif"
-    a = plots.animate(model, r, path, fps=10, law=law, size=(320, 180))
+    calls = []
+    a = plots.animate(model, r, path, fps=10, law=law, size=(320, 180), progress=lambda i, n: calls.append((i, n)))
+    assert calls == [(i, 11) for i in range(1, 12)]
     assert a.n_frames == 11 and np.allclose(a.t, np.linspace(0.0, 1.0, 11)) and a.size == (320, 180)
     np.testing.assert_array_equal(a.on, law.in_window(a.t))
     assert a.on.any() and not a.on.all()  # frames inside a window and outside
@@ -256,7 +261,48 @@ def test_animate_refuses_bad_input(model, lcc_run, tmp_path, monkeypatch):
         plots.animate(model, r, tmp_path / "a.gif", t_range=(0.5, 3.0))
     with pytest.raises(ValueError, match="law"):
         plots.animate(model, r, tmp_path / "a.gif", law=object())
+    with pytest.raises(ValueError, match="progress"):
+        plots.animate(model, r, tmp_path / "a.gif", progress=True)
+    with pytest.raises(ValueError, match="size"):
+        plots.animate(model, r, tmp_path / "a.gif", size=(10, 10))
     monkeypatch.setattr(plots.shutil, "which", lambda name: None)
     with pytest.raises(ValueError, match="ffmpeg"):
         plots.animate(model, r, tmp_path / "a.mp4")
     assert not list(tmp_path.iterdir())  # refused before anything was written
+
+
+def _fake_ffmpeg(folder, body):
+    folder.mkdir()
+    exe = folder / "ffmpeg"
+    exe.write_text("#!" + sys.executable + "\nimport sys\n" + body)
+    exe.chmod(0o755)
+    return folder
+
+
+def test_animate_pipes_mp4_frames_to_ffmpeg(model, lcc_run, tmp_path, monkeypatch):
+    # a stand-in ffmpeg that records what it was given: the frames' bytes and the arguments
+    law, r = lcc_run
+    folder = _fake_ffmpeg(tmp_path / "bin", "data = sys.stdin.buffer.read()\n"
+                                            "open(sys.argv[-1], 'w').write(str(len(data)) + ' ' + ' '.join(sys.argv[1:]))\n")
+    monkeypatch.setenv("PATH", str(folder) + os.pathsep + os.environ.get("PATH", ""))
+    a = plots.animate(model, r, tmp_path / "walk.mp4", fps=5, law=law, size=(161, 90))
+    n_bytes, *args = (tmp_path / "walk.mp4").read_text().split()
+    assert a.n_frames == 6 and int(n_bytes) == 6 * 161 * 90 * 3
+    assert args[args.index("-s") + 1] == "161x90" and args[args.index("-r") + 1] == "5"
+    assert "pad=162:90" in args  # odd sides padded for H.264
+    folder = _fake_ffmpeg(tmp_path / "bad", "sys.stdin.buffer.read(); sys.stderr.write('no encoder'); sys.exit(1)\n")
+    monkeypatch.setenv("PATH", str(folder))
+    with pytest.raises(ValueError, match="ffmpeg could not write .*no encoder"):
+        plots.animate(model, r, tmp_path / "bad.mp4", fps=5, size=(160, 90))
+    folder = _fake_ffmpeg(tmp_path / "early", "sys.stderr.write('bad option'); sys.exit(1)\n")  # never reads a frame
+    monkeypatch.setenv("PATH", str(folder))
+    with pytest.raises(ValueError, match="ffmpeg could not write .*bad option"):
+        plots.animate(model, r, tmp_path / "early.mp4", fps=5, size=(160, 90))
+
+
+@pytest.mark.skipif(shutil.which("ffmpeg") is None, reason="no ffmpeg on PATH")
+def test_animate_writes_a_real_mp4(model, lcc_run, tmp_path):
+    law, r = lcc_run
+    plots.animate(model, r, tmp_path / "walk.mp4", fps=5, law=law, size=(160, 90))
+    head = (tmp_path / "walk.mp4").read_bytes()[:12]
+    assert head[4:8] == b"ftyp"  # an MP4 container
