@@ -301,7 +301,8 @@ def stability_map_sections(smap, pk_indices=None, title="figure 3: maximum Floqu
 
 
 _EVENT_KIND = {"neimark_sacker": ("Neimark–Sacker", "s"), "transcritical": ("transcritical (+1)", "^"),
-               "pitchfork": ("pitchfork (+1)", "v"), "flip": ("flip (−1)", "P"), "collision": ("collision", "X")}
+               "pitchfork": ("pitchfork (+1)", "v"), "flip": ("flip (−1)", "P"), "collision": ("collision", "X"),
+               "stability": ("unit circle", "*")}
 
 
 def _between(p, value):
@@ -329,7 +330,8 @@ def locus_marks(locus) -> list[dict]:
     become one mark; each mark has the event's p, gains, kind, detail (and mode), ``points``
     (where in the complex plane: the crossing multipliers on the unit circle, or the pair just
     turned real), ``stability`` ("lost" or "regained" where the largest multiplier crosses 1
-    along the path, in the order of p; else None) and ``label`` (the text on the figure)."""
+    along the path, in the order of p; else None) and ``label`` (the text on the figure). A
+    change of stability no event accounts for gets a mark of its own, kind "stability"."""
     p = np.asarray(locus.p, dtype=float)
     M = np.asarray(locus.multipliers)
     others = [j for j in range(M.shape[1]) if j != locus.unit_column]
@@ -370,12 +372,27 @@ def locus_marks(locus) -> list[dict]:
                 e["stability"] = what
                 changes.remove((ci, what))
                 break
+        # where along the path, in steps of the grid: the order of the marks with those below
+        e["_at"] = float(len(p)) if i is None else i - 1 + ((pe - p[i - 1]) / (p[i] - p[i - 1]) if p[i] != p[i - 1] else 0.0)
         out.append(e)
+    for i, what in changes:
+        # no event of the locus explains this change (a crossing lost in the tracking): mark it anyway
+        s = (1.0 - mm[i - 1]) / (mm[i] - mm[i - 1])
+        j = max(others, key=lambda c: abs(M[i if what == "lost" else i - 1, c]))
+        z = M[i if what == "lost" else i - 1, j]
+        out.append({"p": p[i - 1] + s * (p[i] - p[i - 1]), "kind": "stability", "mode": None,
+                    "gains": locus.gains[i - 1] + s * (locus.gains[i] - locus.gains[i - 1]),
+                    "detail": "the largest multiplier crosses 1", "points": np.array([z / abs(z)], dtype=complex),
+                    "stability": what, "_at": i - 1 + s})
+    out.sort(key=lambda e: e["_at"])
+    for e in out:
+        del e["_at"]
     for k, e in enumerate(out, 1):
         words = _EVENT_KIND.get(e["kind"], (str(e["kind"]), "o"))[0]
         mode = e.get("mode") or ""
         sym = next((s for s in ("antisymmetric", "symmetric") if mode.startswith(s)), "")
-        text = f"{k}. {_gains_text(e['gains'])}: {words}, {e['detail']}" + (f", {sym} mode" if sym else "")
+        text = f"{k}. {_gains_text(e['gains'])}: " + (f"{words}, " if e["kind"] != "stability" else "") + e["detail"]
+        text += f", {sym} mode" if sym else ""
         if e["stability"]:
             text += f" — stability {e['stability']}"
         e["label"] = text
@@ -442,7 +459,8 @@ def root_locus_plot(locus, title="figure 4: root locus of the Floquet multiplier
         ax2.invert_xaxis()  # the path runs from left to right, as on the complex-plane panel
     _set_round_ticks(ax2, "x", xs.min(), xs.max(), 7)
     handles, labels = ax.get_legend_handles_labels()
-    fig.legend(handles, labels, loc="outside lower center", fontsize=7.5, ncols=1, frameon=False)
+    fig.legend(handles, labels, loc="outside lower center", fontsize=7.5, ncols=1 if len(labels) <= 10 else 2,
+               frameon=False)
     fig.suptitle(title, fontsize=11)
     return fig
 

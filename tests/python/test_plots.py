@@ -306,3 +306,18 @@ def test_animate_writes_a_real_mp4(model, lcc_run, tmp_path):
     plots.animate(model, r, tmp_path / "walk.mp4", fps=5, law=law, size=(160, 90))
     head = (tmp_path / "walk.mp4").read_bytes()[:12]
     assert head[4:8] == b"ftyp"  # an MP4 container
+
+
+def test_a_change_of_stability_without_an_event_is_still_marked():
+    # a locus whose tracking registered no crossing: the largest multiplier still goes through 1
+    p = np.linspace(0.0, 100.0, 11)
+    M = np.zeros((11, 18), complex)
+    M[:, 0] = 1.0  # the x translation
+    M[:, 1] = np.linspace(0.5, 1.5, 11)
+    locus = floquet.RootLocus(p, np.c_[1000 - p, 1000 - p, 1000 - p], M, 0, [])
+    (mark,) = plots.locus_marks(locus)
+    assert mark["stability"] == "lost" and mark["p"] == pytest.approx(50.0) and mark["points"] == pytest.approx([1.0])
+    assert mark["label"] == "1. P = 950: the largest multiplier crosses 1 — stability lost"
+    fig = plots.root_locus_plot(locus)
+    assert mark["label"] in [t.get_text() for t in fig.legends[0].get_texts()]
+    plt.close(fig)
