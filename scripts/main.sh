@@ -1,24 +1,16 @@
 #!/usr/bin/env bash
-# The main job: set up, install the Python package, show the default model standing still, the
-# default walking gait's design measures, then run the desired-gait machinery (constraint-model
-# orbit, x_r, U_ff, checks) and the Floquet analysis (multipliers, root locus, stability map) on
-# it, and the intermittent controllers (SMC, LCC; figures 8-11 on coarse grids), figures in
-# figures/. Later work turns this into the paper's one-command reproduction.
+# The main job: set up, install the package, then reproduce the paper on the default model and
+# gait with `flexgait reproduce --quick` (coarse grids, CVODE; within 3 minutes on 2 cores):
+# figures 2-6 and 8-11, the result files (NetCDF) they are drawn from, and the report of
+# CLAIMS.md items 1-7 (reproduction/report.md and report.html). Extra arguments go to the
+# command, e.g. `bash scripts/main.sh --full` for the paper's grid sizes.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/setup.sh
 python3 -m pip install -q --disable-pip-version-check --no-build-isolation .
-out=$PWD/figures
-normative=()
-if [ -f "$PWD/../shared/data/normative-sagittal-gait.csv" ]; then
-  normative=(--normative "$PWD/../shared/data/normative-sagittal-gait.csv")
-fi
-cd /tmp && python3 -m flexgait.demo "$@"
-echo
-python3 -m flexgait.design "${normative[@]}" --floquet 3000 1500 700 300
-echo
-python3 -m flexgait.reference_report "${normative[@]}" --figures "$out/reference"
-echo
-python3 -m flexgait.floquet_report --figures "$out/floquet"
-echo
-python3 -m flexgait.intermittent_report --quick --figures "$out/intermittent"
+args=("$@")
+[ ${#args[@]} -eq 0 ] && args=(--quick)
+flexgait_cmd=(python3 -m flexgait.cli)
+command -v flexgait >/dev/null 2>&1 && flexgait_cmd=(flexgait)
+# FLEXGAIT_GIT_COMMIT: the installed package cannot see the checkout it was built from
+FLEXGAIT_GIT_COMMIT=$(git rev-parse HEAD 2>/dev/null || echo unknown) "${flexgait_cmd[@]}" reproduce "${args[@]}" --out reproduction/

@@ -30,4 +30,5 @@ rm -rf build/venv
 python3 -m venv build/venv
 build/venv/bin/python -m pip install -q --disable-pip-version-check ".[test]"
 (cd /tmp && "$ROOT/build/venv/bin/python" -c "import flexgait, sys; print('import flexgait', flexgait.__version__, 'from', flexgait.__file__)")
-build/venv/bin/python -m pytest -q -p no:cacheprovider tests/python
+# two workers: the machine has two cores and most tests are single-threaded
+build/venv/bin/python -m pytest -q -p no:cacheprovider -n "$JOBS" tests/python

@@ -124,7 +124,7 @@ def test_simulate_writes_a_self_describing_file(tmp_path):
     assert study.tomllib.loads(ds.attrs["config"])["simulate"]["controller"] == "LCC"
     on = ds["on"].values.astype(bool)
     assert 0 < on.sum() < len(on)  # the LCC's windows are recorded
-    assert (tmp_path / "figures" / "fig2_simulation_stick.png").is_file()
+    assert (tmp_path / "figures" / "fig2_stick_pictures_simulation.png").is_file()
 
 
 def test_load_refuses_other_files(tmp_path):
@@ -267,3 +267,12 @@ def test_examples_studies_run_at_a_tiny_size(tmp_path):
         r = flexgait(command, s, *tiny.get(s.stem, []), *extra, "--out", tmp_path / s.stem)
         assert r.returncode == 0, (s, r.stderr)
         assert list((tmp_path / s.stem).glob("*.nc")), s
+
+
+def test_docs_list_every_study_key_and_preset():
+    from flexgait.cli.reproduce import PRESET_DOCS, PRESETS
+
+    assert study.markdown_table() in (ROOT / "docs" / "cli" / "README.md").read_text()
+    page = (ROOT / "docs" / "cli" / "reproduce.md").read_text()
+    for k in PRESETS["quick"]:
+        assert f"| `{k}`: {PRESET_DOCS[k]} | {PRESETS['quick'][k]} | {PRESETS['full'][k]} |" in page, k

@@ -14,3 +14,27 @@ def test_readme_python_blocks_run():
         exec(compile(block, str(README), "exec"), namespace)
     assert namespace["res"].status == "success"
     assert namespace["fl"].stable and namespace["smc"].base.P[3] == 200.0
+
+
+def test_readme_command_line_tour_runs(tmp_path):
+    """Each line of the README's tour, as written, in a fresh folder (``flexgait`` is the
+    installed console script or, from the source tree, python -m flexgait.cli)."""
+    import shlex
+    import shutil
+    import subprocess
+    import sys
+
+    block = re.search(r"<!-- tour -->\n```bash\n(.*?)```", README.read_text(), flags=re.S).group(1)
+    lines = [ln.strip() for ln in block.splitlines() if ln.strip()]
+    assert len(lines) >= 5
+    exe = shutil.which("flexgait", path=str(pathlib.Path(sys.executable).parent))
+    for line in lines:
+        argv = shlex.split(line, comments=True)
+        if argv[0] == "flexgait":
+            argv = ([exe] if exe else [sys.executable, "-m", "flexgait.cli"]) + argv[1:]
+        elif argv[0] == "python3":
+            argv[0] = sys.executable
+        r = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, timeout=300)
+        assert r.returncode == 0, (line, r.stderr)
+    assert (tmp_path / "tour" / "walk.gif").is_file()
+    assert (tmp_path / "tour" / "redrawn" / "fig3_stability_map.png").is_file()

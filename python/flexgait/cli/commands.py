@@ -3,6 +3,7 @@ draw (report), print one summary line per result."""
 
 from __future__ import annotations
 
+import json
 import os
 import time
 
@@ -192,18 +193,33 @@ def _animate(args, config) -> int:
     return 0
 
 
+class _Windows:
+    """The on-periods of an intermittent controller as recorded in a result file (its ``on``
+    samples), in the form plots.animate reads from a law."""
+
+    def __init__(self, t, on):
+        self.t, self.on = np.asarray(t, float), np.asarray(on, float)
+
+    def in_window(self, t):
+        i = np.clip(np.searchsorted(self.t, np.asarray(t, float), side="right") - 1, 0, len(self.t) - 1)
+        return self.on[i] > 0.5
+
+
 def animate_dataset(ds, path: str, fps: float = 25.0, t_end: float | None = None) -> str:
-    """A simulation result file's animation (flexgait.plots.animate)."""
+    """A simulation result file's animation (flexgait.plots.animate), with the controller's
+    on-periods when it recorded any."""
     from types import SimpleNamespace
 
     from .. import plots
 
     t, x = ds["time"].values, ds["x"].values
-    keep = t <= (t[0] + t_end if t_end is not None else np.inf)
-    result = SimpleNamespace(t=t[keep], x=x[keep])
-    on = ds["on"].values[keep].astype(bool) if "on" in ds else None
+    on = ds["on"].values if "on" in ds else np.zeros(len(t))
+    law = _Windows(t, on) if on.any() else None
+    t_range = None if t_end is None else (float(t[0]), float(min(t[-1], t[0] + t_end)))
+    title = f"{ds.attrs.get('law', '')} at P = {json.loads(ds.attrs['P'])[0]:g}" if "P" in ds.attrs else ""
     try:
-        return plots.animate(report._model(ds), result, path, fps=fps, on=on)
+        return plots.animate(report._model(ds), SimpleNamespace(t=t, x=x), path, fps=fps, law=law, t_range=t_range,
+                             title=title).path
     except ValueError as err:
         raise InputError(str(err)) from None
 

@@ -14,10 +14,9 @@ import numpy as np
 
 from .. import plots, results
 
-# The paper's figures each result kind draws, and the file names (named after the paper's figures).
-FIGURES = {"stability_map": "fig3_stability_map", "root_locus": "fig4_root_locus",
-           "eigenvectors": "fig5_eigenvectors", "coefficients": "fig6_coefficients",
-           "window_map": "fig10_window_map", "gain_map": "fig11_gain_map"}
+# The paper's figure each result kind draws (its file stem: plots.FIGURE_FILES).
+FIGURES = {"stability_map": 3, "root_locus": 4, "eigenvectors": 5, "coefficients": 6, "window_map": 10,
+           "gain_map": 11}
 
 CLAIM_TITLES = {
     1: "P = 1500 stable; P = 700 falls within a few steps (fig. 2, 6)",
@@ -44,14 +43,12 @@ def _model(ds):
 
 
 def figures_of(ds, name: str = "") -> dict:
-    """{file stem: matplotlib Figure} for one result dataset."""
+    """{paper's figure number or file stem: matplotlib Figure} for one result dataset."""
     kind = ds.attrs["kind"]
     if kind == "stability_map":
-        return {FIGURES[kind]: plots.stability_map_sections(results.stability_map_from(ds),
-                                                            title="figure 3: maximum Floquet multiplier")}
+        return {FIGURES[kind]: plots.stability_map_sections(results.stability_map_from(ds))}
     if kind == "root_locus":
-        return {FIGURES[kind]: plots.root_locus_plot(results.root_locus_from(ds),
-                                                     title="figure 4: root locus of the Floquet multipliers")}
+        return {FIGURES[kind]: plots.root_locus_plot(results.root_locus_from(ds))}
     if kind == "eigenvectors":
         return {FIGURES[kind]: plots.eigenvector_phase_plot(ds["phi0"].values, ds["vector"].values,
                                                             title=f"figure 5: dominant Floquet vectors against phi0, "
@@ -69,9 +66,9 @@ def figures_of(ds, name: str = "") -> dict:
         out = {}
         for n, tr in results.traces_from(ds).items():
             if n == "LCC":
-                out["fig9_lcc"] = plots.figure9_lcc(tr)
+                out[9] = plots.figure9_lcc(tr)
             elif n.startswith("SMC"):
-                out[f"fig8_{n.lower().replace('-', '_')}"] = plots.figure8_smc(tr)
+                out[f"{plots.FIGURE_FILES[8]}_{n.split('-')[1]}"] = plots.figure8_smc(tr)
             else:
                 out[f"fig6b_{n.lower()}"] = plots.intermittent_trace_figure(tr, f"continuous {n}")
         return out
@@ -86,24 +83,20 @@ def figures_of(ds, name: str = "") -> dict:
         P = json.loads(ds.attrs["P"]) if "P" in ds.attrs else None
         label = f"P = {P[0]:g}" if P and len(set(P)) == 1 else (f"P = {tuple(P)}" if P else "")
         iv = plots.double_support_intervals(model, t[one], x[one])
-        return {f"fig2_{stem}_stick": plots.stick_figure(model, t[one], x[one], every=max(1, one.sum() // 20),
+        return {f"{plots.FIGURE_FILES[2]}_{stem}": plots.stick_figure(model, t[one], x[one], every=max(1, one.sum() // 20),
                                                          title=f"figure 2: one cycle, {label} (blue: left, red: right)"),
-                f"fig2_{stem}_joint_angles": plots.joint_angles(t[one] - t[0], x[one, :9], read_normative_csv(NORMATIVE_DATA),
+                f"fig2_joint_angles_{stem}": plots.joint_angles(t[one] - t[0], x[one, :9], read_normative_csv(NORMATIVE_DATA),
                                                                 [(a - t[0], b - t[0]) for a, b in iv],
                                                                 title=f"joint angles, {label} (dotted: normative)"),
-                f"fig2_{stem}_grf": plots.ground_reaction(model, t, x, title=f"ground reaction forces, {label}")}
+                f"fig2_grf_{stem}": plots.ground_reaction(model, t, x, title=f"ground reaction forces, {label}")}
     return {}
 
 
 def save_figures(ds, folder: str, name: str = "", svg: bool = False) -> list[str]:
     plt = plots._plt()
-    os.makedirs(folder, exist_ok=True)
     paths = []
-    for stem, fig in figures_of(ds, name).items():
-        for ext in ("png", "svg") if svg else ("png",):
-            path = os.path.join(folder, f"{stem}.{ext}")
-            fig.savefig(path, dpi=120)
-            paths.append(path)
+    for figure, fig in figures_of(ds, name).items():
+        paths += plots.save_figure(fig, folder, figure, ("png", "svg") if svg else ("png",), dpi=120)
         plt.close(fig)
     return paths
 

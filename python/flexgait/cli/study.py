@@ -349,3 +349,13 @@ def help_table(sections) -> str:
             default = "unset" if s.default is None else _toml(s.default)
             rows.append(f"  {s.key}{unit} = {default}\n      {s.doc} ({getattr(s.check, 'rule', '')})")
     return "\n".join(rows)
+
+
+def markdown_table() -> str:
+    """Every study key as a Markdown table (docs/cli/README.md carries it; a test compares)."""
+    rows = ["| key | default | unit | rule | meaning |", "|---|---|---|---|---|"]
+    for s in settings():
+        default = "unset" if s.default is None else _toml(s.default)
+        rows.append(f"| `{s.key}` | `{default}` | {s.unit if s.unit not in ('', '1') else ''} | "
+                    f"{getattr(s.check, 'rule', '')} | {s.doc} |")
+    return "\n".join(rows)
