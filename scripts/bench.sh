@@ -9,3 +9,7 @@ python3 -m pip install -q --disable-pip-version-check pin || echo "bench: Pinocc
 cmake -S . -B build/bench -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLEXGAIT_BUILD_TESTS=OFF >/dev/null
 cmake --build build/bench -j "${JOBS:-2}"
 bash bench/run_benchmarks.sh build/bench "$@"
+
+# The Python-level benchmarks run on the installed package.
+python3 -m pip install -q --disable-pip-version-check --no-build-isolation .
+(cd /tmp && python3 "$OLDPWD/bench/bench_intermittent.py" && python3 "$OLDPWD/bench/bench_cli.py")
