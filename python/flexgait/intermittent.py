@@ -26,7 +26,7 @@ from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, IntermittentLaw, TrackingLaw
 _trapezoid = getattr(np, "trapezoid", None) or getattr(np, "trapz")  # renamed in NumPy 2
 
 __all__ = ["SMC", "LCC", "IntermittentLaw", "linear_monodromy", "IntermittentRun", "run", "WindowMap", "window_map", "window_run",
-           "PAPER_SETTINGS", "P_ANALOGUE", "P_ANALOGUE_WITHIN", "P_ANALOGUE_STEP", "p_analogue", "AnalogueScan",
+           "PAPER_SETTINGS", "WINDOW_GRID", "P_ANALOGUE", "P_ANALOGUE_WITHIN", "P_ANALOGUE_STEP", "p_analogue", "AnalogueScan",
            "scan_p_analogue"]
 
 # The paper's settings of figures 8-11: P+ = 500, D+ = 10 on every joint, onset right after heel
@@ -49,6 +49,10 @@ PAPER_SETTINGS = {"P_plus": 500.0, "D_plus": 10.0, "phi_on": 0.003, "w": 0.10}
 P_ANALOGUE_WITHIN = 5
 P_ANALOGUE_STEP = 10.0
 P_ANALOGUE = {"default": 200.0, "impact-landing": 220.0}
+
+
+# Figure 10's grid as the paper draws it: phi_on over the whole cycle, w from 1 % to 15 % of T.
+WINDOW_GRID = {"phi_points": 20, "w_points": 20, "w_from": 0.01, "w_to": 0.15}
 
 
 def p_analogue(gait: str = "default") -> float:
@@ -283,8 +287,10 @@ def window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=("SM
     _check_cycle(cycle)
     T = cycle.period
     try:
-        phi_on = np.linspace(0.0, 1.0, 20, endpoint=False) if phi_on is None else np.asarray(phi_on, dtype=float)
-        w = np.linspace(0.01 * T, 0.15 * T, 20) if w is None else np.asarray(w, dtype=float)
+        phi_on = (np.linspace(0.0, 1.0, WINDOW_GRID["phi_points"], endpoint=False) if phi_on is None
+                  else np.asarray(phi_on, dtype=float))
+        w = (np.linspace(WINDOW_GRID["w_from"] * T, WINDOW_GRID["w_to"] * T, WINDOW_GRID["w_points"]) if w is None
+             else np.asarray(w, dtype=float))
     except (TypeError, ValueError):
         raise TypeError("phi_on and w must be 1-D sequences of numbers") from None
     if phi_on.ndim != 1 or w.ndim != 1 or not len(phi_on) or not len(w):

@@ -136,7 +136,7 @@ def _report(args) -> int:
     # --- figure 10
     # the grid starts at the paper's onset (0.003, right after heel contact) and covers the cycle
     phi_on = s["phi_on"] + np.linspace(0.0, 1.0, n_phi, endpoint=False)
-    w = np.linspace(0.01 * T, 0.15 * T, n_w)
+    w = np.linspace(intermittent.WINDOW_GRID["w_from"] * T, intermittent.WINDOW_GRID["w_to"] * T, n_w)
     est = _estimate(n_phi * n_w * 3, cycles, per_cycle, args.workers)
     print(f"\n== Figure 10: {n_phi} phi_on x {n_w} w x {cycles} cycles, one perturbed start per cell (as the paper) ==")
     print(f"  expected at most {est / 60:.1f} min (every cell walking; falling cells end early)")

@@ -28,7 +28,7 @@ from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, TrackingLaw
 from .intermittent import LCC, PAPER_SETTINGS, SMC, WindowMap, linear_monodromy, run, window_map
 
 __all__ = ["CONTROLLERS", "HIGH_GAIN_P", "DIST_CLASSES", "make_law", "double_support", "Trace", "trace",
-           "WindowStudy", "window_study", "GainStudy", "gain_study", "gain_run", "energetics", "Agreement", "agreement", "claims"]
+           "WindowStudy", "window_study", "GainStudy", "unstable_cells", "gain_study", "gain_run", "energetics", "Agreement", "agreement", "claims"]
 
 CONTROLLERS = ("SMC-onset", "SMC-phase", "LCC")
 # The paper's stiff continuous PD, against which the intermittent controllers' costs are compared.
@@ -223,16 +223,12 @@ class GainStudy:
         return int((d < lo).sum()), int(((d >= lo) & (d < hi)).sum()), int((d >= hi).sum())
 
 
-def gain_study(model, cycle, Pa, Pk, Ph, D=PAPER_D, controllers=("PD",) + CONTROLLERS, settings: dict | None = None,
-               cycles: int = 100, method: str = "cvode", workers: int = 2) -> GainStudy:
-    """Figure 11: floquet.stability_map over Pa x Pk x Ph picks the cells where continuous PD is
-    unstable; each controller (fixed ``settings``, default PAPER_SETTINGS) runs there from the
-    paper's start for ``cycles`` cycles, with its linear prediction. "PD" (continuous PD alone)
-    is the baseline: where it walks too, x_r is unstable but the start does not fall (it settles
-    on another cycle)."""
+def unstable_cells(model, cycle, Pa, Pk, Ph, D, grid, settings: dict, cycles: int) -> GainStudy:
+    """The GainStudy of figure 11 before any run: the cells of the Pa x Pk x Ph grid where
+    continuous PD is unstable (floquet.stability_map on ``grid``), their max multiplier and
+    their distance to the nearest stable cell."""
     from .floquet import stability_map
 
-    grid = _core.variational_grid(model, cycle, 0.0, VARIATIONAL_GRID_STEPS)
     smap = stability_map(model, cycle, Pa, Pk, Ph, D, grid=grid)
     G = np.array(np.meshgrid(smap.Pa, smap.Pk, smap.Ph, indexing="ij")).reshape(3, -1).T
     M = smap.max_multiplier.reshape(-1)
@@ -240,8 +236,19 @@ def gain_study(model, cycle, Pa, Pk, Ph, D=PAPER_D, controllers=("PD",) + CONTRO
     stable_pts = G[~bad]
     reach = (np.array([np.linalg.norm(stable_pts - g, axis=1).min() for g in G[bad]]) if len(stable_pts)
              else np.full(bad.sum(), np.inf))
+    return GainStudy(G[bad], M[bad], reach, (smap.Pa, smap.Pk, smap.Ph), settings, cycles)
+
+
+def gain_study(model, cycle, Pa, Pk, Ph, D=PAPER_D, controllers=("PD",) + CONTROLLERS, settings: dict | None = None,
+               cycles: int = 100, method: str = "cvode", workers: int = 2) -> GainStudy:
+    """Figure 11: floquet.stability_map over Pa x Pk x Ph picks the cells where continuous PD is
+    unstable; each controller (fixed ``settings``, default PAPER_SETTINGS) runs there from the
+    paper's start for ``cycles`` cycles, with its linear prediction. "PD" (continuous PD alone)
+    is the baseline: where it walks too, x_r is unstable but the start does not fall (it settles
+    on another cycle)."""
+    grid = _core.variational_grid(model, cycle, 0.0, VARIATIONAL_GRID_STEPS)
     s = dict(PAPER_SETTINGS, **(settings or {}))
-    out = GainStudy(G[bad], M[bad], reach, (smap.Pa, smap.Pk, smap.Ph), s, cycles)
+    out = unstable_cells(model, cycle, Pa, Pk, Ph, D, grid, s, cycles)
 
     def one(args):
         name, g = args

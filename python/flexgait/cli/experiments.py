@@ -227,21 +227,13 @@ def window_map(config: dict, folder: str, progress: bool = True):
 
 def gain_map(config: dict, folder: str, progress: bool = True):
     """Figure 11 as a resumable sweep: one cell per (controller, unstable gain set)."""
-    from ..floquet import stability_map as smap_of
-    from ..intermittent_study import GainStudy
+    from ..intermittent_study import unstable_cells
 
     ctx = context(config)
     a = axis(config["gain_map"])
     D, cyc, method = config["gains"]["D"], config["intermittent"]["cycles"], config["integrator"]["method"]
     s = settings(config)
-    smap = smap_of(ctx.model, ctx.cycle, a, a, a, D, grid=ctx.grid)
-    G = np.array(np.meshgrid(a, a, a, indexing="ij")).reshape(3, -1).T
-    M = smap.max_multiplier.reshape(-1)
-    bad = M >= 1.0
-    stable_pts = G[~bad]
-    reach = (np.array([np.linalg.norm(stable_pts - g, axis=1).min() for g in G[bad]]) if len(stable_pts)
-             else np.full(bad.sum(), np.inf))
-    gs = GainStudy(G[bad], M[bad], reach, (a, a, a), s, cyc)
+    gs = unstable_cells(ctx.model, ctx.cycle, a, a, a, D, ctx.grid, s, cyc)
     names = ["PD"] + [c for c in config["intermittent"]["controllers"] if c != "PD"]
     key = {"kind": "gain_map", "spec": spec(config), "axis": a.tolist(), "D": D, "settings": s, "cycles": cyc,
            "method": method, "controllers": names}

@@ -163,7 +163,7 @@ p_value.rule = "\"analogue\", a number or [ankle, knee, hip]"
 
 def _settings() -> tuple[Setting, ...]:
     from ..gait import NAMED_GAITS
-    from ..intermittent import PAPER_SETTINGS
+    from ..intermittent import PAPER_SETTINGS, WINDOW_GRID as W
     from ..intermittent_study import CONTROLLERS
     from .reproduce import PRESET_DOCS
 
@@ -209,12 +209,12 @@ def _settings() -> tuple[Setting, ...]:
         Setting("intermittent.w", S["w"], "s", "window length", real(0.0, open_low=True)),
         Setting("intermittent.controllers", list(CONTROLLERS), "", "controllers compared", names(laws)),
         Setting("intermittent.cycles", 100, "cycles", "cycles per run (the paper's 100)", integer(1, 100000)),
-        Setting("window_map.phi_points", 20, "1", "phi_on cells (from the paper's 0.003 over the cycle)",
+        Setting("window_map.phi_points", W["phi_points"], "1", "phi_on cells (from intermittent.phi_on over the cycle)",
                 integer(1, 1000)),
-        Setting("window_map.w_points", 20, "1", "w cells", integer(1, 1000)),
-        Setting("window_map.w_from", 0.01, "T", "shortest w, as a fraction of T", real(0.0, 0.5, open_low=True)),
-        Setting("window_map.w_to", 0.15, "T", "longest w, as a fraction of T", real(0.0, 0.5, open_low=True,
-                                                                                     open_high=True)),
+        Setting("window_map.w_points", W["w_points"], "1", "w cells", integer(1, 1000)),
+        Setting("window_map.w_from", W["w_from"], "T", "shortest w, as a fraction of T", real(0.0, 0.5, open_low=True)),
+        Setting("window_map.w_to", W["w_to"], "T", "longest w, as a fraction of T",
+                real(0.0, 0.5, open_low=True, open_high=True)),
         Setting("gain_map.lower", 0.0, "N m/rad", "lowest P of each axis", real(0.0)),
         Setting("gain_map.upper", 1500.0, "N m/rad", "highest P of each axis", real(0.0)),
         Setting("gain_map.points", 8, "1", "points per axis", integer(1, 100)),
