@@ -83,6 +83,9 @@ def parser() -> argparse.ArgumentParser:
             size = p.add_mutually_exclusive_group()
             size.add_argument("--quick", action="store_true", help="coarse grids, CVODE (within 3 minutes on 2 cores)")
             size.add_argument("--full", action="store_true", help="the paper's grid sizes (long; the time is printed)")
+            p.add_argument("--fresh", action="store_true",
+                           help="recompute every step (default: reuse the result files of an earlier run of the "
+                                "same study and sizes in --out, so an interrupted reproduction resumes)")
     p = sub.add_parser("report", help=HELP["report"], description=HELP["report"])
     p.add_argument("results", nargs="+", help="result files (.nc) or folders of them")
     p.add_argument("--out", help="folder for the figures (default: beside the results)")

@@ -55,7 +55,8 @@ def _simulate(args, config) -> int:
     ds = ex.simulation(config)
     T = ds.attrs["period"]
     what = (f"falls at t = {ds.attrs['t_final']:.3f} s ({ds.attrs['t_final'] / T:.2f} T)" if ds.attrs["status"] == "fall"
-            else f"walks {ds.attrs['cycles']} cycles, dist(x, x_r) over the last {ds.attrs['dist']:.2e}")
+            else f"walks {ds.attrs['cycles']} cycle{'s' if ds.attrs['cycles'] != 1 else ''}, dist(x, x_r) over the last "
+                 f"{ds.attrs['dist']:.2e}")
     print(f"{ds.attrs['law']} at P = {config['gains']['P']}, D = {config['gains']['D']:g}: {what}; "
           f"{ds.attrs['n_steps']} steps in {ds.attrs['sim_wall_time_s']:.2f} s")
     out.save(ds, "simulation")

@@ -5,6 +5,7 @@ self-contained HTML page) whose table lists CLAIMS.md items 1-7, each read from 
 from __future__ import annotations
 
 import copy
+import json
 import os
 import sys
 import time
@@ -87,48 +88,63 @@ def reproduce(args, config: dict) -> int:
     def step(k):
         print(f"[{k + 1}/{len(steps)}] {steps[k]} ({time.time() - t_start:.0f} s)", flush=True)
 
-    def save(ds, name, draw=True):
-        ds.attrs.update(preset=preset, workers=int(workers))
-        path = results.save(ds, os.path.join(res_dir, f"{name}.nc"),
-                            **results.provenance(toml, time.time() - t_start, f"flexgait reproduce --{preset}"))
-        saved[name] = results.load(path)
+    sizes = json.dumps(p, sort_keys=True)
+
+    def result(name, compute, draw=True):
+        """The step's result file: reused when a previous run of the same study and sizes wrote
+        it (an interrupted reproduction resumes), else computed and saved."""
+        path = os.path.join(res_dir, f"{name}.nc")
+        ds = None
+        if os.path.isfile(path) and not getattr(args, "fresh", False):
+            try:
+                old = results.load(path)
+                if old.attrs.get("config") == toml and old.attrs.get("sizes") == sizes:
+                    ds = old
+                    print(f"  {name}: reusing {path}", flush=True)
+            except ValueError:
+                pass
+        if ds is None:
+            out = compute()
+            ds, store = out if isinstance(out, tuple) else (out, None)
+            ds.attrs.update(preset=preset, workers=int(workers), sizes=sizes)
+            results.save(ds, path, **results.provenance(toml, time.time() - t_start, f"flexgait reproduce --{preset}"))
+            if store is not None:
+                store.remove()
+            ds = results.load(path)
+        saved[name] = ds
         if draw:
-            figures.extend(report.save_figures(saved[name], fig_dir, name, config["output"]["svg"]))
+            figures.extend(report.save_figures(ds, fig_dir, name, config["output"]["svg"]))
 
     quiet = getattr(args, "quiet", False)
     sim = dict(cycles=p["sim_cycles"], controller="PD")
+    cells = lambda name: os.path.join(res_dir, f"{name}.cells")  # noqa: E731
     step(0)
     analogue = ex.intermittent_P(config)
     for name, P in (("sim_P1500", PAPER_P[0]), ("sim_P700", PAPER_P[1]), ("sim_analogue", analogue)):
-        save(ex.simulation(_with(config, simulate=sim, integrator={"method": "cvode"}), [P] * 3 if np.isscalar(P) else P),
-             name, draw=name == "sim_P1500")
+        gains = [P] * 3 if np.isscalar(P) else P
+        result(name, lambda: ex.simulation(_with(config, simulate=sim, integrator={"method": "cvode"}), gains),
+               draw=name == "sim_P1500")
     step(1)
-    save(ex.floquet_at(config, {"P1500": PAPER_P[0], "P700": PAPER_P[1]}), "floquet", draw=False)
+    result("floquet", lambda: ex.floquet_at(config, {"P1500": PAPER_P[0], "P700": PAPER_P[1]}), draw=False)
     step(2)
-    save(ex.root_locus(_with(config, root_locus={"points": p["locus_points"]})), "root_locus")
+    result("root_locus", lambda: ex.root_locus(_with(config, root_locus={"points": p["locus_points"]})))
     step(3)
     c3 = _with(config, stability_map={"points": p["map_points"], "lower": 0.0, "upper": 1500.0})
-    ds, store = ex.stability_map(c3, os.path.join(res_dir, "stability_map.cells"), not quiet)
-    save(ds, "stability_map")
-    store.remove()
+    result("stability_map", lambda: ex.stability_map(c3, cells("stability_map"), not quiet))
     step(4)
-    save(ex.eigenvectors(config, PAPER_P[1], p["eig_phases"]), "eigenvectors")
+    result("eigenvectors", lambda: ex.eigenvectors(config, PAPER_P[1], p["eig_phases"]))
     step(5)
-    save(ex.coefficients(config, PAPER_P[0], p["coef_cycles"]), "coefficients")
+    result("coefficients", lambda: ex.coefficients(config, PAPER_P[0], p["coef_cycles"]))
     cint = _with(config, integrator={"method": "cvode"})
     step(6)
-    save(ex.traces(_with(cint, intermittent={"cycles": p["trace_cycles"]})), "traces")
+    result("traces", lambda: ex.traces(_with(cint, intermittent={"cycles": p["trace_cycles"]})))
     step(7)
     c10 = _with(cint, intermittent={"cycles": p["window_cycles"]},
                 window_map={"phi_points": p["phi_points"], "w_points": p["w_points"]})
-    ds, store = ex.window_map(c10, os.path.join(res_dir, "window_map.cells"), not quiet)
-    save(ds, "window_map")
-    store.remove()
+    result("window_map", lambda: ex.window_map(c10, cells("window_map"), not quiet))
     step(8)
     c11 = _with(cint, intermittent={"cycles": p["gain_cycles"]}, gain_map={"points": p["gain_points"]})
-    ds, store = ex.gain_map(c11, os.path.join(res_dir, "gain_map.cells"), not quiet)
-    save(ds, "gain_map")
-    store.remove()
+    result("gain_map", lambda: ex.gain_map(c11, cells("gain_map"), not quiet))
     step(9)
     anim = None
     from .commands import animate_dataset
