@@ -6,7 +6,10 @@
    through flexgait.intermittent.window_map's threads; target <= 10 min on 2 cores. ``--cells N``
    runs N cells per controller spread over the grid (every k-th cell) and extrapolates to 400,
    labelled as such;
-2. the linear prediction of the same 800 cells (target <= 10 s);
+2. the linear prediction of the same 800 cells (target <= 10 s): flexgait.intermittent.
+   linear_window_map, the route window_map takes (all cells of a controller at once, sharing
+   projectors and step products), beside the cell-by-cell route (an SMC/LCC law and
+   linear_monodromy per cell) timed on every 20th cell and extrapolated, and their agreement;
 3. one 100-cycle SMC run (phase basis, walks all cycles) with CVODE and with Euler dt = 1e-5,
    side by side (medians of --repeat; Euler's is extrapolated from 10 cycles).
 """
@@ -64,17 +67,27 @@ def main(argv=None) -> int:
           f"target <= {TARGET_MAP_S:.0f} s: {'met' if full <= TARGET_MAP_S else 'NOT met'}")
 
     grid = fg._core.variational_grid(model, cycle, 0.0, it.VARIATIONAL_GRID_STEPS)
-    times = []
+    times, maps = [], {}
     for _ in range(a.repeat):
         t1 = time.perf_counter()
-        laws = [it.SMC(model, cycle, P, 10.0, 500.0, 10.0, p, ww) for p, ww in cells]
-        laws += [it.LCC(model, cycle, P, 10.0, 500.0, 10.0, p, ww) for p, ww in cells]
-        for law in laws:
-            it.linear_monodromy(model, cycle, law, grid=grid)
+        for name in ("SMC", "LCC"):
+            maps[name] = it.linear_window_map(model, cycle, P, 10.0, phi, w, name, 500.0, 10.0, grid=grid,
+                                              workers=a.workers)
         times.append(time.perf_counter() - t1)
     med = statistics.median(times)
-    print(f"2. linear prediction of the 800 cells (laws built + fast monodromy; grid built once): median {med:.1f} s "
-          f"of {a.repeat}; target <= {TARGET_PREDICTION_S:.0f} s: {'met' if med <= TARGET_PREDICTION_S else 'NOT met'}")
+    print(f"2. linear prediction of the 800 cells (linear_window_map, grid built once, {a.workers} workers): median "
+          f"{med:.2f} s of {a.repeat}; target <= {TARGET_PREDICTION_S:.0f} s: "
+          f"{'met' if med <= TARGET_PREDICTION_S else 'NOT met'}")
+    t1, worst = time.perf_counter(), 0.0
+    sample = range(0, len(cells), 20)
+    for name in ("SMC", "LCC"):
+        for i in sample:
+            (p, ww), make = cells[i], (it.SMC if name == "SMC" else it.LCC)
+            m = it.linear_monodromy(model, cycle, make(model, cycle, P, 10.0, 500.0, 10.0, p, ww), grid=grid).max_multiplier
+            worst = max(worst, abs(maps[name].flat[i] - m) / m)
+    cell_route = (time.perf_counter() - t1) * len(cells) / len(sample)
+    print(f"   cell by cell (law + linear_monodromy, one thread): {cell_route:.1f} s EXTRAPOLATED from {len(sample)} cells "
+          f"per controller; max relative difference of max |multiplier| to the map {worst:.1e}")
 
     law = it.SMC(model, cycle, P, 10.0, 500.0, 10.0, 0.003, 0.10, basis="phase")
     x0 = cycle.state(0.0)

@@ -1,5 +1,7 @@
 #include "flexgait/floquet/affine.hpp"
 
+#include "flexgait/floquet/block_trapezoid.hpp"
+
 #include "flexgait/floquet/analysis.hpp"
 #include "flexgait/integrators/simulation.hpp"
 #include "flexgait/model/state_derivative.hpp"
@@ -50,47 +52,46 @@ void require_built(const VariationalGrid& g) {
     throw std::invalid_argument("grid is empty or incomplete (build it with variational_grid)");
 }
 
-using Rows9x18 = Eigen::Matrix<double, 9, 18>;
+}  // namespace
 
-// The gain-dependent bottom rows [A21, A22] of D(t_k) = D0 - [[0, 0], [J^-1 P, J^-1 D]]; the
-// top rows of every D are [0, I] (dq/dt = omega), checked when the grid is built.
-void bottom_rows(const VariationalGrid& g, int k, const Vec9& P, const Vec9& D, Rows9x18& B) {
-  const Mat18& D0 = g.D0[static_cast<std::size_t>(k)];
-  const Mat9& Ji = g.J_inv[static_cast<std::size_t>(k)];
-  for (int j = 0; j < 9; ++j) {
-    B.col(j) = D0.block<9, 1>(9, j) - P(j) * Ji.col(j);
-    B.col(9 + j) = D0.block<9, 1>(9, 9 + j) - D(j) * Ji.col(j);
-  }
+namespace detail {
+
+bool parallel_cells(std::size_t n, int threads, const std::function<bool()>& interrupt,
+                    const std::function<void(std::size_t)>& cell) {
+  if (threads < 0) throw std::invalid_argument("threads must be >= 0 (0: all cores), got " + std::to_string(threads));
+  if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  threads = static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(static_cast<std::size_t>(threads), n)));
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  // The first exception of any worker stops the others and is rethrown to the caller.
+  std::exception_ptr error;
+  std::mutex error_mutex;
+  auto work = [&](bool caller) {
+    InterruptPoll poll(interrupt, 1);
+    try {
+      for (std::size_t i; (i = next++) < n;) {
+        if (caller && poll()) {
+          stop = true;
+          next = n;
+          break;
+        }
+        cell(i);
+      }
+    } catch (...) {
+      const std::lock_guard<std::mutex> lock(error_mutex);
+      if (!error) error = std::current_exception();
+      next = n;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < threads; ++k) pool.emplace_back(work, false);
+  work(true);
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+  return stop;
 }
 
-// One trapezoidal step (I - a A1) X_new = (I + a A0) X, a = h/2, on the blocks: with
-// R = (I + a A0) X, i.e. R1 = X1 + a X2 and R2 = X2 + a B0 X, the first block row gives
-// Y1 = R1 + a Y2 and the second (I - a A22 - a^2 A21) Y2 = R2 + a A21 R1: a 9x9 solve
-// instead of the 18x18 one.
-struct BlockTrapezoid {
-  Rows9x18 X1 = Rows9x18::Zero(), X2 = Rows9x18::Zero();
-  BlockTrapezoid() {
-    X1.leftCols<9>().setIdentity();
-    X2.rightCols<9>().setIdentity();
-  }
-  void step(double a, const Rows9x18& B0, const Rows9x18& B1) {
-    Rows9x18 R1 = X1 + a * X2;
-    Rows9x18 R2 = X2;
-    R2.noalias() += a * (B0.leftCols<9>().lazyProduct(X1) + B0.rightCols<9>().lazyProduct(X2));
-    R2.noalias() += a * B1.leftCols<9>().lazyProduct(R1);
-    Mat9 S = -a * B1.rightCols<9>() - (a * a) * B1.leftCols<9>();
-    S.diagonal().array() += 1.0;
-    X2 = Eigen::PartialPivLU<Mat9>(S).solve(R2);
-    X1 = R1 + a * X2;
-  }
-  Mat18 matrix() const {
-    Mat18 X;
-    X << X1, X2;
-    return X;
-  }
-};
-
-}  // namespace
+}  // namespace detail
 
 Mat18 monodromy_affine(const VariationalGrid& g, const Vec9& P, const Vec9& D) {
   detail::require_gains(P, "P", true);
@@ -100,12 +101,12 @@ Mat18 monodromy_affine(const VariationalGrid& g, const Vec9& P, const Vec9& D) {
   // (each point's bottom rows formed once); the error is even in h: (4 X_h - X_2h) / 3
   // cancels its leading term.
   const double a = 0.5 * g.period / g.steps;
-  BlockTrapezoid fine, coarse;
-  Rows9x18 B_prev2, B_prev, B;
-  bottom_rows(g, 0, P, D, B_prev);
+  detail::BlockTrapezoid fine, coarse;
+  Mat9x18 B_prev2, B_prev, B;
+  detail::bottom_rows(g, 0, 0.0, P, D, nullptr, B_prev);
   B_prev2 = B_prev;
   for (int k = 1; k <= g.steps; ++k) {
-    bottom_rows(g, k, P, D, B);
+    detail::bottom_rows(g, k, 0.0, P, D, nullptr, B);
     fine.step(a, B_prev, B);
     if (k % 2 == 0) {
       coarse.step(2.0 * a, B_prev2, B);
@@ -130,38 +131,12 @@ std::vector<double> max_multiplier_map(const VariationalGrid& g, const std::vect
   require_built(g);
   const std::size_t n = Pa.size() * Pk.size() * Ph.size();
   std::vector<double> out(n, std::numeric_limits<double>::quiet_NaN());
-  std::atomic<bool> stop{false};
-  if (threads == 0) threads = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-  threads = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(threads), n));
-  std::atomic<std::size_t> next{0};
-  // The first exception of any worker stops the others and is rethrown to the caller.
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto work = [&](bool caller) {
-    detail::InterruptPoll poll(interrupt, 1);
-    try {
-      for (std::size_t i; (i = next++) < n;) {
-        if (caller && poll()) {
-          stop = true;
-          next = n;
-          break;
-        }
-        const std::size_t ih = i % Ph.size(), ik = (i / Ph.size()) % Pk.size(), ia = i / (Ph.size() * Pk.size());
-        const Mat18 Phi = monodromy_affine(g, gain_diagonal({Pa[ia], Pk[ik], Ph[ih]}), gain_diagonal({D, D, D}));
-        out[i] = analyze_monodromy(Phi).max_multiplier;
-      }
-    } catch (...) {
-      const std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next = n;
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < threads; ++k) pool.emplace_back(work, false);
-  work(true);
-  for (auto& th : pool) th.join();
-  if (error) std::rethrow_exception(error);
-  if (interrupted) *interrupted = stop;
+  const bool stopped = detail::parallel_cells(n, threads, interrupt, [&](std::size_t i) {
+    const std::size_t ih = i % Ph.size(), ik = (i / Ph.size()) % Pk.size(), ia = i / (Ph.size() * Pk.size());
+    const Mat18 Phi = monodromy_affine(g, gain_diagonal({Pa[ia], Pk[ik], Ph[ih]}), gain_diagonal({D, D, D}));
+    out[i] = analyze_monodromy(Phi).max_multiplier;
+  });
+  if (interrupted) *interrupted = stopped;
   return out;
 }
 

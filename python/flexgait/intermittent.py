@@ -25,7 +25,7 @@ from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, IntermittentLaw, TrackingLaw
 
 _trapezoid = getattr(np, "trapezoid", None) or getattr(np, "trapz")  # renamed in NumPy 2
 
-__all__ = ["SMC", "LCC", "IntermittentLaw", "linear_monodromy", "IntermittentRun", "run", "WindowMap", "window_map",
+__all__ = ["SMC", "LCC", "IntermittentLaw", "linear_monodromy", "linear_window_map", "IntermittentRun", "run", "WindowMap", "window_map",
            "PAPER_SETTINGS", "P_ANALOGUE", "P_ANALOGUE_WITHIN", "P_ANALOGUE_STEP", "p_analogue", "AnalogueScan",
            "scan_p_analogue"]
 
@@ -123,6 +123,49 @@ def linear_monodromy(model, cycle, law: IntermittentLaw, method: str = "fast", g
     x0 = cycle.state(0.0, law.base.phi0)
     Phi, info = monodromy(model, law, x0, 0.0, cycle.period, "variational", **monodromy_options)
     return FloquetAnalysis(Phi, law.base.P, law.base.D, law.base.phi0, info)
+
+
+def _window_axes(cycle, phi_on, w):
+    """Figure 10's (phi_on, w) grid: the given axes, or phi_on over the whole cycle (20) and w
+    from 0.01 T to 0.15 T (20)."""
+    T = cycle.period
+    try:
+        phi_on = np.linspace(0.0, 1.0, 20, endpoint=False) if phi_on is None else np.asarray(phi_on, dtype=float)
+        w = np.linspace(0.01 * T, 0.15 * T, 20) if w is None else np.asarray(w, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError("phi_on and w must be 1-D sequences of numbers") from None
+    if phi_on.ndim != 1 or w.ndim != 1 or not len(phi_on) or not len(w):
+        raise ValueError("phi_on and w must be non-empty 1-D grids")
+    return phi_on, w
+
+
+def linear_window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controller: str = "SMC",
+                      P_plus=PAPER_SETTINGS["P_plus"], D_plus=PAPER_SETTINGS["D_plus"], basis: str = "onset",
+                      phi0: float = 0.0, grid=None, sub_windows: int = 8, steps: int = VARIATIONAL_GRID_STEPS,
+                      workers: int = 2) -> np.ndarray:
+    """Figure 10's linear prediction: the max multiplier of ``linear_monodromy`` for every
+    (phi_on[i], w[j]) of ``controller`` ("SMC" or "LCC", as built by SMC() / LCC() with these
+    arguments), shape (len(phi_on), len(w)); axes as window_map's. One call shares what the
+    cells have in common (the SMC projectors by phase, the off-window and LCC-window step
+    products): the same values as the cell-by-cell route to round-off, in a fraction of its
+    time. ``grid``: a variational grid along ``phi0`` (built if None); ``workers`` threads."""
+    _check_cycle(cycle)
+    phi_on, w = _window_axes(cycle, phi_on, w)
+    if controller not in ("SMC", "LCC"):
+        raise ValueError(f"controller must be 'SMC' or 'LCC', got {controller!r}")
+    if not (isinstance(workers, (int, np.integer)) and not isinstance(workers, bool) and workers >= 1):
+        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    base = TrackingLaw(model, cycle, P, D, phi0)
+    grid = grid if grid is not None else _core.variational_grid(model, cycle, phi0, VARIATIONAL_GRID_STEPS)
+    target = "stable_manifold" if controller == "SMC" else "limit_cycle"
+    values, interrupted = _core.intermittent_window_map(model, grid, base, target, P_plus, D_plus, phi_on, w, basis,
+                                                        sub_windows, steps, int(workers))
+    if interrupted:
+        err = KeyboardInterrupt(f"linear window map interrupted: {int(np.isfinite(values).sum())} of {values.size} cells "
+                                "computed; the partial map (NaN where not computed) is this exception's .partial")
+        err.partial = values
+        raise err
+    return values
 
 
 @dataclass
@@ -281,14 +324,7 @@ def window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=("SM
     N_fall = 0. Default grid: phi_on over the whole cycle (20),
     w from 0.01 T to 0.15 T (20)."""
     _check_cycle(cycle)
-    T = cycle.period
-    try:
-        phi_on = np.linspace(0.0, 1.0, 20, endpoint=False) if phi_on is None else np.asarray(phi_on, dtype=float)
-        w = np.linspace(0.01 * T, 0.15 * T, 20) if w is None else np.asarray(w, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError("phi_on and w must be 1-D sequences of numbers") from None
-    if phi_on.ndim != 1 or w.ndim != 1 or not len(phi_on) or not len(w):
-        raise ValueError("phi_on and w must be non-empty 1-D grids")
+    phi_on, w = _window_axes(cycle, phi_on, w)
     if isinstance(controllers, str) or not hasattr(controllers, "__iter__"):
         raise TypeError(f"controllers must be a sequence of 'SMC'/'LCC', got {controllers!r}")
     controllers = tuple(controllers)
@@ -307,20 +343,20 @@ def window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=("SM
         def one(cell):
             # building an SMC (its projectors) and the runs release the GIL: both go to the threads
             law = _make(name, model, cycle, P, D, P_plus, D_plus, cell[0], cell[1], basis)
-            m = linear_monodromy(model, cycle, law, grid=grid).max_multiplier if predict else float("nan")
             try:
                 r = run(model, cycle, law, cycles, method, samples_per_cycle=20)
             except RuntimeError:  # the integrator gave up (deep in a fall): the cell does not walk
-                return 0.0, m, float("nan")
-            return r.n_fall / cycles, m, r.dist
+                return 0.0, float("nan")
+            return r.n_fall / cycles, r.dist
 
         with ThreadPoolExecutor(max_workers=max(1, int(workers))) as pool:
             res = list(pool.map(one, cells))
         shape = (len(phi_on), len(w))
-        out.ratio[name] = np.array([a for a, _, _ in res]).reshape(shape)
-        out.dist[name] = np.array([d for _, _, d in res]).reshape(shape)
-        if predict:
-            out.predicted[name] = np.array([b for _, b, _ in res]).reshape(shape)
+        out.ratio[name] = np.array([a for a, _ in res]).reshape(shape)
+        out.dist[name] = np.array([d for _, d in res]).reshape(shape)
+        if predict:  # all cells at once: they share projectors and step products
+            out.predicted[name] = linear_window_map(model, cycle, P, D, phi_on, w, name, P_plus, D_plus, basis, grid=grid,
+                                                    workers=workers)
     return out
 
 

@@ -70,6 +70,29 @@ void bind_intermittent(py::module_& mod) {
     py::gil_scoped_release release;
     return monodromy_intermittent(g, law);
   }, py::arg("grid"), py::arg("law"));
+  mod.def("intermittent_window_map", [](const Model& m, const VariationalGrid& g, const TrackingLaw& base, const std::string& target,
+                                        const py::object& P_plus, const py::object& D_plus, std::vector<double> phi_on,
+                                        std::vector<double> w, const std::string& basis, int sub_windows, int steps, int threads) {
+    const Vec9 pp = gains_arg(P_plus, "P_plus"), dp = gains_arg(D_plus, "D_plus");
+    if (target != "limit_cycle" && target != "stable_manifold")
+      throw py::value_error("target must be 'stable_manifold' (SMC) or 'limit_cycle' (LCC), got '" + target + "'");
+    const IntermittentTarget t = target == "limit_cycle" ? IntermittentTarget::kLimitCycle : IntermittentTarget::kStableManifold;
+    const IntermittentBasis b = basis_arg(basis);
+    std::vector<double> out;
+    bool interrupted = false;
+    {
+      py::gil_scoped_release release;
+      out = intermittent_window_map(m, g, base, t, pp, dp, phi_on, w, b, sub_windows, steps, threads, python_interrupt(),
+                                    &interrupted);
+    }
+    // Ctrl-C: the caller raises KeyboardInterrupt with the cells that were finished.
+    if (interrupted) PyErr_Clear();
+    Array a = new_array({static_cast<py::ssize_t>(phi_on.size()), static_cast<py::ssize_t>(w.size())});
+    std::copy(out.begin(), out.end(), a.mutable_data());
+    return py::make_tuple(a, interrupted);
+  }, py::arg("model"), py::arg("grid"), py::arg("base"), py::arg("target"), py::arg("P_plus"), py::arg("D_plus"),
+     py::arg("phi_on"), py::arg("w"), py::arg("basis") = "onset", py::arg("sub_windows") = 8,
+     py::arg("steps") = kVariationalGridSteps, py::arg("threads") = 0);
   bind_law<IntermittentLaw>(mod);
 }
 

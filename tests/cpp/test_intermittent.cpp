@@ -177,3 +177,71 @@ TEST_CASE("intermittent controllers refuse bad settings", "[intermittent][errors
   const VariationalGrid other = variational_grid(g.model, g.cycle, 0.25, 200);
   CHECK_THROWS_WITH(monodromy_intermittent(other, lcc(base, kPPlus, kDPlus, 0.1, 0.1)), Catch::Contains("the grid is along phase 0.25"));
 }
+
+TEST_CASE("the intermittent monodromy: the block steps keep the dense route's numbers, the shared products the block steps'",
+          "[intermittent]") {
+  const test::DefaultGait& g = test::default_gait();
+  const TrackingLaw base = low_gains(g);
+  const double T = g.cycle.period;
+  const VariationalGrid grid = variational_grid(g.model, g.cycle, 0.0);
+  // Cells of bench/bench_intermittent.py's figure-10 grid (phi_on = 0.003 + i/20, w from 0.01 T
+  // to 0.15 T in 20), spanning short and long windows, both stance legs, a window across the
+  // period's end; max |multiplier| of the dense 18 x 18 trapezoid this replaced (commit
+  // ed9975f), printed to 17 digits.
+  struct Cell {
+    double phi_on, w, smc_onset, lcc, smc_phase;
+  };
+  const Cell cells[] = {{0.003, 0.15 * T, 4.963999138445094, 0.7765712360936111, 0.38466913315469625},
+                        {0.15300000000000002, 0.01 * T + 5 * 0.14 * T / 19, 4.704213825576019, 4.833532902318783, 4.755034579276791},
+                        {0.503, 0.01 * T + 12 * 0.14 * T / 19, 4.991867964410195, 0.6956390993394977, 0.5777707956275655},
+                        {0.8530000000000001, 0.01 * T, 6.0867268516911635, 6.0708980797467165, 6.088204370264777}};
+  const SharedSteps shared_smc(grid, base);
+  const IntermittentLaw lcc_like = lcc(base, kPPlus, kDPlus, 0.003, 0.1);
+  const SharedSteps shared_lcc(grid, base, &lcc_like);
+  double worst_old = 0.0, worst_shared = 0.0;
+  for (const Cell& c : cells) {
+    const IntermittentLaw laws[] = {smc(g.model, base, kPPlus, kDPlus, c.phi_on, c.w),
+                                    lcc(base, kPPlus, kDPlus, c.phi_on, c.w),
+                                    smc(g.model, base, kPPlus, kDPlus, c.phi_on, c.w, IntermittentBasis::kPhase)};
+    const double old[] = {c.smc_onset, c.lcc, c.smc_phase};
+    for (int k = 0; k < 3; ++k) {
+      const Mat18 Phi = monodromy_intermittent(grid, laws[k]);
+      const double m = analyze_monodromy(Phi).max_multiplier;
+      INFO("phi_on " << c.phi_on << ", w " << c.w << ", law " << k << ": " << m << " vs the dense route's " << old[k]);
+      // Only the association of the products changed: round-off, amplified by the unstable
+      // mode's growth over the period (|lambda| up to 6).
+      CHECK(std::abs(m - old[k]) < 1e-9 * old[k]);
+      worst_old = std::max(worst_old, std::abs(m - old[k]) / old[k]);
+      const Mat18 S = (k == 1 ? shared_lcc : shared_smc).monodromy(laws[k]);
+      const double d = (S - Phi).cwiseAbs().maxCoeff() / Phi.cwiseAbs().maxCoeff();
+      CHECK(d < 5e-11);  // measured 9e-12
+      worst_shared = std::max(worst_shared, d);
+    }
+  }
+  WARN("max |multiplier|: largest relative change from the dense route " << worst_old
+       << "; shared products vs block steps, max relative entry difference " << worst_shared);
+  // The map is the cells' values: SMC and LCC on a 3 x 2 grid, against each cell's own route.
+  const std::vector<double> phi = {0.003, 0.4, 0.98}, w = {0.02, 0.12};
+  for (IntermittentTarget target : {IntermittentTarget::kStableManifold, IntermittentTarget::kLimitCycle}) {
+    const std::vector<double> map = intermittent_window_map(g.model, grid, base, target, kPPlus, kDPlus, phi, w);
+    REQUIRE(map.size() == 6);
+    for (std::size_t i = 0; i < phi.size(); ++i) {
+      for (std::size_t j = 0; j < w.size(); ++j) {
+        const IntermittentLaw law = target == IntermittentTarget::kLimitCycle ? lcc(base, kPPlus, kDPlus, phi[i], w[j])
+                                                                              : smc(g.model, base, kPPlus, kDPlus, phi[i], w[j]);
+        const double m = analyze_monodromy(monodromy_intermittent(grid, law)).max_multiplier;
+        CHECK(map[i * w.size() + j] == Approx(m).epsilon(1e-10));
+      }
+    }
+  }
+  // Bad input: the cells' own checks; a law about other gains is refused by the shared products.
+  CHECK_THROWS_WITH(intermittent_window_map(g.model, grid, base, IntermittentTarget::kLimitCycle, kPPlus, kDPlus, {0.1}, {0.6 * T}),
+                    Catch::Contains("w must lie in (0, T/2)"));
+  CHECK_THROWS_WITH(intermittent_window_map(g.model, grid, base, IntermittentTarget::kLimitCycle, kPPlus, kDPlus, {}, {0.1}),
+                    Catch::Contains("must not be empty"));
+  const TrackingLaw other(g.model, g.cycle, {210, 200, 200}, {10, 10, 10});
+  CHECK_THROWS_WITH(shared_smc.monodromy(lcc(other, kPPlus, kDPlus, 0.1, 0.1)), Catch::Contains("base gains or phase"));
+  ProjectorCache cache(g.model, other);
+  CHECK_THROWS_WITH(smc(g.model, base, kPPlus, kDPlus, 0.1, 0.1, IntermittentBasis::kOnset, 1, kVariationalGridSteps, &cache),
+                    Catch::Contains("projector cache is for another"));
+}

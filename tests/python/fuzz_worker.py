@@ -446,6 +446,11 @@ def intermittent_entries():
         "flexgait.intermittent.linear_monodromy": Entry(fn(it.linear_monodromy), {
             "model": M, "cycle": CYC, "law": Arg("obj", lambda f: f.lcc, names=("law",)), "method": Arg("str", "fast"),
             "grid": Arg("obj", None, names=("grid",))}, examples=4),
+        "flexgait.intermittent.linear_window_map": Entry(fn(it.linear_window_map), {
+            "model": M, "cycle": CYC, "P": Arg("gains", 200.0), "D": DGAINS, "phi_on": Arg("seq", [0.003, 0.5]),
+            "w": Arg("seq", [0.1]), "controller": Arg("str", "SMC", names=("controller",)), "P_plus": GAINS,
+            "D_plus": DGAINS, "basis": Arg("str", "onset"), "phi0": PHI0, "grid": Arg("obj", None, names=("grid",)),
+            "sub_windows": Arg("int", 2), "steps": Arg("int", 20), "workers": Arg("int", 1)}, examples=3),
         "flexgait.intermittent.IntermittentRun": Exempt("a plain record of run's results"),
         "flexgait.intermittent.run": Entry(fn(it.run), {
             "model": M, "cycle": CYC, "law": Arg("obj", lambda f: f.lcc, names=("law",)), "cycles": Arg("int", 1),

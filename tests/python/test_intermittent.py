@@ -102,3 +102,25 @@ def test_window_map_small(model, cycle):
     made = it.WindowMap(np.array([0.0, 0.5]), np.array([0.02, 0.04, 0.08]),
                         ratio={"SMC": np.array([[0.1, 0.5, 1.0], [0.2, 1.0, 1.0]])})
     assert made.min_stabilizing_w("SMC") == 0.04
+
+
+def test_linear_window_map_is_each_cells_linear_monodromy(model, cycle):
+    # The map shares projectors and step products across cells; each value must be the cell's
+    # own linear_monodromy to round-off (measured 1e-12; the unstable mode amplifies it).
+    grid = fg._core.variational_grid(model, cycle, 0.0, floquet.VARIATIONAL_GRID_STEPS)
+    cases = (("SMC", "onset", [0.003, 0.503, 0.95], [0.03, 0.1]), ("LCC", "onset", [0.003, 0.503, 0.95], [0.03, 0.1]),
+             ("SMC", "phase", [0.003], [0.1]))
+    for name, basis, phi, w in cases:
+        m = it.linear_window_map(model, cycle, P_LOW, 10.0, phi, w, name, basis=basis, grid=grid)
+        assert m.shape == (len(phi), len(w))
+        for i, p in enumerate(phi):
+            for j, ww in enumerate(w):
+                law = _paper(model, cycle, name if name == "LCC" else f"SMC-{basis}", phi_on=p, w=ww)
+                one = it.linear_monodromy(model, cycle, law, grid=grid).max_multiplier
+                assert m[i, j] == pytest.approx(one, rel=1e-10), (name, basis, p, ww)
+    # The paper's cell keeps the value the dense route gave (test above: 0.708, 0.615).
+    assert m[0, 0] == pytest.approx(0.615, abs=2e-3)
+    with pytest.raises(ValueError, match="controller must be 'SMC' or 'LCC'"):
+        it.linear_window_map(model, cycle, P_LOW, phi_on=[0.0], w=[0.1], controller="PID")
+    with pytest.raises(ValueError, match=r"w must lie in \(0, T/2\)"):
+        it.linear_window_map(model, cycle, P_LOW, phi_on=[0.0], w=[cycle.period], controller="LCC", grid=grid)

@@ -42,4 +42,13 @@ std::vector<double> max_multiplier_map(const VariationalGrid& grid, const std::v
                                        const std::vector<double>& Ph, double D = kPaperD, int threads = 0,
                                        const std::function<bool()>& interrupt = {}, bool* interrupted = nullptr);
 
+namespace detail {
+// The maps' worker pool: cell(i) for every i in [0, n) on `threads` threads (0: all cores; < 0:
+// std::invalid_argument), handed out in order. The first exception of any worker stops the
+// others and reaches the caller. `interrupt` is asked before each cell on the calling thread;
+// when it returns true no further cell starts and the result is true (the finished cells stay).
+bool parallel_cells(std::size_t n, int threads, const std::function<bool()>& interrupt,
+                    const std::function<void(std::size_t)>& cell);
+}  // namespace detail
+
 }  // namespace flexgait

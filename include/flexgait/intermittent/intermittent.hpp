@@ -12,6 +12,11 @@
 #include "flexgait/floquet/affine.hpp"
 
 #include <cmath>
+#include <functional>
+#include <future>
+#include <map>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -103,20 +108,99 @@ struct IntermittentLaw {
 Mat18 unstable_projector(const Model& model, const TrackingLaw& base, double phase, int steps, int* n_unstable = nullptr,
                          double* max_multiplier = nullptr);
 
+// unstable_projector memoised by phase, for one model, base law (its gains and phi0) and step
+// count: SMC laws whose windows share phases share their projectors. Figure 10's onset basis
+// depends on phi_on (and the gains), not on w, so a 20 x 20 grid needs 20 projectors, not 800.
+// Thread-safe; a phase asked for by two threads at once is computed once (the second waits).
+class ProjectorCache {
+ public:
+  struct Entry {
+    Mat18 projector;
+    int n_unstable = 0;
+    double max_multiplier = 0.0;
+  };
+  ProjectorCache(const Model& model, const TrackingLaw& base, int steps = kVariationalGridSteps);
+  // unstable_projector(model, base, phase, steps), computed on the first request for `phase`.
+  Entry get(double phase);
+  // Whether this cache holds projectors of `base`'s continuous-PD cycle on `model` with `steps`.
+  bool serves(const Model& model, const TrackingLaw& base, int steps) const;
+
+ private:
+  const Model* model_;
+  TrackingLaw base_;
+  int steps_;
+  std::mutex mutex_;
+  std::map<double, std::shared_future<Entry>> entries_;
+};
+
 // The two controllers. Gains P+, D+ as 9-vector diagonals (zero on the HAT rows), phi_on in
 // [0, 1), 0 < w < T/2. SMC computes its projectors here (sub_windows pieces per window for
-// kPhase, 1 for kOnset) and refuses a cycle with no unstable mode at any of their phases.
+// kPhase, 1 for kOnset), or takes them from `cache` (which must serve model, base and steps),
+// and refuses a cycle with no unstable mode at any of their phases.
 IntermittentLaw smc(const Model& model, const TrackingLaw& base, const Vec9& P_plus, const Vec9& D_plus, double phi_on, double w,
                     IntermittentBasis basis = IntermittentBasis::kOnset, int sub_windows = 8,
-                    int steps = kVariationalGridSteps);
+                    int steps = kVariationalGridSteps, ProjectorCache* cache = nullptr);
 IntermittentLaw lcc(const TrackingLaw& base, const Vec9& P_plus, const Vec9& D_plus, double phi_on, double w);
 
 // The monodromy of the intermittently controlled cycle, linearised about x_r (beyond the
 // paper, which judged SMC and LCC by simulation only): along x_r, D(t) = D0 - [[0, 0], [J^-1 P,
 // J^-1 D]] and, in the windows, also - [[0, 0], [J^-1 K+ M(t)]] (M = Pi_u for SMC, I for LCC).
-// The fast path's trapezoidal rule with Richardson extrapolation, each grid interval split at
+// The fast path's block trapezoid with Richardson extrapolation, each grid interval split at
 // the switching times (D0 and J^-1 linear between grid points there). The grid must be along
 // the law's own phase (grid.phi0 == law.base.phi0).
 Mat18 monodromy_intermittent(const VariationalGrid& grid, const IntermittentLaw& law);
+
+// What the intermittent monodromies of many laws on one grid have in common (figure 10's
+// prediction: one base law, many phi_on and w): outside the windows every such law steps with
+// the base gains, and an LCC window with the gains P + P+, D + D+, whatever phi_on and w are.
+// So the trapezoid's step matrices on the clean grid intervals (no switch inside) of both
+// passes are formed once, in segment trees: the product over any run of them costs
+// O(log steps) 18 x 18 products, and a cell costs its SMC window steps, its cut intervals and
+// a few products instead of a period of steps. Same result as monodromy_intermittent up to
+// the products' association (round-off).
+namespace detail {
+// The trapezoid's step matrices M(k) on the clean intervals k of both passes (pass 0: every
+// grid point, pass 1: every other) under one pair of gains, with their products in a segment
+// tree: node[p][size[p] + k] = M(k) (identity past the last interval) and node[p][i] =
+// node[p][2i + 1] node[p][2i], so a run of intervals is O(log steps) of these nodes.
+struct StepTree {
+  Vec9 P = Vec9::Zero(), D = Vec9::Zero();
+  int size[2] = {0, 0};
+  std::vector<Mat18> node[2];
+};
+}  // namespace detail
+
+class SharedSteps {
+ public:
+  // `lcc_window` (may be null): also the window products of LCC laws with its P+, D+.
+  SharedSteps(const VariationalGrid& grid, const TrackingLaw& base, const IntermittentLaw* lcc_window = nullptr);
+  // The law's monodromy_intermittent, with the shared products where they apply (the law's
+  // base gains, phase and period must be this one's: std::invalid_argument otherwise).
+  Mat18 monodromy(const IntermittentLaw& law) const;
+  // The tree serving window state `state` of `law` (-1: outside the windows; else the piece
+  // index h * sub_windows + j), or null where the law's steps there are its own (SMC windows).
+  const detail::StepTree* tree_for(const IntermittentLaw& law, int state) const;
+
+ private:
+  const VariationalGrid* grid_;
+  double phi0_;
+  detail::StepTree off_, on_;
+  bool has_on_ = false;
+};
+
+// Figure 10's linear prediction: the largest multiplier modulus (unit one aside) of the
+// linearised controlled cycle for each (phi_on[i], w[j]), out[i * w.size() + j], of the SMC
+// (with `basis`, `sub_windows`, projectors on `steps` grid steps) or LCC laws with gains
+// P+, D+ about `base`, on `grid` (along base.phi0). Shares what the cells have in common: the
+// projectors by phase (ProjectorCache) and the off-window (and LCC window) step products
+// (SharedSteps); each value equals analyze_monodromy(monodromy_intermittent(grid, law)) to
+// round-off. Runs on `threads` threads (0: all cores); `interrupt` and *interrupted as for
+// max_multiplier_map (cells not computed are NaN). Bad settings throw as smc()/lcc() do.
+std::vector<double> intermittent_window_map(const Model& model, const VariationalGrid& grid, const TrackingLaw& base,
+                                            IntermittentTarget target, const Vec9& P_plus, const Vec9& D_plus,
+                                            const std::vector<double>& phi_on, const std::vector<double>& w,
+                                            IntermittentBasis basis = IntermittentBasis::kOnset, int sub_windows = 8,
+                                            int steps = kVariationalGridSteps, int threads = 0,
+                                            const std::function<bool()>& interrupt = {}, bool* interrupted = nullptr);
 
 }  // namespace flexgait
