@@ -11,7 +11,8 @@
    projectors and step products), beside the cell-by-cell route (an SMC/LCC law and
    linear_monodromy per cell) timed on every 20th cell and extrapolated, and their agreement;
 3. one 100-cycle SMC run (phase basis, walks all cycles) with CVODE and with Euler dt = 1e-5,
-   side by side (medians of --repeat; Euler's is extrapolated from 10 cycles).
+   side by side (medians of --repeat; Euler's is extrapolated from 10 cycles), with the base
+   law as SMC() builds it and on the feed-forward table, and figure 10 projected at that cost.
 """
 
 from __future__ import annotations
@@ -89,18 +90,25 @@ def main(argv=None) -> int:
     print(f"   cell by cell (law + linear_monodromy, one thread): {cell_route:.1f} s EXTRAPOLATED from {len(sample)} cells "
           f"per controller; max relative difference of max |multiplier| to the map {worst:.1e}")
 
-    law = it.SMC(model, cycle, P, 10.0, 500.0, 10.0, 0.003, 0.10, basis="phase")
     x0 = cycle.state(0.0)
     x0[0] += 0.001
-    cv, eu = [], []
-    for _ in range(a.repeat):
-        r = fg.simulate(model, x0, (0.0, a.cycles * T), law, "cvode", sample_dt=0)
-        cv.append(r.wall_time)
-        r = fg.simulate(model, x0, (0.0, 10 * T), law, "euler", sample_dt=0, dt=1e-5)
-        eu.append(r.wall_time * a.cycles / 10)
-    print(f"3. one {a.cycles}-cycle SMC run (phase basis, walks): CVODE median {statistics.median(cv):.2f} s, "
-          f"Euler dt = 1e-5 median {statistics.median(eu):.1f} s (extrapolated from 10 cycles); "
-          f"ratio {statistics.median(eu) / statistics.median(cv):.0f}x")
+    # The base law as SMC() builds it (time-only part evaluated directly), and the same law on
+    # the cycle's feed-forward table (TrackingLaw table=True): what the runs could gain from it.
+    for label, base in (("direct", gait.TrackingLaw(model, cycle, P, 10.0)),
+                        ("table=True", gait.TrackingLaw(model, cycle, P, 10.0, 0.0, table=True))):
+        law = it.IntermittentLaw(model, base, "stable_manifold", 500.0, 10.0, 0.003, 0.10, "phase")
+        cv, eu, steps = [], [], 0
+        for _ in range(a.repeat):
+            r = fg.simulate(model, x0, (0.0, a.cycles * T), law, "cvode", sample_dt=0)
+            cv.append(r.wall_time)
+            steps = r.n_steps / a.cycles
+            r = fg.simulate(model, x0, (0.0, 10 * T), law, "euler", sample_dt=0, dt=1e-5)
+            eu.append(r.wall_time * a.cycles / 10)
+        c, e = statistics.median(cv), statistics.median(eu)
+        print(f"3. one {a.cycles}-cycle SMC run (phase basis, walks; base law {label}): CVODE median {c:.2f} s "
+              f"({steps:.0f} steps per cycle), Euler dt = 1e-5 median {e:.1f} s (extrapolated from 10 cycles); "
+              f"ratio {e / c:.0f}x; figure 10 at this cost per cell (800 cells, {a.workers} workers, every cell "
+              f"walking all cycles: an upper bound) CVODE {800 * c / a.workers:.0f} s, Euler {800 * e / a.workers:.0f} s")
     return 0
 
 

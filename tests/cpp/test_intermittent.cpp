@@ -186,7 +186,7 @@ TEST_CASE("the intermittent monodromy: the block steps keep the dense route's nu
   const VariationalGrid grid = variational_grid(g.model, g.cycle, 0.0);
   // Cells of bench/bench_intermittent.py's figure-10 grid (phi_on = 0.003 + i/20, w from 0.01 T
   // to 0.15 T in 20), spanning short and long windows, both stance legs, a window across the
-  // period's end; max |multiplier| of the dense 18 x 18 trapezoid this replaced (commit
+  // period's end (the last); max |multiplier| of the dense 18 x 18 trapezoid this replaced (commit
   // ed9975f), printed to 17 digits.
   struct Cell {
     double phi_on, w, smc_onset, lcc, smc_phase;
@@ -194,7 +194,8 @@ TEST_CASE("the intermittent monodromy: the block steps keep the dense route's nu
   const Cell cells[] = {{0.003, 0.15 * T, 4.963999138445094, 0.7765712360936111, 0.38466913315469625},
                         {0.15300000000000002, 0.01 * T + 5 * 0.14 * T / 19, 4.704213825576019, 4.833532902318783, 4.755034579276791},
                         {0.503, 0.01 * T + 12 * 0.14 * T / 19, 4.991867964410195, 0.6956390993394977, 0.5777707956275655},
-                        {0.8530000000000001, 0.01 * T, 6.0867268516911635, 6.0708980797467165, 6.088204370264777}};
+                        {0.8530000000000001, 0.01 * T, 6.0867268516911635, 6.0708980797467165, 6.088204370264777},
+                        {0.9530000000000001, 0.15 * T, 4.792239938607528, 0.6760773546910912, 0.4490172168477293}};
   const SharedSteps shared_smc(grid, base);
   const IntermittentLaw lcc_like = lcc(base, kPPlus, kDPlus, 0.003, 0.1);
   const SharedSteps shared_lcc(grid, base, &lcc_like);
