@@ -242,6 +242,18 @@ TEST_CASE("the intermittent monodromy: the block steps keep the dense route's nu
                     Catch::Contains("must not be empty"));
   const TrackingLaw other(g.model, g.cycle, {210, 200, 200}, {10, 10, 10});
   CHECK_THROWS_WITH(shared_smc.monodromy(lcc(other, kPPlus, kDPlus, 0.1, 0.1)), Catch::Contains("base gains or phase"));
+  // The cache hands out unstable_projector's own matrices: a law built from it is the law.
+  ProjectorCache shared_bases(g.model, base);
+  const IntermittentLaw cached = smc(g.model, base, kPPlus, kDPlus, 0.2, 0.05, IntermittentBasis::kOnset, 1,
+                                     kVariationalGridSteps, &shared_bases),
+                        again = smc(g.model, base, kPPlus, kDPlus, 0.2, 0.12, IntermittentBasis::kOnset, 1,
+                                    kVariationalGridSteps, &shared_bases),
+                        own = smc(g.model, base, kPPlus, kDPlus, 0.2, 0.05);
+  for (int h = 0; h < 2; ++h) {
+    CHECK((cached.projector[h] - own.projector[h]).cwiseAbs().maxCoeff() == 0.0);
+    CHECK((again.projector[h] - own.projector[h]).cwiseAbs().maxCoeff() == 0.0);
+    CHECK(cached.max_multiplier[h] == own.max_multiplier[h]);
+  }
   ProjectorCache cache(g.model, other);
   CHECK_THROWS_WITH(smc(g.model, base, kPPlus, kDPlus, 0.1, 0.1, IntermittentBasis::kOnset, 1, kVariationalGridSteps, &cache),
                     Catch::Contains("projector cache is for another"));

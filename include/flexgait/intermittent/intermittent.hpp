@@ -172,7 +172,8 @@ struct StepTree {
 
 class SharedSteps {
  public:
-  // `lcc_window` (may be null): also the window products of LCC laws with its P+, D+.
+  // `lcc_window` (may be null): also the window products of LCC laws with its P+, D+. Keeps a
+  // pointer to `grid`, which must outlive it. About 16 MB per tree on the default 2000 steps.
   SharedSteps(const VariationalGrid& grid, const TrackingLaw& base, const IntermittentLaw* lcc_window = nullptr);
   // The law's monodromy_intermittent, with the shared products where they apply (the law's
   // base gains, phase and period must be this one's: std::invalid_argument otherwise).
