@@ -165,7 +165,6 @@ IntermittentLaw lcc(const TrackingLaw& base, const Vec9& P_plus, const Vec9& D_p
 
 }  // namespace flexgait
 
-
 namespace flexgait {
 
 namespace {
