@@ -6,9 +6,13 @@
    through flexgait.intermittent.window_map's threads; target <= 10 min on 2 cores. ``--cells N``
    runs N cells per controller spread over the grid (every k-th cell) and extrapolates to 400,
    labelled as such;
-2. the linear prediction of the same 800 cells (target <= 10 s);
+2. the linear prediction of the same 800 cells (target <= 10 s): flexgait.intermittent.
+   linear_window_map, the route window_map takes (all cells of a controller at once, sharing
+   projectors and step products), beside the cell-by-cell route (an SMC/LCC law and
+   linear_monodromy per cell) timed on every 20th cell and extrapolated, and their agreement;
 3. one 100-cycle SMC run (phase basis, walks all cycles) with CVODE and with Euler dt = 1e-5,
-   side by side (medians of --repeat; Euler's is extrapolated from 10 cycles).
+   side by side (medians of --repeat; Euler's is extrapolated from 10 cycles), with the base
+   law as SMC() builds it and on the feed-forward table, and figure 10 projected at that cost.
 """
 
 from __future__ import annotations
@@ -64,30 +68,47 @@ def main(argv=None) -> int:
           f"target <= {TARGET_MAP_S:.0f} s: {'met' if full <= TARGET_MAP_S else 'NOT met'}")
 
     grid = fg._core.variational_grid(model, cycle, 0.0, it.VARIATIONAL_GRID_STEPS)
-    times = []
+    times, maps = [], {}
     for _ in range(a.repeat):
         t1 = time.perf_counter()
-        laws = [it.SMC(model, cycle, P, 10.0, 500.0, 10.0, p, ww) for p, ww in cells]
-        laws += [it.LCC(model, cycle, P, 10.0, 500.0, 10.0, p, ww) for p, ww in cells]
-        for law in laws:
-            it.linear_monodromy(model, cycle, law, grid=grid)
+        for name in ("SMC", "LCC"):
+            maps[name] = it.linear_window_map(model, cycle, P, 10.0, phi, w, name, 500.0, 10.0, grid=grid,
+                                              workers=a.workers)
         times.append(time.perf_counter() - t1)
     med = statistics.median(times)
-    print(f"2. linear prediction of the 800 cells (laws built + fast monodromy; grid built once): median {med:.1f} s "
-          f"of {a.repeat}; target <= {TARGET_PREDICTION_S:.0f} s: {'met' if med <= TARGET_PREDICTION_S else 'NOT met'}")
+    print(f"2. linear prediction of the 800 cells (linear_window_map, grid built once, {a.workers} workers): median "
+          f"{med:.2f} s of {a.repeat}; target <= {TARGET_PREDICTION_S:.0f} s: "
+          f"{'met' if med <= TARGET_PREDICTION_S else 'NOT met'}")
+    t1, worst = time.perf_counter(), 0.0
+    sample = range(0, len(cells), 20)
+    for name in ("SMC", "LCC"):
+        for i in sample:
+            (p, ww), make = cells[i], (it.SMC if name == "SMC" else it.LCC)
+            m = it.linear_monodromy(model, cycle, make(model, cycle, P, 10.0, 500.0, 10.0, p, ww), grid=grid).max_multiplier
+            worst = max(worst, abs(maps[name].flat[i] - m) / m)
+    cell_route = (time.perf_counter() - t1) * len(cells) / len(sample)
+    print(f"   cell by cell (law + linear_monodromy, one thread): {cell_route:.1f} s EXTRAPOLATED from {len(sample)} cells "
+          f"per controller; max relative difference of max |multiplier| to the map {worst:.1e}")
 
-    law = it.SMC(model, cycle, P, 10.0, 500.0, 10.0, 0.003, 0.10, basis="phase")
     x0 = cycle.state(0.0)
     x0[0] += 0.001
-    cv, eu = [], []
-    for _ in range(a.repeat):
-        r = fg.simulate(model, x0, (0.0, a.cycles * T), law, "cvode", sample_dt=0)
-        cv.append(r.wall_time)
-        r = fg.simulate(model, x0, (0.0, 10 * T), law, "euler", sample_dt=0, dt=1e-5)
-        eu.append(r.wall_time * a.cycles / 10)
-    print(f"3. one {a.cycles}-cycle SMC run (phase basis, walks): CVODE median {statistics.median(cv):.2f} s, "
-          f"Euler dt = 1e-5 median {statistics.median(eu):.1f} s (extrapolated from 10 cycles); "
-          f"ratio {statistics.median(eu) / statistics.median(cv):.0f}x")
+    # The base law as SMC() builds it (time-only part evaluated directly), and the same law on
+    # the cycle's feed-forward table (TrackingLaw table=True): what the runs could gain from it.
+    for label, base in (("direct", gait.TrackingLaw(model, cycle, P, 10.0)),
+                        ("table=True", gait.TrackingLaw(model, cycle, P, 10.0, 0.0, table=True))):
+        law = it.IntermittentLaw(model, base, "stable_manifold", 500.0, 10.0, 0.003, 0.10, "phase")
+        cv, eu, steps = [], [], 0
+        for _ in range(a.repeat):
+            r = fg.simulate(model, x0, (0.0, a.cycles * T), law, "cvode", sample_dt=0)
+            cv.append(r.wall_time)
+            steps = r.n_steps / a.cycles
+            r = fg.simulate(model, x0, (0.0, 10 * T), law, "euler", sample_dt=0, dt=1e-5)
+            eu.append(r.wall_time * a.cycles / 10)
+        c, e = statistics.median(cv), statistics.median(eu)
+        print(f"3. one {a.cycles}-cycle SMC run (phase basis, walks; base law {label}): CVODE median {c:.2f} s "
+              f"({steps:.0f} steps per cycle), Euler dt = 1e-5 median {e:.1f} s (extrapolated from 10 cycles); "
+              f"ratio {e / c:.0f}x; figure 10 at this cost per cell (800 cells, {a.workers} workers, every cell "
+              f"walking all cycles: an upper bound) CVODE {800 * c / a.workers:.0f} s, Euler {800 * e / a.workers:.0f} s")
     return 0
 
 

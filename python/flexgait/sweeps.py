@@ -279,14 +279,18 @@ def stability_map_cell(spec: dict, Pa: float, Pk, Ph, D: float) -> dict:
 
 def window_cell(spec: dict, controller: str, P, D: float, phi_on: float, w, settings: dict, cycles: int,
                 method: str) -> dict:
-    """One phi_on row of figure 10 for one controller: N_fall / cycles, linear prediction, dist
-    for each w (flexgait.intermittent.window_run)."""
-    from .intermittent import window_run
+    """One phi_on row of figure 10 for one controller: N_fall / cycles and dist of each w
+    (flexgait.intermittent.window_run) and the linear prediction of the row
+    (flexgait.intermittent.linear_window_map, one thread)."""
+    from .intermittent import linear_window_map, window_run
 
     ctx = context(spec)
-    rows = [window_run(ctx.model, ctx.cycle, ctx.grid, controller, P, D, settings["P_plus"], settings["D_plus"],
-                       phi_on, ww, cycles, method) for ww in w]
-    return {k: np.array([r[i] for r in rows]) for i, k in enumerate(("ratio", "predicted", "dist"))}
+    kind, _, basis = controller.partition("-")
+    predicted = linear_window_map(ctx.model, ctx.cycle, P, D, [phi_on], w, kind, settings["P_plus"],
+                                  settings["D_plus"], basis or "onset", grid=ctx.grid, workers=1)[0]
+    rows = [window_run(ctx.model, ctx.cycle, controller, P, D, settings["P_plus"], settings["D_plus"], phi_on, ww,
+                       cycles, method) for ww in w]
+    return {"ratio": np.array([r[0] for r in rows]), "predicted": predicted, "dist": np.array([r[1] for r in rows])}
 
 
 def gain_cell(spec: dict, controller: str, gains, D: float, settings: dict, cycles: int, method: str,

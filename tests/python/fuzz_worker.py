@@ -457,6 +457,11 @@ def intermittent_entries():
         "flexgait.intermittent.linear_monodromy": Entry(fn(it.linear_monodromy), {
             "model": M, "cycle": CYC, "law": Arg("obj", lambda f: f.lcc, names=("law",)), "method": Arg("str", "fast"),
             "grid": Arg("obj", None, names=("grid",))}, examples=4),
+        "flexgait.intermittent.linear_window_map": Entry(fn(it.linear_window_map), {
+            "model": M, "cycle": CYC, "P": Arg("gains", 200.0), "D": DGAINS, "phi_on": Arg("seq", [0.003, 0.5]),
+            "w": Arg("seq", [0.1]), "controller": Arg("str", "SMC", names=("controller",)), "P_plus": GAINS,
+            "D_plus": DGAINS, "basis": Arg("str", "onset"), "phi0": PHI0, "grid": Arg("obj", None, names=("grid",)),
+            "sub_windows": Arg("int", 2), "steps": Arg("int", 20), "workers": Arg("int", 1)}, examples=3),
         "flexgait.intermittent.IntermittentRun": Exempt("a plain record of run's results"),
         "flexgait.intermittent.run": Entry(fn(it.run), {
             "model": M, "cycle": CYC, "law": Arg("obj", lambda f: f.lcc, names=("law",)), "cycles": Arg("int", 1),
@@ -474,7 +479,7 @@ def intermittent_entries():
         "flexgait.intermittent.WindowMap.min_stabilizing_w": Entry(method(lambda f: f.wmap, "min_stabilizing_w"), {
             "controller": Arg("str", "LCC", names=("controller", "LCC", "SMC"))}),
         "flexgait.intermittent.window_run": Entry(fn(it.window_run), {
-            "model": M, "cycle": CYC, "grid": Arg("obj", lambda f: f.grid, names=("grid",)),
+            "model": M, "cycle": CYC,
             "controller": Arg("str", "LCC", names=("controller", "LCC", "SMC")), "P": Arg("gains", 200.0), "D": DGAINS,
             "P_plus": GAINS, "D_plus": DGAINS, "phi_on": Arg("num", 0.003), "w": Arg("num", 0.1),
             "cycles": Arg("int", 1), "method": Arg("str", "cvode")}, examples=2, legit_runtime=True),
