@@ -7,8 +7,9 @@
 
     python3 bench/bench_cli.py [--repeat 3] [--points 16] [--skip-reproduce]
 
-Medians over --repeat runs; each command run includes its process start, the constraint orbit
-and, per worker, the variational grid — what a user waits for.
+Medians over --repeat runs; each command run includes its process start, the constraint orbit,
+the workers' start and the result file (figures off: drawing is not the framework) — what a user
+waits for; the library call includes its orbit.
 """
 
 from __future__ import annotations
@@ -62,7 +63,7 @@ def main(argv=None) -> int:
                                  ("command, 2-worker LocalCluster", ["--dask", "local", "--workers", "2"])):
                 out = f"{tmp}/{k}-{len(extra)}"
                 rows[label].append(_command(["stability-map", "--set", f"stability_map.points={n}", "--out", out,
-                                             "--quiet", *extra]))
+                                             "--set", "output.figures=false", "--quiet", *extra]))
     lib = statistics.median(rows["library (2 threads)"])
     print(f"{n}^3 stability map of the default gait, medians of {a.repeat} (orbit and grid included):")
     for label, times in rows.items():

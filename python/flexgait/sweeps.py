@@ -26,7 +26,8 @@ from types import SimpleNamespace
 
 import numpy as np
 
-__all__ = ["Executor", "CellStore", "run_cells", "SweepInterrupted", "SweepFailed", "context", "stability_map_cell",
+__all__ = ["Executor", "CellStore", "run_cells", "SweepInterrupted", "SweepFailed", "context", "with_context",
+           "install_context", "stability_map_cell",
            "window_cell", "gain_cell"]
 
 
@@ -44,10 +45,12 @@ class SweepFailed(RuntimeError):
 
 # --- the executor -------------------------------------------------------------------------------
 
-def _ignore_sigint():
+def _worker_start(preload):
     # Ctrl-C is the driver's: it stops the sweep and keeps the cells; a worker that caught it
     # would die mid-cell and break the pool with a traceback per process.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    if preload is not None:
+        preload[0](*preload[1])
 
 
 class _Inline:
@@ -72,15 +75,19 @@ class Executor:
 
     - ``workers`` local processes (0: every core; 1: this process alone);
     - ``scheduler="tcp://host:8786"``: the Dask distributed cluster at that address;
-    - ``dask="local"``: a Dask LocalCluster of ``workers`` single-threaded processes."""
+    - ``dask="local"``: a Dask LocalCluster of ``workers`` single-threaded processes.
 
-    def __init__(self, workers: int = 0, scheduler: str = "", dask: str = ""):
+    ``preload``: (fn, args) each worker runs before its first cell (with_context: the driver's
+    model and x_r, so that workers need not find the orbit again)."""
+
+    def __init__(self, workers: int = 0, scheduler: str = "", dask: str = "", preload=None):
         if not (isinstance(workers, int) and not isinstance(workers, bool) and workers >= 0):
             raise ValueError(f"workers must be an integer >= 0, got {workers!r}")
         if dask not in ("", "local"):
             raise ValueError(f"dask must be '' or 'local', got {dask!r}")
         self.workers = workers or os.cpu_count() or 1
         self.scheduler, self.dask = scheduler, dask
+        self.preload = preload  # (fn, args) run once in each worker before its first cell
         self._client = self._cluster = self._pool = None
 
     @property
@@ -106,6 +113,8 @@ class Executor:
                 self._cluster = LocalCluster(n_workers=self.workers, threads_per_worker=1, processes=True,
                                              dashboard_address=None, silence_logs=40)
                 self._client = Client(self._cluster)
+            if self.preload is not None:
+                self._client.run(self.preload[0], *self.preload[1])  # the workers there now; later ones build it
             self._pool = self._client.get_executor()
         elif self.workers == 1:
             self._pool = _Inline()
@@ -115,7 +124,7 @@ class Executor:
 
             # spawn: the parent may run threads (the core's parallel maps), which fork does not copy safely
             self._pool = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"),
-                                             initializer=_ignore_sigint)
+                                             initializer=_worker_start, initargs=(self.preload,))
         return self._pool
 
     def terminate(self):
@@ -265,6 +274,30 @@ def context(spec: dict):
         _CONTEXTS.clear()  # one study per worker at a time: keep memory flat
         _CONTEXTS[key] = SimpleNamespace(model=model, reference=ref, orbit=orbit, cycle=cycle, grid=grid)
     return _CONTEXTS[key]
+
+
+def install_context(spec: dict, payload: bytes) -> None:
+    """Makes the pickled (model, reference, x_r) of ``spec`` this process's context (its
+    variational grid built here): what with_context sends to every worker."""
+    import pickle
+
+    from . import _core
+
+    model, ref, cycle = pickle.loads(payload)
+    grid = _core.variational_grid(model, cycle, float(spec.get("phi0", 0.0)),
+                                  int(spec.get("steps", _core.VARIATIONAL_GRID_STEPS)))
+    _CONTEXTS.clear()
+    _CONTEXTS[json.dumps(spec, sort_keys=True)] = SimpleNamespace(model=model, reference=ref, orbit=None, cycle=cycle,
+                                                                  grid=grid)
+
+
+def with_context(spec: dict):
+    """The ``preload`` of an Executor whose cells use context(spec): built once here, sent to
+    each worker pickled (about 0.5 MB) instead of every worker finding the orbit again."""
+    import pickle
+
+    ctx = context(spec)
+    return install_context, (spec, pickle.dumps((ctx.model, ctx.reference, ctx.cycle)))
 
 
 def stability_map_cell(spec: dict, Pa: float, Pk, Ph, D: float) -> dict:

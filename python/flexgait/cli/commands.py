@@ -30,7 +30,7 @@ class _Out:
         path = results.save(ds, os.path.join(self.folder, f"{name}.nc"),
                             **results.provenance(self.toml, time.time() - self.t0, f"flexgait {self.command}"))
         print(f"result: {path}")
-        if figures:
+        if figures and self.config["output"]["figures"]:
             for f in report.save_figures(ds, os.path.join(self.folder, "figures"), name, self.svg):
                 print(f"figure: {f}")
         return path
@@ -80,7 +80,7 @@ def _stability_map(args, config) -> int:
     out = _Out(config, args, "stability-map")
     n = config["stability_map"]["points"]
     print(f"stability map {n}^3 over [{config['stability_map']['lower']:g}, {config['stability_map']['upper']:g}]^3 "
-          f"N m/rad on {ex.executor(config).kind}")
+          f"N m/rad on {ex.executor(config, preload=False).kind}")
     t0 = time.time()
     ds, store = ex.stability_map(config, out.cells("stability_map"), not out.quiet)
     smap = results.stability_map_from(ds)

@@ -31,9 +31,10 @@ def context(config: dict):
         raise InputError(f"gait.name = {config['gait']['name']!r}: {err}") from None
 
 
-def executor(config: dict) -> sweeps.Executor:
+def executor(config: dict, preload: bool = True) -> sweeps.Executor:
+    """The sweep's executor; its workers get this process's model and x_r (sweeps.with_context)."""
     s = config["sweep"]
-    return sweeps.Executor(s["workers"], s["scheduler"], s["dask"])
+    return sweeps.Executor(s["workers"], s["scheduler"], s["dask"], sweeps.with_context(spec(config)) if preload else None)
 
 
 def intermittent_P(config: dict):

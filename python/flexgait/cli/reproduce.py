@@ -71,7 +71,7 @@ def reproduce(args, config: dict) -> int:
     res_dir, fig_dir = os.path.join(top, "results"), os.path.join(top, "figures")
     for d in (top, res_dir, fig_dir):
         check_writable_dir(d, "--out")
-    workers = ex.executor(config).workers
+    workers = ex.executor(config, preload=False).workers
     t_start = time.time()
     ex.context(config)  # the gait and body first: a bad one fails before anything runs
     if preset == "full":
@@ -112,7 +112,7 @@ def reproduce(args, config: dict) -> int:
                 store.remove()
             ds = results.load(path)
         saved[name] = ds
-        if draw:
+        if draw and config["output"]["figures"]:
             figures.extend(report.save_figures(ds, fig_dir, name, config["output"]["svg"]))
 
     quiet = getattr(args, "quiet", False)

@@ -224,6 +224,8 @@ def _settings() -> tuple[Setting, ...]:
         *(Setting(f"reproduce.{k}", None, "1", f"{doc} (default: the preset's)", integer(1, 100000))
           for k, doc in PRESET_DOCS.items()),
         Setting("output.folder", "results", "", "folder of the result files and figures", text),
+        Setting("output.figures", True, "", "draw the figures of each result (flexgait report draws them later)",
+                boolean),
         Setting("output.svg", False, "", "also write SVG figures", boolean),
     )
 
