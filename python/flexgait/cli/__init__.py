@@ -148,7 +148,9 @@ def main(argv=None) -> int:
         print(f"flexgait {args.command}: {err}", file=sys.stderr)
         return 130
     except KeyboardInterrupt:
-        print(f"flexgait {args.command}: interrupted", file=sys.stderr)
+        keep = ("; the finished steps' result files are kept: run the same command again to resume"
+                if args.command == "reproduce" else "")
+        print(f"flexgait {args.command}: interrupted{keep}", file=sys.stderr)
         return 130
     except (sweeps.SweepFailed, OSError) as err:
         if debug:
