@@ -276,3 +276,29 @@ def test_docs_list_every_study_key_and_preset():
     page = (ROOT / "docs" / "cli" / "reproduce.md").read_text()
     for k in PRESETS["quick"]:
         assert f"| `{k}`: {PRESET_DOCS[k]} | {PRESETS['quick'][k]} | {PRESETS['full'][k]} |" in page, k
+
+
+def test_reproduce_at_a_tiny_size_then_report_from_files(tmp_path):
+    """The main job's command end to end on tiny grids: every result file, figure, the
+    animation, the report with rows 1-7; a rerun reuses the files; report redraws from them."""
+    tiny = {"sim_cycles": 2, "map_points": 3, "locus_points": 11, "eig_phases": 3, "coef_cycles": 1, "trace_cycles": 2,
+            "phi_points": 2, "w_points": 1, "window_cycles": 2, "gain_points": 2, "gain_cycles": 2}
+    sets = [a for k, v in tiny.items() for a in ("--set", f"reproduce.{k}={v}")]
+    out = tmp_path / "rep"
+    r = flexgait("reproduce", "--quick", "--out", out, "--workers", "1", "--quiet", *sets, timeout=600)
+    assert r.returncode == 0, r.stderr
+    names = {p.stem for p in (out / "results").glob("*.nc")}
+    assert names == {"sim_P1500", "sim_P700", "sim_analogue", "floquet", "root_locus", "stability_map", "eigenvectors",
+                     "coefficients", "traces", "window_map", "gain_map"}
+    assert (out / "figures" / "walk_P1500.gif").is_file() and (out / "figures" / "fig3_stability_map.png").is_file()
+    text = (out / "report.md").read_text()
+    for item in range(1, 8):
+        assert f"\n| {item} |" in text
+    assert "not yet built" not in text and "## Energetics" in text
+    assert "data:image/png;base64," in (out / "report.html").read_text()
+    assert str(out / "report.md") in r.stdout  # ends with the report's path
+    again = flexgait("reproduce", "--quick", "--out", out, "--workers", "1", "--quiet", *sets)
+    assert again.returncode == 0 and again.stdout.count("reusing") == 11, again.stdout
+    (out / "report.md").unlink()
+    assert flexgait("report", out).returncode == 0 and (out / "report.md").read_text() == text.replace(
+        text.split("\n")[2], (out / "report.md").read_text().split("\n")[2])  # same table; the header's wall time

@@ -228,7 +228,38 @@ def claim_rows(res: dict) -> list[dict]:
     return out
 
 
+def energetics_rows(res: dict) -> list[dict]:
+    """The paper's future work 6.2 from the files: feedback effort (int ||U_fb + U_int||^2 dt per
+    cycle, N^2 m^2 s) and mean absolute joint power (W) of stiff continuous PD (sim_P1500), of
+    each controller from the paper's start at the low P (traces), and the medians over the
+    figure-11 runs each stabilized (gain_map)."""
+    rows = []
+    if "sim_P1500" in res:
+        a = res["sim_P1500"].attrs
+        rows.append(dict(law="PD", P=json.loads(a["P"])[0], what=_sim_outcome(res["sim_P1500"]),
+                         effort=float(a["effort"]), power=float(a["power"])))
+    tr = res.get("traces")
+    if tr is not None:
+        for n, t in results.traces_from(tr).items():
+            rows.append(dict(law=n, P=t.P, what=t.outcome(), effort=float(t.run.effort), power=float(t.run.power)))
+    gm = res.get("gain_map")
+    if gm is not None:
+        gs = results.gain_study_from(gm)
+        for n, r in gs.results.items():
+            st = gs.stabilized(n)
+            if st.any():
+                rows.append(dict(law=n, P="figure 11", what=f"median of the {int(st.sum())} runs it stabilized",
+                                 effort=float(np.median(r["effort"][st])), power=float(np.median(r["power"][st]))))
+    return rows
+
+
 # --- the report -----------------------------------------------------------------------------------------
+
+def _figure_order(path: str):
+    """Figures in the paper's order (fig2 ... fig11, then the rest by name)."""
+    m = re.match(r"fig(\d+)", os.path.basename(path))
+    return (int(m.group(1)) if m else 99, os.path.basename(path))
+
 
 def _md_cell(s: str) -> str:
     return str(s).replace("|", "\\|").replace("\n", " ")
@@ -248,10 +279,19 @@ def write_report(folder: str, res: dict, figures: list[str], header: dict, anima
     for r in rows:
         md.append(f"| {r['item']} | {_md_cell(r['claim'])} | {_md_cell(r['paper'])} | {_md_cell(r['ours'])} | "
                   f"{r['holds']} | {_md_cell(r['why'])} |")
+    en = energetics_rows(res)
+    if en:
+        md += ["", "## Energetics (the paper's future work 6.2)", "",
+               "Feedback effort = ∫‖U_fb + U_int‖² dt per cycle, power = mean Σ|U_j q̇_j| over the run (from the "
+               "paper's start; a fall ends the run).", "",
+               "| law | P (N m/rad) | run | effort (N² m² s / cycle) | power (W) |", "|---|---|---|---|---|"]
+        for r in en:
+            P = f"{r['P']:g}" if isinstance(r["P"], float) else r["P"]
+            md.append(f"| {r['law']} | {P} | {_md_cell(r['what'])} | {r['effort']:.4g} | {r['power']:.1f} |")
     md += ["", "## Figures", ""]
     if animation:
         md += [f"![the default gait, animated]({os.path.relpath(animation, folder)})", ""]
-    for f in figures:
+    for f in sorted(set(figures), key=_figure_order):
         if f.endswith(".png"):
             stem = os.path.splitext(os.path.basename(f))[0]
             md += [f"### {stem.replace('_', ' ')}", "", f"![{stem}]({os.path.relpath(f, folder)})", ""]

@@ -122,8 +122,7 @@ def reproduce(args, config: dict) -> int:
     analogue = ex.intermittent_P(config)
     for name, P in (("sim_P1500", PAPER_P[0]), ("sim_P700", PAPER_P[1]), ("sim_analogue", analogue)):
         gains = [P] * 3 if np.isscalar(P) else P
-        result(name, lambda: ex.simulation(_with(config, simulate=sim, integrator={"method": "cvode"}), gains),
-               draw=name == "sim_P1500")
+        result(name, lambda: ex.simulation(_with(config, simulate=sim, integrator={"method": "cvode"}), gains))
     step(1)
     result("floquet", lambda: ex.floquet_at(config, {"P1500": PAPER_P[0], "P700": PAPER_P[1]}), draw=False)
     step(2)
