@@ -83,13 +83,17 @@ def integer(low: int, high: int | None = None):
     return check
 
 
-def text(v):
-    if not isinstance(v, str):
-        raise ValueError(f"must be a string, got {_kind(v)}")
-    return v
+def _of_type(kind, rule: str):
+    def check(v):
+        if not isinstance(v, kind):
+            raise ValueError(f"must be {rule}, got {_kind(v)}")
+        return v
+    check.rule = rule
+    return check
 
 
-text.rule = "string"
+text = _of_type(str, "a string")
+boolean = _of_type(bool, "true or false")
 
 
 def choice(*options):
@@ -102,15 +106,6 @@ def choice(*options):
         return v
     check.rule = "one of " + ", ".join(options)
     return check
-
-
-def boolean(v):
-    if not isinstance(v, bool):
-        raise ValueError(f"must be true or false, got {_kind(v)}")
-    return v
-
-
-boolean.rule = "true or false"
 
 
 def triple(low: float = 0.0):
