@@ -329,7 +329,8 @@ def agreement(predicted, survived, cycles: int) -> Agreement:
     p, s = p[keep], s[keep]
     ps = p < 1.0
     walked = ~ps & s
-    short = walked & (1e-3 * p ** cycles < DIST_CLASSES[0])
+    with np.errstate(over="ignore"):  # a large multiplier to the 100th power is inf: not "too short"
+        short = walked & (1e-3 * p ** cycles < DIST_CLASSES[0])
     return Agreement(int(len(p)), int((ps == s).sum()), int((ps & ~s).sum()), int(walked.sum()), int(short.sum()))
 
 
