@@ -404,4 +404,5 @@ PYBIND11_MODULE(_core, mod) {
   bind_options(mod);
   bind_gait(mod);
   bind_intermittent(mod);
+  bind_optimize(mod);
 }

@@ -229,5 +229,6 @@ template <class Law> void bind_law(py::module_& mod) {
 void bind_options(py::module_& mod);
 void bind_intermittent(py::module_& mod);
 void bind_gait(py::module_& mod);
+void bind_optimize(py::module_& mod);
 
 }  // namespace flexgait_py

@@ -1,0 +1,533 @@
+"""Dynamically consistent gaits by optimisation (docs/optimize.md).
+
+Finds the joint-angle reference qbar(t) (six joints, period T) and the HAT motion such that the
+HAT is unactuated along the cycle — the HAT rows of U = J qdd + B + K + G (eq. 2.6) vanish at M
+collocation times (eq. 2.8) — with every contact force from the model's own contact law, the
+motion periodic up to the forward shift, and the joints as close as possible to target curves.
+
+Formulation (direct collocation on a spectral basis):
+
+- all nine coordinates are Fourier series of period T, x with a linear drift v t (the walking
+  speed): periodicity up to the forward shift holds by construction;
+- unknowns: the coefficients of the six joints (order ``order``), of the HAT theta, x, y (order
+  ``hat_order``) and v; x's constant term is fixed at 0 (the model is invariant under a shift
+  of x);
+- equality constraints: U_HAT(t_i) / body weight = 0 at M equally spaced times;
+- objective: weighted mean squared departure of the joints from the target curves (deg^2),
+  plus optional effort, GRF-template, double-support, no-slip and smoothness terms; optional
+  bounds on the speed and swing-clearance inequalities;
+- derivatives exact: the inverse dynamics and contact quantities with their Jacobians come
+  from the C++ core by forward-mode AD (``_core.inverse_dynamics_jacobian``,
+  ``_core.contact_jacobian``), chained through the linear Fourier map; IPOPT (bundled with
+  CasADi) solves with a limited-memory Hessian.
+
+The result is an ordinary gait file (``OptimizedGait.reference``, a JointReference with
+``hat_start`` on its constraint-model orbit), so constraint_orbit, reference_cycle, Floquet and
+the intermittent controllers work on it unchanged.
+"""
+
+from __future__ import annotations
+
+import time
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _core
+from .gait import JOINTS, FourierSeries, JointReference, constraint_orbit, default_gait, reference_cycle
+
+__all__ = ["OptimizedGait", "optimize", "departure_table", "typical_grf", "CASADI_MISSING"]
+
+_DEG = np.pi / 180.0
+# Samples per period at which the tracking term compares the joints with the target curves.
+_TRACKING_SAMPLES = 200
+# Force (share of body weight) above which a contact point counts as loaded in the smooth
+# double-support indicator s(F) = F^2 / (F^2 + F0^2): the measure's own threshold is 1e-3 BW,
+# but a smooth surrogate needs a width; 0.02 BW switches within a few ms of touchdown.
+_LOADED_FORCE = 0.02
+# Speed scale of the no-slip penalty (m/s): the friction law's smoothing speed is 0.02 m/s.
+_SLIP_SPEED = 0.01
+# Samples used to fit the warm start's HAT motion (per period).
+_WARM_SAMPLES = 512
+# A typical vertical GRF of one foot over the cycle (phase, BW), shaped like measured walking:
+# loading to 1.15 BW at 12 %, valley 0.75 BW at 30 %, push-off 1.15 BW at 48 %, toe-off at 60 %.
+_TYPICAL_GRF = (np.array([0.0, 0.02, 0.06, 0.12, 0.20, 0.30, 0.40, 0.48, 0.54, 0.58, 0.60, 1.0]),
+                np.array([0.0, 0.15, 0.75, 1.15, 0.95, 0.75, 0.90, 1.15, 0.70, 0.15, 0.0, 0.0]))
+CASADI_MISSING = "flexgait.optimize needs CasADi (pip install casadi; it bundles IPOPT)"
+
+
+def typical_grf(phase) -> np.ndarray:
+    """A typical vertical ground reaction of the left foot (body weights) at ``phase`` (cycles):
+    two humps of 1.15 BW with a 0.75 BW valley, heel contact at 0 and toe-off at 0.6. A template
+    for the ``grf_template`` term, not data."""
+    phase = np.mod(np.asarray(phase, float), 1.0)
+    return np.interp(phase, *_TYPICAL_GRF)
+
+
+@dataclass
+class OptimizedGait:
+    """What ``optimize`` found: the gait file (``reference``, with ``hat_start`` on its converged
+    constraint-model orbit when ``orbit.converged``), the solver's report and the checks."""
+
+    reference: JointReference
+    coefficients: np.ndarray  # the NLP's unknowns (see ``layout``)
+    layout: dict  # coordinate -> slice of coefficients; "v": index of the speed
+    period: float
+    order: int
+    hat_order: int
+    collocation: int  # M
+    n_variables: int
+    n_constraints: int
+    status: str  # IPOPT's return status
+    success: bool
+    iterations: int
+    solve_time: float  # s, IPOPT alone
+    objective: float
+    max_hat_residual: float  # max |U_HAT| / BW at the collocation times
+    max_hat_residual_fine: float  # max |U_HAT| / BW on a grid 8x finer (between collocation times)
+    speed: float  # v, m/s
+    orbit: object = None  # PeriodicOrbit of the result (None if not computed)
+    orbit_time: float = 0.0
+    log: list = field(default_factory=list)
+
+    def lines(self) -> list[str]:
+        o = self.orbit
+        out = [f"NLP: {self.n_variables} unknowns (joints order {self.order}, HAT order {self.hat_order}), "
+               f"{self.n_constraints} constraints (HAT rows at M = {self.collocation} times)",
+               f"IPOPT: {self.status} after {self.iterations} iterations, {self.solve_time:.1f} s; "
+               f"objective {self.objective:.4g}",
+               f"eq. (2.8) on the series: max |U_HAT| / BW {self.max_hat_residual:.2e} at the collocation times, "
+               f"{self.max_hat_residual_fine:.2e} between them; speed {self.speed:.3f} m/s"]
+        if o is not None:
+            out.append(f"constraint-model orbit: {o.message} ({self.orbit_time:.1f} s)")
+        return out
+
+
+class _Basis:
+    """The linear map from the unknowns to q, q', q'' at given times."""
+
+    def __init__(self, period: float, order: int, hat_order: int):
+        self.period = period
+        self.orders = [hat_order] * 3 + [order] * 6
+        self.layout = {}
+        k = 0
+        for c, K in enumerate(self.orders):
+            self.layout[c] = slice(k, k + 2 * K + 1)
+            k += 2 * K + 1
+        self.layout["v"] = k
+        self.n = k + 1
+
+    def matrices(self, t: np.ndarray):
+        """A, A', A'' of shape (N, 9, n): q(t_i) = A[i] p (with x's drift v t)."""
+        t = np.asarray(t, float)
+        w = 2.0 * np.pi / self.period
+        A = np.zeros((3, len(t), 9, self.n))
+        for c, K in enumerate(self.orders):
+            s = self.layout[c]
+            k = np.arange(1, K + 1)
+            ph = np.outer(t, k) * w
+            cos, sin = np.cos(ph), np.sin(ph)
+            kw = k * w
+            A[0, :, c, s] = np.hstack([np.ones((len(t), 1)), cos, sin])
+            A[1, :, c, s] = np.hstack([np.zeros((len(t), 1)), -sin * kw, cos * kw])
+            A[2, :, c, s] = np.hstack([np.zeros((len(t), 1)), -cos * kw ** 2, -sin * kw ** 2])
+        A[0, :, 1, self.layout["v"]] = t
+        A[1, :, 1, self.layout["v"]] = 1.0
+        return A[0], A[1], A[2]
+
+    def fit(self, t: np.ndarray, q: np.ndarray, v: float) -> np.ndarray:
+        """Least-squares coefficients of samples q (N, 9) at times t (x without its drift v t)."""
+        A, _, _ = self.matrices(t)
+        p = np.zeros(self.n)
+        p[self.layout["v"]] = v
+        for c in range(9):
+            s = self.layout[c]
+            y = q[:, c] - (v * t if c == 1 else 0.0)
+            p[s] = np.linalg.lstsq(A[:, c, s], y, rcond=None)[0]
+        return p
+
+
+class _Dynamics:
+    """U (M, 9) and the contact forces, positions and velocities (M, 4, 2) at the collocation
+    times as functions of the unknowns, with their exact Jacobians; the last point is cached
+    (IPOPT asks for values and Jacobian at the same point)."""
+
+    def __init__(self, model, basis: _Basis, t: np.ndarray, contact: bool):
+        self.model = model
+        self.A, self.Ad, self.Add = basis.matrices(t)
+        self.m = len(t)
+        self.contact = contact  # the contact outputs only when a term needs them
+        self.rows = (33 if contact else 9) * self.m
+        self._p = None
+
+    def evaluate(self, p: np.ndarray):
+        if self._p is not None and np.array_equal(p, self._p):
+            return self._out
+        q, qd, qdd = self.A @ p, self.Ad @ p, self.Add @ p
+        U, dU = _core.inverse_dynamics_jacobian(self.model, q, qd, qdd)
+        Aq = np.concatenate([self.A, self.Ad], axis=1)  # (M, 18, n)
+        JU = np.einsum("irc,icn->irn", dU, np.concatenate([Aq, self.Add], axis=1))
+        values, jac = [U.ravel()], [JU.reshape(self.m * 9, -1)]
+        if self.contact:
+            F, dF, P, dP, V, dV = _core.contact_jacobian(self.model, q, qd)
+            values += [F.ravel(), P.ravel(), V.ravel()]
+            jac += [np.einsum("iabc,icn->iabn", d, Aq).reshape(self.m * 8, -1) for d in (dF, dP, dV)]
+        self._out = (np.concatenate(values), np.vstack(jac))
+        self._p = p.copy()
+        return self._out
+
+
+def _callback(name: str, n: int, rows: int, value, jacobian):
+    """A CasADi Function of p (n,) with ``rows`` outputs, computed by ``value(p)`` and with the
+    Jacobian ``jacobian(p)`` (rows, n) — both numeric, so that IPOPT's derivative requests cost
+    one NumPy product each (an MX graph around a dense Jacobian was 100x slower)."""
+    import casadi as ca
+
+    class Jacobian(ca.Callback):
+        def __init__(self):
+            ca.Callback.__init__(self)
+            self.construct(name + "_jac", {})
+
+        def get_n_in(self):
+            return 2
+
+        def get_n_out(self):
+            return 1
+
+        def get_sparsity_in(self, i):
+            return ca.Sparsity.dense(n, 1) if i == 0 else ca.Sparsity(rows, 1)
+
+        def get_sparsity_out(self, i):
+            return ca.Sparsity.dense(rows, n)
+
+        def eval(self, arg):
+            return [jacobian(np.array(arg[0]).ravel())]
+
+    class Values(ca.Callback):
+        def __init__(self):
+            ca.Callback.__init__(self)
+            self.construct(name, {})
+
+        def get_n_in(self):
+            return 1
+
+        def get_n_out(self):
+            return 1
+
+        def get_sparsity_in(self, i):
+            return ca.Sparsity.dense(n, 1)
+
+        def get_sparsity_out(self, i):
+            return ca.Sparsity.dense(rows, 1)
+
+        def eval(self, arg):
+            return [value(np.array(arg[0]).ravel())]
+
+        def has_jacobian(self):
+            return True
+
+        def get_jacobian(self, fname, inames, onames, opts):
+            self._jac = Jacobian()  # kept: CasADi holds only a weak reference to a Callback
+            x = ca.MX.sym(inames[0], n)
+            o = ca.MX.sym(inames[1], ca.Sparsity(rows, 1))
+            return ca.Function(fname, [x, o], [self._jac(x, o)], inames, onames, opts)
+
+    return Values()
+
+
+def _sparse(m):
+    """A CasADi sparse matrix as a SciPy CSC matrix (a sparse-times-dense product per call)."""
+    from scipy.sparse import csc_matrix
+
+    sp = m.sparsity()
+    return csc_matrix((np.asarray(m.nonzeros()), sp.row(), sp.colind()), shape=m.shape)
+
+
+def _check_number(v, name, low=None, allow_none=False, strict=True):
+    if v is None and allow_none:
+        return None
+    if isinstance(v, bool) or not isinstance(v, (int, float, np.integer, np.floating)) or not np.isfinite(v):
+        raise ValueError(f"{name} must be a finite number, got {v!r}")
+    if low is not None and (v <= low if strict else v < low):
+        raise ValueError(f"{name} must be {'>' if strict else '>='} {low}, got {v!r}")
+    return float(v)
+
+
+def _check_int(v, name, low):
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
+        raise ValueError(f"{name} must be an int >= {low}, got {v!r}")
+    return int(v)
+
+
+def _warm_samples(model, warm, period: float):
+    """Samples (t, q (N, 9)) of one period of a warm start and its speed: a JointReference (its
+    constraint-model orbit and x_r give the HAT) or an OptimizedGait (its series). Time is scaled
+    by phase when the warm start's period differs from T."""
+    u = np.arange(_WARM_SAMPLES) / _WARM_SAMPLES
+    if isinstance(warm, OptimizedGait):
+        basis = _Basis(warm.period, warm.order, warm.hat_order)
+        A, _, _ = basis.matrices(u * warm.period)
+        q = A @ warm.coefficients
+        v = warm.coefficients[basis.layout["v"]] * warm.period
+    elif isinstance(warm, JointReference):
+        orbit = constraint_orbit(model, warm)
+        if not orbit.converged:
+            raise ValueError(f"warm_start: its constraint-model orbit was not found ({orbit.message})")
+        cycle = reference_cycle(model, warm, orbit)
+        q = np.asarray(cycle.evaluate(u * warm.period)[0])
+        v = orbit.stride
+    else:
+        raise TypeError(f"warm_start must be a JointReference, an OptimizedGait or None, got {type(warm).__name__}")
+    # stride v (m per cycle) -> speed at the new period
+    return u * period, q, v / period
+
+
+def _target_values(target, period: float, t: np.ndarray) -> np.ndarray:
+    if not isinstance(target, JointReference):
+        raise TypeError(f"target must be a JointReference (e.g. gait.fit_reference of the data), "
+                        f"got {type(target).__name__}")
+    # phase-wise: a target of another period is read at the same phases
+    return np.asarray(target.evaluate(t / period * target.period)[0])
+
+
+def optimize(model, target: JointReference, *, period: float | None = None, weights=None, order: int = 12,
+             hat_order: int = 30, collocation: int | None = None, warm_start=None, effort: float = 0.0,
+             speed=None, grf_template=None, grf_weight: float = 0.0, double_support: float | None = None,
+             double_support_weight: float = 0.0, clearance: tuple | None = None, slip_weight: float = 0.0,
+             smoothness: float = 1e-6, max_iter: int = 1000, tol: float = 1e-8, max_wall_time: float = 600.0,
+             print_level: int = 0, find_orbit: bool = True, name: str = "", source: str = "") -> OptimizedGait:
+    """The nearest dynamically consistent gait to ``target`` (module docstring, docs/optimize.md).
+
+    target: a JointReference of the curves to track (e.g. ``gait.fit_reference`` of data); its
+        period is T unless ``period`` (s) is given (the target is then read at the same phases).
+    weights: per joint (dict name -> weight, or 6 numbers in JOINTS order; default 1 each) of the
+        mean squared departure in deg^2.
+    order, hat_order: Fourier orders of the joints and of the HAT theta, x, y.
+    collocation: M, the number of equally spaced times where U_HAT = 0 (default 2 hat_order + 1).
+    warm_start: a JointReference (default: the default gait) or an OptimizedGait to start from.
+    effort: weight of mean ||U_joints||^2 / (BW m)^2.
+    speed: (low, high) bounds on the walking speed v (m/s), or a number to fix it.
+    grf_template: a callable phase -> vertical GRF of the left foot in BW (e.g. ``typical_grf``)
+        with weight ``grf_weight`` on its mean squared departure.
+    double_support: target share of the cycle per step with both feet loaded (smooth indicator),
+        with weight ``double_support_weight`` on the squared departure.
+    clearance: (height m, phase_low, phase_high): left heel and toe at least ``height`` above the
+        ground at the collocation times in that phase window (the right foot half a cycle later).
+    slip_weight: weight of the no-slip term, mean over points of (F_y/BW) (v_x / 0.01 m/s)^2.
+    smoothness: weight of sum k^4 (a_k^2 + b_k^2) over the joint series (deg^2), which keeps the
+        harmonics the target does not ask for small.
+    max_iter, tol, max_wall_time, print_level: IPOPT's.
+    find_orbit: search the constraint-model orbit of the result from the series' HAT state at
+        phase 0 and store its converged state as ``hat_start``.
+    """
+    try:
+        import casadi as ca
+    except ImportError:
+        raise ImportError(CASADI_MISSING) from None
+    if not isinstance(target, JointReference):
+        raise TypeError(f"target must be a JointReference (e.g. gait.fit_reference of the data), "
+                        f"got {type(target).__name__}")
+    T = _check_number(target.period if period is None else period, "period", 0.0)
+    order = _check_int(order, "order", 1)
+    hat_order = _check_int(hat_order, "hat_order", 1)
+    M = 2 * hat_order + 1 if collocation is None else _check_int(collocation, "collocation", 3)
+    for v, nm in ((effort, "effort"), (grf_weight, "grf_weight"), (double_support_weight, "double_support_weight"),
+                  (slip_weight, "slip_weight"), (smoothness, "smoothness")):
+        _check_number(v, nm, 0.0, strict=False)
+    max_iter = _check_int(max_iter, "max_iter", 0)
+    tol = _check_number(tol, "tol", 0.0)
+    max_wall_time = _check_number(max_wall_time, "max_wall_time", 0.0)
+    if weights is None:
+        w = np.ones(6)
+    elif isinstance(weights, dict):
+        unknown = set(weights) - set(JOINTS)
+        if unknown:
+            raise ValueError(f"weights: unknown joint(s) {sorted(unknown)}; joints are {JOINTS}")
+        w = np.array([_check_number(weights.get(j, 1.0), f"weights['{j}']", 0.0, strict=False) for j in JOINTS])
+    else:
+        w = np.asarray(weights, float)
+        if w.shape != (6,) or not np.all(np.isfinite(w)) or np.any(w < 0):
+            raise ValueError(f"weights must be a dict or 6 finite numbers >= 0 (JOINTS order), got {weights!r}")
+    if grf_template is not None and not callable(grf_template):
+        raise TypeError("grf_template must be a callable phase -> GRF (BW), e.g. flexgait.optimize.typical_grf")
+    if double_support is not None:
+        _check_number(double_support, "double_support", 0.0, strict=False)
+        if double_support >= 0.5:
+            raise ValueError(f"double_support is a share per step, in [0, 0.5), got {double_support!r}")
+    if speed is not None:
+        lo, hi = (speed, speed) if np.isscalar(speed) else tuple(speed)
+        lo, hi = _check_number(lo, "speed"), _check_number(hi, "speed")
+        if lo > hi:
+            raise ValueError(f"speed must be (low, high) with low <= high, got {speed!r}")
+    if clearance is not None:
+        if np.isscalar(clearance) or len(clearance) != 3:
+            raise ValueError(f"clearance must be (height m, phase_low, phase_high), got {clearance!r}")
+        h, c0, c1 = (_check_number(c, "clearance") for c in clearance)
+        if not 0.0 <= c0 < c1 <= 1.0:
+            raise ValueError(f"clearance phases must satisfy 0 <= low < high <= 1, got {clearance!r}")
+
+    basis = _Basis(T, order, hat_order)
+    n = basis.n
+    if 3 * M >= n:
+        raise ValueError(f"collocation: 3 M = {3 * M} HAT constraints need fewer than the {n} unknowns; "
+                         f"use M <= {(n - 1) // 3} or a higher order")
+    bw = model.body_weight
+    tc = np.arange(M) * (T / M)
+    contact = (grf_weight > 0 and grf_template is not None) or slip_weight > 0 or clearance is not None or (
+        double_support is not None and double_support_weight > 0)
+    dyn = _Dynamics(model, basis, tc, contact)
+
+    # warm start
+    tw, qw, vw = _warm_samples(model, default_gait() if warm_start is None else warm_start, T)
+    p0 = basis.fit(tw, qw, vw)
+    p0[basis.layout[1].start] = 0.0  # x's constant: the model is invariant under x shifts
+
+    # The objective and constraints as an SX function of the unknowns and of the callback's
+    # outputs y (U, contact forces, positions, velocities): CasADi then chains its sparse
+    # derivative in y with the callback's dense Jacobian in one product, instead of carrying the
+    # dense Jacobian through every reshape and slice of an MX graph.
+    ps = ca.SX.sym("p", n)
+    ys = ca.SX.sym("y", dyn.rows)
+    U = ca.reshape(ys[: 9 * M], 9, M).T  # row i = U(t_i)
+    obj, g, lbg, ubg = ca.SX(0), [ca.vec(U[:, :3].T) / bw], [np.zeros(3 * M)], [np.zeros(3 * M)]  # HAT rows, eq. (2.8)
+    if dyn.contact:
+        off = 9 * M
+        C = [ca.reshape(ys[off + k * 8 * M: off + (k + 1) * 8 * M], 8, M).T for k in range(3)]  # (M, 8)
+        Fy = C[0][:, 1::2] / bw  # (M, 4) vertical force per point, BW
+        pos_y, vel_x = C[1][:, 1::2], C[2][:, 0::2]
+
+    # tracking and smoothness: a quadratic form in the unknowns, 0.5 p'Hp + b'p + c, in NumPy
+    # (as SX expressions they were most of the cost of every evaluation)
+    ts = np.arange(_TRACKING_SAMPLES) * (T / _TRACKING_SAMPLES)
+    As, _, _ = basis.matrices(ts)
+    target_q = _target_values(target, T, ts)  # (N, 6)
+    H, bq, cq = np.zeros((n, n)), np.zeros(n), 0.0
+    for j in range(6):  # mean squared departure, deg^2
+        a, sc = As[:, 3 + j, :], w[j] / (_TRACKING_SAMPLES * _DEG ** 2)
+        H += 2 * sc * a.T @ a
+        bq -= 2 * sc * a.T @ target_q[:, j]
+        cq += sc * target_q[:, j] @ target_q[:, j]
+    if smoothness > 0:
+        for c in range(3, 9):
+            s = basis.layout[c]
+            k = np.arange(1, basis.orders[c] + 1, dtype=float)
+            H[s, s] += np.diag(2 * smoothness * np.r_[0.0, k ** 4, k ** 4] / _DEG ** 2)
+    if effort > 0:
+        obj += effort * ca.sumsqr(U[:, 3:]) / (M * bw ** 2)
+    if grf_weight > 0 and grf_template is not None:
+        templ = np.asarray(grf_template(tc / T), float)
+        if templ.shape != (M,) or not np.all(np.isfinite(templ)):
+            raise ValueError("grf_template must return one finite number (BW) per phase")
+        obj += grf_weight * ca.sumsqr(Fy[:, 0] + Fy[:, 1] - ca.DM(templ)) / M
+    if slip_weight > 0:
+        obj += slip_weight * ca.sum1(ca.sum2(Fy * (vel_x / _SLIP_SPEED) ** 2)) / M
+    if double_support is not None and double_support_weight > 0:
+        s2 = _LOADED_FORCE ** 2
+        fl, fr = Fy[:, 0] + Fy[:, 1], Fy[:, 2] + Fy[:, 3]
+        ind = (fl ** 2 / (fl ** 2 + s2)) * (fr ** 2 / (fr ** 2 + s2))
+        share = ca.sum1(ind) / (2 * M)
+        obj += double_support_weight * (share / max(double_support, 1e-3) - 1.0) ** 2
+    if clearance is not None:
+        ph = tc / T
+        left = np.flatnonzero((ph >= c0) & (ph <= c1))
+        right = np.flatnonzero((np.mod(ph - 0.5, 1.0) >= c0) & (np.mod(ph - 0.5, 1.0) <= c1))
+        for idx, pts in ((left, (0, 1)), (right, (2, 3))):
+            for i in idx:
+                for c in pts:
+                    g.append(pos_y[int(i), c])
+                    lbg.append([h])
+                    ubg.append([np.inf])
+    gs = ca.vertcat(*g)
+    n_g = int(gs.shape[0])
+    # f(p, y(p)) and g(p, y(p)) with their derivatives in p and y: sparse SX, evaluated
+    # numerically and chained with the dense dy/dp of _Dynamics
+    f_terms = ca.Function("flexgait_objective_terms", [ys], [obj, ca.jacobian(obj, ys)])
+    g_terms = ca.Function("flexgait_constraint_terms", [ys], [gs, ca.jacobian(gs, ys)])
+    last = {}
+
+    def at(pv):
+        if last.get("p") is None or not np.array_equal(last["p"], pv):
+            y, Jy = dyn.evaluate(pv)
+            fo, dfo = f_terms(y)
+            go, dgo = g_terms(y)
+            f = 0.5 * pv @ H @ pv + bq @ pv + cq + float(fo)
+            df = H @ pv + bq + np.asarray(dfo.full()).ravel() @ Jy
+            last.update(p=pv.copy(), f=f, df=df.reshape(1, -1), g=np.asarray(go.full()).ravel(),
+                        dg=_sparse(dgo) @ Jy)
+        return last
+
+    def f_value(pv):
+        return np.array([at(pv)["f"]])
+
+    def f_jac(pv):
+        return at(pv)["df"]
+
+    def g_value(pv):
+        return at(pv)["g"]
+
+    def g_jac(pv):
+        return at(pv)["dg"]
+
+    fcb = _callback("flexgait_objective", n, 1, f_value, f_jac)
+    gcb = _callback("flexgait_constraints", n, n_g, g_value, g_jac)
+    p = ca.MX.sym("p", n)
+    obj, G = fcb(p), gcb(p)
+    lbx, ubx = -np.inf * np.ones(n), np.inf * np.ones(n)
+    lbx[basis.layout[1].start] = ubx[basis.layout[1].start] = 0.0
+    if speed is not None:
+        lbx[basis.layout["v"]], ubx[basis.layout["v"]] = lo, hi
+        p0[basis.layout["v"]] = np.clip(p0[basis.layout["v"]], lo, hi)
+    opts = {"ipopt.hessian_approximation": "limited-memory", "ipopt.max_iter": max_iter, "ipopt.tol": tol,
+            "ipopt.constr_viol_tol": 1e-9, "ipopt.print_level": print_level, "print_time": print_level > 0,
+            "ipopt.max_wall_time": max_wall_time, "ipopt.limited_memory_max_history": 30,
+            "ipopt.mu_strategy": "adaptive", "ipopt.sb": "yes"}
+    solver = ca.nlpsol("flexgait_gait", "ipopt", {"x": p, "f": obj, "g": G}, opts)
+    t0 = time.perf_counter()
+    sol = solver(x0=p0, lbx=lbx, ubx=ubx, lbg=np.concatenate([np.ravel(a) for a in lbg]),
+                 ubg=np.concatenate([np.ravel(a) for a in ubg]))
+    solve_time = time.perf_counter() - t0
+    stats = solver.stats()
+    popt = np.array(sol["x"]).ravel()
+
+    # the HAT residual on the series, at the collocation times and 8x finer
+    res_c = np.abs(dyn.evaluate(popt)[0][: 9 * M].reshape(M, 9)[:, :3]).max() / bw
+    tf = np.arange(8 * M) * (T / (8 * M))
+    Af, Afd, Afdd = basis.matrices(tf)
+    Uf = _core.inverse_dynamics_jacobian(model, Af @ popt, Afd @ popt, Afdd @ popt)[0]
+    res_f = np.abs(Uf[:, :3]).max() / bw
+
+    series = []
+    for c in range(3, 9):
+        s = popt[basis.layout[c]]
+        series.append(FourierSeries(T, float(s[0]), list(map(float, s[1:order + 1])), list(map(float, s[order + 1:]))))
+    ref = JointReference(T, series, name or "optimised", source or
+                         f"flexgait.optimize: joints order {order}, HAT order {hat_order}, M = {M}")
+    A0, Ad0, _ = basis.matrices(np.array([0.0]))
+    q0, qd0 = A0[0] @ popt, Ad0[0] @ popt
+    ref.hat_start = np.array([q0[0], 0.0, q0[2], qd0[0], qd0[1], qd0[2]])
+    result = OptimizedGait(ref, popt, dict(basis.layout), T, order, hat_order, M, n, n_g,
+                           stats["return_status"], bool(stats["success"]), int(stats["iter_count"]), solve_time,
+                           float(sol["f"]), float(res_c), float(res_f), float(popt[basis.layout["v"]]))
+    if find_orbit:
+        t1 = time.perf_counter()
+        orbit = constraint_orbit(model, ref)
+        result.orbit_time = time.perf_counter() - t1
+        result.orbit = orbit
+        if orbit.converged:
+            x0 = np.asarray(orbit.x0)
+            ref.hat_start = np.array([x0[0], x0[1], x0[2], x0[9], x0[10], x0[11]])
+    return result
+
+
+def departure_table(reference: JointReference, phase, angles: dict) -> list[tuple[str, float, float, float]]:
+    """How far a gait moved from data: per joint in ``angles`` (rad samples at ``phase``), the RMS
+    departure (deg), the largest departure (deg, signed: gait minus data) and its phase."""
+    phase = np.asarray(phase, float)
+    q = np.asarray(reference.evaluate(phase * reference.period)[0])
+    out = []
+    for k, j in enumerate(JOINTS):
+        if j in angles:
+            d = (q[:, k] - np.asarray(angles[j], float)) / _DEG
+            i = int(np.argmax(np.abs(d)))
+            out.append((j, float(np.sqrt(np.mean(d ** 2))), float(d[i]), float(phase[i])))
+    return out
