@@ -1,12 +1,19 @@
 """Fit a gait file from sampled joint angles.
 
     python -m flexgait.fit_gait SAMPLES.csv -o GAIT.json [--order 8] [--period T] [--normative]
+    python -m flexgait.fit_gait SAMPLES.csv -o GAIT.json --optimize [--order 16] [--warm-start GAIT] ...
 
 SAMPLES.csv has a ``phase`` (0-1), ``percent_cycle`` (0-100) or ``time_s`` column and joint
 columns ``<joint>_deg`` / ``<joint>_rad`` (joints ankle_left, knee_left, hip_left and optionally
 the right ones). With ``time_s`` and no ``--period`` the last row closes the cycle: its time is
 the period. ``--normative`` reads the layout of shared/data/normative-sagittal-gait.csv (hip
 taken relative to the HAT as hip flexion minus pelvic tilt).
+
+``--optimize`` does not fit the curves as they are (the constraint model topples on measured
+curves) but finds the nearest dynamically consistent gait (flexgait.optimize, docs/optimize.md):
+its joints are as close as possible to the data while the HAT is unactuated along the cycle. It
+prints how far each joint had to move from the data (RMS, the largest departure and the phase
+where it lies) and writes a gait file with ``hat_start`` on its constraint-model orbit.
 """
 
 from __future__ import annotations
@@ -24,12 +31,28 @@ def main(argv=None) -> int:
     ap = ArgumentParser(prog="python -m flexgait.fit_gait", description="Fit a flexgait gait file from samples.")
     ap.add_argument("samples")
     ap.add_argument("-o", "--output", required=True)
-    ap.add_argument("--order", type=int, default=8)
+    ap.add_argument("--order", type=int, default=None,
+                    help="Fourier order of the joint series (default 8; with --optimize 16)")
     ap.add_argument("--period", type=float, default=None,
                     help=f"gait period T in s (default: a time_s file's last time, else {PAPER_PERIOD}, the paper's)")
     ap.add_argument("--normative", action="store_true", help="input in the layout of the shared normative data")
     ap.add_argument("--name", default="")
+    ap.add_argument("--optimize", action="store_true",
+                    help="find the nearest dynamically consistent gait to the data (flexgait.optimize)")
+    ap.add_argument("--hat-order", type=int, default=60, help="--optimize: Fourier order of the HAT motion")
+    ap.add_argument("--collocation", type=int, default=None,
+                    help="--optimize: collocation times M (default 2 * hat order + 1)")
+    ap.add_argument("--warm-start", default=None,
+                    help="--optimize: gait to start from (a file or a named gait; default: the default gait)")
+    ap.add_argument("--speed-range", type=float, nargs=2, default=None, metavar=("LOW", "HIGH"),
+                    help="--optimize: bounds on the walking speed (m/s)")
+    ap.add_argument("--effort", type=float, default=0.0, help="--optimize: weight of the effort term")
+    ap.add_argument("--weights", type=float, nargs=3, default=None, metavar=("ANKLE", "KNEE", "HIP"),
+                    help="--optimize: tracking weights of ankle, knee and hip (both limbs; default 1 1 1)")
+    ap.add_argument("--max-time", type=float, default=600.0, help="--optimize: IPOPT's wall-time limit (s)")
     args = ap.parse_args(argv)
+    if args.order is None:
+        args.order = 16 if args.optimize else 8
     try:
         if args.period is not None and not (np.isfinite(args.period) and args.period > 0):
             raise ValueError(f"--period must be finite and > 0, got {args.period}")
@@ -42,10 +65,12 @@ def main(argv=None) -> int:
         else:
             phase, angles = gait.read_gait_csv(args.samples, args.period)
             period = gait.gait_csv_period(args.samples, args.period) or PAPER_PERIOD
+        if args.optimize:
+            return _optimize(args, phase, angles, period)
         ref = gait.fit_reference(phase, angles, period, args.order, args.name or args.samples,
                                  f"fitted by flexgait.fit_gait (order {args.order}) from {args.samples}")
         ref.save(args.output)
-    except (ValueError, FileNotFoundError, OSError, RuntimeError) as err:
+    except (ValueError, FileNotFoundError, OSError, RuntimeError, ImportError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     q, _, _ = ref.evaluate(phase * period)
@@ -53,6 +78,43 @@ def main(argv=None) -> int:
         if j in angles:
             rms = np.sqrt(np.mean((q[:, k] - angles[j]) ** 2))
             print(f"{j:>12}: RMS fit error {np.degrees(rms):.3f} deg")
+    print(f"wrote {args.output}")
+    return 0
+
+
+def _optimize(args, phase, angles, period) -> int:
+    from . import make_model, optimize
+
+    for value, option in ((args.hat_order, "--hat-order"), (args.order, "--order")):
+        if value < 1:
+            raise ValueError(f"{option} must be >= 1 with --optimize, got {value}")
+    if not (np.isfinite(args.max_time) and args.max_time > 0):
+        raise ValueError(f"--max-time must be finite and > 0, got {args.max_time}")
+    model = make_model()
+    warm = None if args.warm_start is None else gait.gait_from_argument(model, args.warm_start)
+    weights = None if args.weights is None else {j: args.weights[k % 3] for k, j in enumerate(gait.JOINTS)}
+    # the target: a fit to the data at the order of the gait (at most 12, which fits measured
+    # curves to a fraction of a degree and leaves the optimiser the higher harmonics)
+    target = optimize.target_from_samples(phase, angles, period, min(args.order, 12))
+    result = optimize.optimize(model, target, order=args.order, hat_order=args.hat_order,
+                               collocation=args.collocation, warm_start=warm, speed=args.speed_range,
+                               effort=args.effort, weights=weights, max_wall_time=args.max_time,
+                               name=args.name or args.samples,
+                               source=f"flexgait.fit_gait --optimize (joints order {args.order}, HAT order "
+                                      f"{args.hat_order}) from {args.samples}")
+    for line in result.lines():
+        print(line)
+    if not result.success:
+        print(f"error: the optimiser did not converge ({result.status}); nothing written", file=sys.stderr)
+        return 1
+    if result.orbit is None or not result.orbit.converged:
+        print("error: the constraint model has no periodic orbit near the optimised motion; nothing written",
+              file=sys.stderr)
+        return 1
+    result.reference.save(args.output)
+    print("departure of the consistent gait from the data:")
+    for line in optimize.departure_lines(optimize.departure_table(result.reference, phase, angles)):
+        print("  " + line)
     print(f"wrote {args.output}")
     return 0
 

@@ -36,7 +36,8 @@ import numpy as np
 from . import _core
 from .gait import JOINTS, FourierSeries, JointReference, constraint_orbit, default_gait, reference_cycle
 
-__all__ = ["OptimizedGait", "optimize", "departure_table", "typical_grf", "CASADI_MISSING"]
+__all__ = ["OptimizedGait", "optimize", "target_from_samples", "departure_table", "gait_phase_name", "departure_lines", "typical_grf",
+           "CASADI_MISSING"]
 
 _DEG = np.pi / 180.0
 # Samples per period at which the tracking term compares the joints with the target curves.
@@ -530,4 +531,58 @@ def departure_table(reference: JointReference, phase, angles: dict) -> list[tupl
             d = (q[:, k] - np.asarray(angles[j], float)) / _DEG
             i = int(np.argmax(np.abs(d)))
             out.append((j, float(np.sqrt(np.mean(d ** 2))), float(d[i]), float(phase[i])))
+    return out
+
+
+# The phases of the gait cycle (Perry's, for the limb whose heel contact is phase 0), to say
+# where a departure from the data lies.
+_GAIT_PHASES = ((0.12, "loading response"), (0.31, "mid-stance"), (0.50, "terminal stance"), (0.62, "pre-swing"),
+                (0.75, "initial swing"), (0.87, "mid-swing"), (1.0, "terminal swing"))
+# Wrap-around test of target_from_samples: the jump from the last sample to the first may be
+# at most this many times the largest step between neighbouring samples, plus _WRAP_SLACK rad.
+_WRAP_FACTOR, _WRAP_SLACK = 3.0, 2.0 * _DEG
+
+
+def gait_phase_name(phase: float) -> str:
+    """The gait-cycle phase (Perry) of ``phase`` (cycles, 0 = heel contact of the limb)."""
+    u = float(np.mod(phase, 1.0))
+    return next(name for end, name in _GAIT_PHASES if u < end)
+
+
+def target_from_samples(phase, angles: dict, period: float, order: int = 12, name: str = "", source: str = ""):
+    """Target curves for ``optimize`` from joint-angle samples (rad) at ``phase`` (cycles in
+    [0, 1)): checks that they are finite, one cycle and periodic (the jump from the last sample
+    back to the first no larger than the curve's own steps), then ``gait.fit_reference``."""
+    from .gait import fit_reference
+
+    if not isinstance(angles, dict):
+        raise TypeError(f"angles must be a dict of joint name -> samples (rad), got {type(angles).__name__}")
+    try:
+        ph = np.asarray(phase, float)
+    except (TypeError, ValueError):
+        raise TypeError("phase must be an array of numbers") from None
+    if ph.ndim != 1 or len(ph) < 2 * order + 1:
+        raise ValueError(f"phase: need at least {2 * order + 1} samples for order {order}, got shape {ph.shape}")
+    if not np.all(np.isfinite(ph)) or np.any(ph < 0) or np.any(ph >= 1) or np.any(np.diff(ph) <= 0):
+        raise ValueError("phase must be finite, increasing and in [0, 1) (one cycle, without the closing sample)")
+    _check_number(period, "period", 0.0)
+    for j, y in angles.items():
+        y = np.asarray(y, float)
+        if y.shape != ph.shape:
+            raise ValueError(f"angles['{j}'] has shape {y.shape}, phase {ph.shape}: one angle per phase")
+        if not np.all(np.isfinite(y)):
+            raise ValueError(f"angles['{j}'] has a non-finite sample at phase {ph[~np.isfinite(y)][0]:.3f}")
+        step = np.abs(np.diff(y)).max()
+        wrap = abs(y[0] - y[-1])
+        if wrap > _WRAP_FACTOR * step + _WRAP_SLACK:
+            raise ValueError(f"angles['{j}'] is not periodic: it jumps {wrap / _DEG:.1f} deg from the last sample "
+                             f"(phase {ph[-1]:.3f}) back to the first, its largest step is {step / _DEG:.1f} deg")
+    return fit_reference(ph, angles, period, order, name, source)
+
+
+def departure_lines(table) -> list[str]:
+    """The departure table of ``departure_table`` as text."""
+    out = [f"{'joint':>12}  {'RMS deg':>8}  {'largest deg':>11}  {'at phase':>8}  where"]
+    for j, rms, big, ph in table:
+        out.append(f"{j:>12}  {rms:8.2f}  {big:+11.2f}  {ph:8.3f}  {gait_phase_name(ph)}")
     return out
