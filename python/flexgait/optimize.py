@@ -236,12 +236,15 @@ def _callback(name: str, n: int, rows: int, value, jacobian):
     return Values()
 
 
-def _sparse(m):
-    """A CasADi sparse matrix as a SciPy CSC matrix (a sparse-times-dense product per call)."""
-    from scipy.sparse import csc_matrix
-
+def _sparse_times(m, dense: np.ndarray) -> np.ndarray:
+    """A CasADi sparse matrix times a dense one, by its nonzeros (the derivatives of the terms in
+    the callback's outputs are very sparse; a dense product was most of a Jacobian's cost)."""
     sp = m.sparsity()
-    return csc_matrix((np.asarray(m.nonzeros()), sp.row(), sp.colind()), shape=m.shape)
+    rows = np.asarray(sp.row(), int)
+    cols = np.repeat(np.arange(m.shape[1]), np.diff(np.asarray(sp.colind(), int)))
+    out = np.zeros((m.shape[0], dense.shape[1]))
+    np.add.at(out, rows, np.asarray(m.nonzeros())[:, None] * dense[cols])
+    return out
 
 
 def _check_number(v, name, low=None, allow_none=False, strict=True):
@@ -295,8 +298,9 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
              hat_order: int = 30, collocation: int | None = None, warm_start=None, effort: float = 0.0,
              speed=None, grf_template=None, grf_weight: float = 0.0, double_support: float | None = None,
              double_support_weight: float = 0.0, clearance: tuple | None = None, slip_weight: float = 0.0,
-             smoothness: float = 1e-6, max_iter: int = 1000, tol: float = 1e-8, max_wall_time: float = 600.0,
-             print_level: int = 0, find_orbit: bool = True, name: str = "", source: str = "") -> OptimizedGait:
+             smoothness: float = 1e-6, between_weight: float = 1e4, hat_tilt_weight: float = 0.0, max_iter: int = 1000, tol: float = 1e-8, max_wall_time: float = 600.0,
+             print_level: int = 0, find_orbit: bool = True, stages: int = 1, name: str = "",
+             source: str = "") -> OptimizedGait:
     """The nearest dynamically consistent gait to ``target`` (module docstring, docs/optimize.md).
 
     target: a JointReference of the curves to track (e.g. ``gait.fit_reference`` of data); its
@@ -315,11 +319,20 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     clearance: (height m, phase_low, phase_high): left heel and toe at least ``height`` above the
         ground at the collocation times in that phase window (the right foot half a cycle later).
     slip_weight: weight of the no-slip term, mean over points of (F_y/BW) (v_x / 0.01 m/s)^2.
+    between_weight: weight of the mean squared HAT rows (BW^2) midway between the collocation
+        times (1e4: a residual of 0.01 BW there costs as much as 1 deg RMS of tracking).
+    hat_tilt_weight: weight of the HAT's mean squared tilt (deg^2; upright is 0, the convention of
+        the normative curves, whose hip is taken relative to an upright HAT): keeps the HAT from
+        pitching to keep the feet on the ground for joint curves that do not.
     smoothness: weight of sum k^4 (a_k^2 + b_k^2) over the joint series (deg^2), which keeps the
         harmonics the target does not ask for small.
     max_iter, tol, max_wall_time, print_level: IPOPT's.
     find_orbit: search the constraint-model orbit of the result from the series' HAT state at
         phase 0 and store its converged state as ``hat_start``.
+    stages: continuation: solve ``stages`` problems whose targets move from the warm start's
+        joint curves to ``target`` in equal steps, each started from the one before (a far
+        target in one step leaves IPOPT infeasible: the contact forces are stiff in the feet's
+        depth). Iterations and solve time are the totals; ``log`` has each stage's report.
     """
     try:
         import casadi as ca
@@ -333,7 +346,8 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     hat_order = _check_int(hat_order, "hat_order", 1)
     M = 2 * hat_order + 1 if collocation is None else _check_int(collocation, "collocation", 3)
     for v, nm in ((effort, "effort"), (grf_weight, "grf_weight"), (double_support_weight, "double_support_weight"),
-                  (slip_weight, "slip_weight"), (smoothness, "smoothness")):
+                  (slip_weight, "slip_weight"), (smoothness, "smoothness"), (hat_tilt_weight, "hat_tilt_weight"),
+                  (between_weight, "between_weight")):
         _check_number(v, nm, 0.0, strict=False)
     max_iter = _check_int(max_iter, "max_iter", 0)
     tol = _check_number(tol, "tol", 0.0)
@@ -367,6 +381,29 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         if not 0.0 <= c0 < c1 <= 1.0:
             raise ValueError(f"clearance phases must satisfy 0 <= low < high <= 1, got {clearance!r}")
 
+    stages = _check_int(stages, "stages", 1)
+    if stages > 1:
+        kw = dict(period=T, weights=w, order=order, hat_order=hat_order, collocation=collocation, effort=effort,
+                  speed=speed, grf_template=grf_template, grf_weight=grf_weight, double_support=double_support,
+                  double_support_weight=double_support_weight, clearance=clearance, slip_weight=slip_weight,
+                  smoothness=smoothness, between_weight=between_weight, hat_tilt_weight=hat_tilt_weight, max_iter=max_iter, tol=tol, print_level=print_level, name=name,
+                  source=source)
+        start = default_gait() if warm_start is None else warm_start
+        start_ref = start.reference if isinstance(start, OptimizedGait) else start
+        prev, log, iters, secs = start, [], 0, 0.0
+        t_begin = time.perf_counter()
+        for k in range(1, stages + 1):
+            tgt = target if k == stages else _blend(start_ref, target, k / stages, T, order)
+            left = max_wall_time - (time.perf_counter() - t_begin)
+            if left <= 0:
+                break
+            prev = optimize(model, tgt, warm_start=prev, find_orbit=k == stages, max_wall_time=left, **kw)
+            iters, secs = iters + prev.iterations, secs + prev.solve_time
+            log += [f"stage {k}/{stages}: " + line for line in prev.lines()]
+            if not prev.success and k < stages:
+                break
+        prev.iterations, prev.solve_time, prev.log = iters, secs, log
+        return prev
     basis = _Basis(T, order, hat_order)
     n = basis.n
     if 3 * M >= n:
@@ -376,7 +413,13 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     tc = np.arange(M) * (T / M)
     contact = (grf_weight > 0 and grf_template is not None) or slip_weight > 0 or clearance is not None or (
         double_support is not None and double_support_weight > 0)
-    dyn = _Dynamics(model, basis, tc, contact)
+    # U and the contact quantities at the collocation times and midway between them: eq. (2.8)
+    # holds exactly at the first, and its squared residual at the second is a penalty
+    # (``between_weight``) — without it the optimiser found motions whose contact forces spike
+    # between collocation times (aliasing), 1 BW off there while exact at the collocation times.
+    t_all = np.concatenate([tc, tc + 0.5 * T / M])
+    Mt = 2 * M
+    dyn = _Dynamics(model, basis, t_all, contact)
 
     # warm start
     tw, qw, vw = _warm_samples(model, default_gait() if warm_start is None else warm_start, T)
@@ -389,11 +432,12 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     # dense Jacobian through every reshape and slice of an MX graph.
     ps = ca.SX.sym("p", n)
     ys = ca.SX.sym("y", dyn.rows)
-    U = ca.reshape(ys[: 9 * M], 9, M).T  # row i = U(t_i)
+    U_all = ca.reshape(ys[: 9 * Mt], 9, Mt).T  # row i = U(t_i)
+    U, U_mid = U_all[:M, :], U_all[M:, :]
     obj, g, lbg, ubg = ca.SX(0), [ca.vec(U[:, :3].T) / bw], [np.zeros(3 * M)], [np.zeros(3 * M)]  # HAT rows, eq. (2.8)
     if dyn.contact:
-        off = 9 * M
-        C = [ca.reshape(ys[off + k * 8 * M: off + (k + 1) * 8 * M], 8, M).T for k in range(3)]  # (M, 8)
+        off = 9 * Mt
+        C = [ca.reshape(ys[off + k * 8 * Mt: off + (k + 1) * 8 * Mt], 8, Mt).T[:M, :] for k in range(3)]  # (M, 8)
         Fy = C[0][:, 1::2] / bw  # (M, 4) vertical force per point, BW
         pos_y, vel_x = C[1][:, 1::2], C[2][:, 0::2]
 
@@ -408,11 +452,16 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         H += 2 * sc * a.T @ a
         bq -= 2 * sc * a.T @ target_q[:, j]
         cq += sc * target_q[:, j] @ target_q[:, j]
+    if hat_tilt_weight > 0:
+        a = As[:, 0, :]
+        H += 2 * hat_tilt_weight / (_TRACKING_SAMPLES * _DEG ** 2) * a.T @ a
     if smoothness > 0:
         for c in range(3, 9):
             s = basis.layout[c]
             k = np.arange(1, basis.orders[c] + 1, dtype=float)
             H[s, s] += np.diag(2 * smoothness * np.r_[0.0, k ** 4, k ** 4] / _DEG ** 2)
+    if between_weight > 0:
+        obj += between_weight * ca.sumsqr(U_mid[:, :3]) / (M * bw ** 2)
     if effort > 0:
         obj += effort * ca.sumsqr(U[:, 3:]) / (M * bw ** 2)
     if grf_weight > 0 and grf_template is not None:
@@ -454,7 +503,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
             f = 0.5 * pv @ H @ pv + bq @ pv + cq + float(fo)
             df = H @ pv + bq + np.asarray(dfo.full()).ravel() @ Jy
             last.update(p=pv.copy(), f=f, df=df.reshape(1, -1), g=np.asarray(go.full()).ravel(),
-                        dg=_sparse(dgo) @ Jy)
+                        dg=_sparse_times(dgo, Jy))
         return last
 
     def f_value(pv):
@@ -518,6 +567,17 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
             x0 = np.asarray(orbit.x0)
             ref.hat_start = np.array([x0[0], x0[1], x0[2], x0[9], x0[10], x0[11]])
     return result
+
+
+def _blend(a: JointReference, b: JointReference, s: float, period: float, order: int) -> JointReference:
+    """Joint curves (1 - s) a + s b (each read at the same phases), fitted at ``order``."""
+    from .gait import fit_fourier
+
+    u = np.arange(_TRACKING_SAMPLES) / _TRACKING_SAMPLES
+    qa = np.asarray(a.evaluate(u * a.period)[0])
+    qb = np.asarray(b.evaluate(u * b.period)[0])
+    q = (1.0 - s) * qa + s * qb
+    return JointReference(period, [fit_fourier(u * period, q[:, j], period, order) for j in range(6)])
 
 
 def departure_table(reference: JointReference, phase, angles: dict) -> list[tuple[str, float, float, float]]:
