@@ -79,10 +79,11 @@ class OptimizedGait:
     collocation: int  # M
     n_variables: int
     n_constraints: int
-    status: str  # IPOPT's return status
+    method: str  # "gauss-newton" or "ipopt"
+    status: str  # the solver's return status (IPOPT's names)
     success: bool
     iterations: int
-    solve_time: float  # s, IPOPT alone
+    solve_time: float  # s, the solver alone
     objective: float
     max_hat_residual: float  # max |U_HAT| / BW at the collocation times
     max_hat_residual_fine: float  # max |U_HAT| / BW on a grid 8x finer (between collocation times)
@@ -95,7 +96,7 @@ class OptimizedGait:
         o = self.orbit
         out = [f"NLP: {self.n_variables} unknowns (joints order {self.order}, HAT order {self.hat_order}), "
                f"{self.n_constraints} constraints (HAT rows at M = {self.collocation} times)",
-               f"IPOPT: {self.status} after {self.iterations} iterations, {self.solve_time:.1f} s; "
+               f"{self.method}: {self.status} after {self.iterations} iterations, {self.solve_time:.1f} s; "
                f"objective {self.objective:.4g}",
                f"eq. (2.8) on the series: max |U_HAT| / BW {self.max_hat_residual:.2e} at the collocation times, "
                f"{self.max_hat_residual_fine:.2e} between them; speed {self.speed:.3f} m/s"]
@@ -299,7 +300,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
              speed=None, grf_template=None, grf_weight: float = 0.0, double_support: float | None = None,
              double_support_weight: float = 0.0, clearance: tuple | None = None, slip_weight: float = 0.0,
              smoothness: float = 1e-6, between_weight: float = 1e4, hat_tilt_weight: float = 0.0, max_iter: int = 1000, tol: float = 1e-8, max_wall_time: float = 600.0,
-             print_level: int = 0, find_orbit: bool = True, stages: int = 1, name: str = "",
+             print_level: int = 0, method: str = "gauss-newton", find_orbit: bool = True, stages: int = 1, name: str = "",
              source: str = "") -> OptimizedGait:
     """The nearest dynamically consistent gait to ``target`` (module docstring, docs/optimize.md).
 
@@ -326,7 +327,11 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         pitching to keep the feet on the ground for joint curves that do not.
     smoothness: weight of sum k^4 (a_k^2 + b_k^2) over the joint series (deg^2), which keeps the
         harmonics the target does not ask for small.
-    max_iter, tol, max_wall_time, print_level: IPOPT's.
+    method: "gauss-newton" (default): constrained Gauss-Newton with Levenberg-Marquardt damping,
+        exact KKT step per iteration, for the least-squares terms (tracking, tilt, smoothness,
+        between, effort, GRF template) and speed fixed or free; "ipopt": IPOPT with a
+        limited-memory Hessian, for every term (slip, double support, clearance, speed range).
+    max_iter, tol, max_wall_time, print_level: the solver's.
     find_orbit: search the constraint-model orbit of the result from the series' HAT state at
         phase 0 and store its converged state as ``hat_start``.
     stages: continuation: solve ``stages`` problems whose targets move from the warm start's
@@ -381,12 +386,18 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         if not 0.0 <= c0 < c1 <= 1.0:
             raise ValueError(f"clearance phases must satisfy 0 <= low < high <= 1, got {clearance!r}")
 
+    if method not in ("gauss-newton", "ipopt"):
+        raise ValueError(f"method must be 'gauss-newton' or 'ipopt', got {method!r}")
+    if method == "gauss-newton" and ((double_support is not None and double_support_weight > 0) or slip_weight > 0
+                                     or clearance is not None):
+        raise ValueError("method 'gauss-newton' takes least-squares terms only; double_support, slip_weight and "
+                         "clearance need method='ipopt'")
     stages = _check_int(stages, "stages", 1)
     if stages > 1:
         kw = dict(period=T, weights=w, order=order, hat_order=hat_order, collocation=collocation, effort=effort,
                   speed=speed, grf_template=grf_template, grf_weight=grf_weight, double_support=double_support,
                   double_support_weight=double_support_weight, clearance=clearance, slip_weight=slip_weight,
-                  smoothness=smoothness, between_weight=between_weight, hat_tilt_weight=hat_tilt_weight, max_iter=max_iter, tol=tol, print_level=print_level, name=name,
+                  method=method, smoothness=smoothness, between_weight=between_weight, hat_tilt_weight=hat_tilt_weight, max_iter=max_iter, tol=tol, print_level=print_level, name=name,
                   source=source)
         start = default_gait() if warm_start is None else warm_start
         start_ref = start.reference if isinstance(start, OptimizedGait) else start
@@ -446,29 +457,36 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     ts = np.arange(_TRACKING_SAMPLES) * (T / _TRACKING_SAMPLES)
     As, _, _ = basis.matrices(ts)
     target_q = _target_values(target, T, ts)  # (N, 6)
-    H, bq, cq = np.zeros((n, n)), np.zeros(n), 0.0
+    # as the residual L p - l0 (the Gauss-Newton method uses the rows themselves)
+    L, l0 = [], []
     for j in range(6):  # mean squared departure, deg^2
-        a, sc = As[:, 3 + j, :], w[j] / (_TRACKING_SAMPLES * _DEG ** 2)
-        H += 2 * sc * a.T @ a
-        bq -= 2 * sc * a.T @ target_q[:, j]
-        cq += sc * target_q[:, j] @ target_q[:, j]
+        sc = np.sqrt(w[j] / _TRACKING_SAMPLES) / _DEG
+        L.append(sc * As[:, 3 + j, :])
+        l0.append(sc * target_q[:, j])
     if hat_tilt_weight > 0:
-        a = As[:, 0, :]
-        H += 2 * hat_tilt_weight / (_TRACKING_SAMPLES * _DEG ** 2) * a.T @ a
+        L.append(np.sqrt(hat_tilt_weight / _TRACKING_SAMPLES) / _DEG * As[:, 0, :])
+        l0.append(np.zeros(_TRACKING_SAMPLES))
     if smoothness > 0:
         for c in range(3, 9):
             s = basis.layout[c]
             k = np.arange(1, basis.orders[c] + 1, dtype=float)
-            H[s, s] += np.diag(2 * smoothness * np.r_[0.0, k ** 4, k ** 4] / _DEG ** 2)
+            rows = np.zeros((2 * len(k), n))
+            rows[np.arange(2 * len(k)), np.arange(s.start + 1, s.stop)] = np.sqrt(smoothness) / _DEG * np.r_[k, k] ** 2
+            L.append(rows)
+            l0.append(np.zeros(2 * len(k)))
+    L, l0 = np.vstack(L), np.concatenate(l0)
+    H, bq, cq = 2 * L.T @ L, -2 * L.T @ l0, float(l0 @ l0)
+    # least-squares terms in y (their squares enter the objective)
+    r_nl = [ca.SX(0, 1)]
     if between_weight > 0:
-        obj += between_weight * ca.sumsqr(U_mid[:, :3]) / (M * bw ** 2)
+        r_nl.append(np.sqrt(between_weight / M) / bw * ca.vec(U_mid[:, :3]))
     if effort > 0:
-        obj += effort * ca.sumsqr(U[:, 3:]) / (M * bw ** 2)
+        r_nl.append(np.sqrt(effort / M) / bw * ca.vec(U[:, 3:]))
     if grf_weight > 0 and grf_template is not None:
         templ = np.asarray(grf_template(tc / T), float)
         if templ.shape != (M,) or not np.all(np.isfinite(templ)):
             raise ValueError("grf_template must return one finite number (BW) per phase")
-        obj += grf_weight * ca.sumsqr(Fy[:, 0] + Fy[:, 1] - ca.DM(templ)) / M
+        r_nl.append(np.sqrt(grf_weight / M) * (Fy[:, 0] + Fy[:, 1] - ca.DM(templ)))
     if slip_weight > 0:
         obj += slip_weight * ca.sum1(ca.sum2(Fy * (vel_x / _SLIP_SPEED) ** 2)) / M
     if double_support is not None and double_support_weight > 0:
@@ -487,6 +505,8 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
                     g.append(pos_y[int(i), c])
                     lbg.append([h])
                     ubg.append([np.inf])
+    r_nl = ca.vertcat(*r_nl)
+    obj += ca.sumsqr(r_nl)
     gs = ca.vertcat(*g)
     n_g = int(gs.shape[0])
     # f(p, y(p)) and g(p, y(p)) with their derivatives in p and y: sparse SX, evaluated
@@ -520,24 +540,125 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
 
     fcb = _callback("flexgait_objective", n, 1, f_value, f_jac)
     gcb = _callback("flexgait_constraints", n, n_g, g_value, g_jac)
-    p = ca.MX.sym("p", n)
-    obj, G = fcb(p), gcb(p)
     lbx, ubx = -np.inf * np.ones(n), np.inf * np.ones(n)
     lbx[basis.layout[1].start] = ubx[basis.layout[1].start] = 0.0
     if speed is not None:
         lbx[basis.layout["v"]], ubx[basis.layout["v"]] = lo, hi
         p0[basis.layout["v"]] = np.clip(p0[basis.layout["v"]], lo, hi)
+    lbg, ubg = np.concatenate([np.ravel(a) for a in lbg]), np.concatenate([np.ravel(a) for a in ubg])
+    if method == "gauss-newton":
+        r_terms = ca.Function("flexgait_residual_terms", [ys], [r_nl, ca.jacobian(r_nl, ys)])
+        popt, stats, solve_time = _gauss_newton(dyn, L, l0, r_terms, g_terms, p0, lbx, ubx, lbg, ubg, max_iter,
+                                                tol, max_wall_time, print_level)
+        f_opt = float(at(popt)["f"])
+    else:
+        popt, stats, solve_time, f_opt = _ipopt(ca, fcb, gcb, n, p0, lbx, ubx, lbg, ubg, max_iter, tol,
+                                               max_wall_time, print_level)
+    return _finish(model, basis, dyn, popt, stats, solve_time, f_opt, T, order, hat_order, M, n, n_g, name, source,
+                   find_orbit)
+
+
+def _ipopt(ca, fcb, gcb, n, p0, lbx, ubx, lbg, ubg, max_iter, tol, max_wall_time, print_level):
+    p = ca.MX.sym("p", n)
+    obj, G = fcb(p), gcb(p)
     opts = {"ipopt.hessian_approximation": "limited-memory", "ipopt.max_iter": max_iter, "ipopt.tol": tol,
             "ipopt.constr_viol_tol": 1e-9, "ipopt.print_level": print_level, "print_time": print_level > 0,
             "ipopt.max_wall_time": max_wall_time, "ipopt.limited_memory_max_history": 30,
             "ipopt.mu_strategy": "adaptive", "ipopt.sb": "yes"}
     solver = ca.nlpsol("flexgait_gait", "ipopt", {"x": p, "f": obj, "g": G}, opts)
     t0 = time.perf_counter()
-    sol = solver(x0=p0, lbx=lbx, ubx=ubx, lbg=np.concatenate([np.ravel(a) for a in lbg]),
-                 ubg=np.concatenate([np.ravel(a) for a in ubg]))
+    sol = solver(x0=p0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
     solve_time = time.perf_counter() - t0
     stats = solver.stats()
-    popt = np.array(sol["x"]).ravel()
+    return np.array(sol["x"]).ravel(), {"method": "ipopt", "return_status": stats["return_status"], "success": bool(stats["success"]),
+                                        "iter_count": int(stats["iter_count"])}, solve_time, float(sol["f"])
+
+
+def _gauss_newton(dyn, L, l0, r_terms, g_terms, p0, lbx, ubx, lbg, ubg, max_iter, tol, max_wall_time, print_level):
+    """Constrained Gauss-Newton (Levenberg-Marquardt damped) for min ||r(p)||^2 s.t. g(p) = 0:
+    each step solves the KKT system of the linearised problem exactly, so the HAT rows are
+    driven to zero with the exact Jacobian and the Hessian of the least-squares objective is
+    J'J — exact for the tracking terms, which are linear. Equality constraints only; bounds that
+    fix a variable (lbx == ubx) remove it, other bounds are projected."""
+    t0 = time.perf_counter()
+    if np.any(lbg != ubg):
+        raise ValueError("method 'gauss-newton' takes equality constraints only")
+    fixed = lbx == ubx
+    free = np.flatnonzero(~fixed)
+    p = np.where(fixed, lbx, np.clip(p0, lbx, ubx))
+
+    def evaluate(pv):
+        y, Jy = dyn.evaluate(pv)
+        rn, drn = r_terms(y)
+        gv, dgv = g_terms(y)
+        r = np.concatenate([L @ pv - l0, np.asarray(rn.full()).ravel()])
+        J = np.vstack([L, _sparse_times(drn, Jy)]) if rn.shape[0] else L
+        return r, J, np.asarray(gv.full()).ravel() - lbg, _sparse_times(dgv, Jy)
+
+    def merit(r, g, rho):
+        return 0.5 * r @ r + rho * np.abs(g).sum()
+
+    r, J, g, Jg = evaluate(p)
+    mu, rho, status, it = 1e-4, 1.0, "Maximum_Iterations_Exceeded", 0
+    for it in range(1, max_iter + 1):
+        if time.perf_counter() - t0 > max_wall_time:
+            status = "Maximum_WallTime_Exceeded"
+            it -= 1
+            break
+        # scaled: unit columns of [J; Jg] and unit constraint rows, or the KKT solve loses the
+        # digits the contact's stiffness puts between the HAT's and the joints' columns
+        Jf, Jgf = J[:, free], Jg[:, free]
+        S = 1.0 / np.sqrt((Jf ** 2).sum(axis=0) + (Jgf ** 2).sum(axis=0) + 1e-300)
+        Rg = 1.0 / np.sqrt(((Jgf * S) ** 2).sum(axis=1) + 1e-300)
+        Js, Jgs = Jf * S, (Jgf * S) * Rg[:, None]
+        A = Js.T @ Js
+        grad = Js.T @ r
+        m = len(g)
+        accepted = False
+        while mu < 1e12:
+            K = np.block([[A + mu * np.eye(len(free)), Jgs.T], [Jgs, np.zeros((m, m))]])
+            try:
+                sol = np.linalg.solve(K, -np.concatenate([grad, Rg * g]))
+            except np.linalg.LinAlgError:
+                mu *= 10.0
+                continue
+            z, lam = sol[:len(free)], sol[len(free):] * Rg
+            d = S * z
+            rho = max(rho, 1.1 * np.abs(lam).max())
+            trial = p.copy()
+            trial[free] += d
+            trial = np.clip(trial, lbx, ubx)
+            try:
+                r2, J2, g2, Jg2 = evaluate(trial)
+            except ValueError:  # a non-finite motion
+                mu *= 10.0
+                continue
+            # the predicted decrease of the l1 merit function of the linearised problem
+            pred = -(grad @ z + 0.5 * z @ (A @ z)) + rho * np.abs(g).sum()
+            actual = merit(r, g, rho) - merit(r2, g2, rho)
+            if actual > 1e-4 * pred or (pred <= 0 and actual >= 0):
+                accepted = True
+                break
+            mu *= 10.0
+        if not accepted:
+            status = "Search_Direction_Becomes_Too_Small"
+            break
+        step = np.abs(d).max()
+        f_old = 0.5 * r @ r
+        p, r, J, g, Jg = trial, r2, J2, g2, Jg2
+        mu = max(mu / 10.0, 1e-12)
+        if print_level:
+            print(f"{it:4d}  f {0.5 * r @ r:.6e}  |g| {np.abs(g).max():.2e}  step {step:.2e}  mu {mu:.1e}")
+        if np.abs(g).max() < 1e-10 and (abs(f_old - 0.5 * r @ r) <= tol * max(1.0, f_old) or step < 1e-12):
+            status = "Solve_Succeeded"
+            break
+    success = status == "Solve_Succeeded"
+    return p, {"method": "gauss-newton", "return_status": status, "success": success, "iter_count": it}, time.perf_counter() - t0
+
+
+def _finish(model, basis, dyn, popt, stats, solve_time, f_opt, T, order, hat_order, M, n, n_g, name, source,
+            find_orbit):
+    bw = model.body_weight
 
     # the HAT residual on the series, at the collocation times and 8x finer
     res_c = np.abs(dyn.evaluate(popt)[0][: 9 * M].reshape(M, 9)[:, :3]).max() / bw
@@ -555,9 +676,9 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     A0, Ad0, _ = basis.matrices(np.array([0.0]))
     q0, qd0 = A0[0] @ popt, Ad0[0] @ popt
     ref.hat_start = np.array([q0[0], 0.0, q0[2], qd0[0], qd0[1], qd0[2]])
-    result = OptimizedGait(ref, popt, dict(basis.layout), T, order, hat_order, M, n, n_g,
+    result = OptimizedGait(ref, popt, dict(basis.layout), T, order, hat_order, M, n, n_g, stats["method"],
                            stats["return_status"], bool(stats["success"]), int(stats["iter_count"]), solve_time,
-                           float(sol["f"]), float(res_c), float(res_f), float(popt[basis.layout["v"]]))
+                           f_opt, float(res_c), float(res_f), float(popt[basis.layout["v"]]))
     if find_orbit:
         t1 = time.perf_counter()
         orbit = constraint_orbit(model, ref)
