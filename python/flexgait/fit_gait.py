@@ -49,6 +49,11 @@ def main(argv=None) -> int:
     ap.add_argument("--effort", type=float, default=0.0, help="--optimize: weight of the effort term")
     ap.add_argument("--weights", type=float, nargs=3, default=None, metavar=("ANKLE", "KNEE", "HIP"),
                     help="--optimize: tracking weights of ankle, knee and hip (both limbs; default 1 1 1)")
+    ap.add_argument("--hat-tilt-weight", type=float, default=1.0,
+                    help="--optimize: weight of the HAT's mean squared tilt (deg^2)")
+    ap.add_argument("--grf-weight", type=float, default=0.0,
+                    help="--optimize: weight of the typical vertical GRF template (flexgait.optimize.typical_grf)")
+    ap.add_argument("--max-iter", type=int, default=150, help="--optimize: solver iterations at most")
     ap.add_argument("--max-time", type=float, default=600.0, help="--optimize: IPOPT's wall-time limit (s)")
     args = ap.parse_args(argv)
     if args.order is None:
@@ -82,6 +87,12 @@ def main(argv=None) -> int:
     return 0
 
 
+# HAT rows (body weights) at the collocation times below which an unconverged solve is still
+# written: the orbit search from hat_start then closes the gap (it converges from 1e-4 BW
+# in 2 Newton steps on the normative curves) and the file is consistent by its own orbit.
+_ACCEPT_HAT_RESIDUAL = 1e-3
+
+
 def _optimize(args, phase, angles, period) -> int:
     from . import make_model, optimize
 
@@ -90,6 +101,14 @@ def _optimize(args, phase, angles, period) -> int:
             raise ValueError(f"{option} must be >= 1 with --optimize, got {value}")
     if not (np.isfinite(args.max_time) and args.max_time > 0):
         raise ValueError(f"--max-time must be finite and > 0, got {args.max_time}")
+    if args.max_iter < 1:
+        raise ValueError(f"--max-iter must be >= 1, got {args.max_iter}")
+    for value, option in ((args.hat_tilt_weight, "--hat-tilt-weight"), (args.grf_weight, "--grf-weight"),
+                          (args.effort, "--effort")):
+        if not (np.isfinite(value) and value >= 0):
+            raise ValueError(f"{option} must be finite and >= 0, got {value}")
+    if args.weights is not None and not all(np.isfinite(v) and v >= 0 for v in args.weights):
+        raise ValueError(f"--weights must be finite and >= 0, got {args.weights}")
     model = make_model()
     warm = None if args.warm_start is None else gait.gait_from_argument(model, args.warm_start)
     weights = None if args.weights is None else {j: args.weights[k % 3] for k, j in enumerate(gait.JOINTS)}
@@ -99,14 +118,21 @@ def _optimize(args, phase, angles, period) -> int:
     result = optimize.optimize(model, target, order=args.order, hat_order=args.hat_order,
                                collocation=args.collocation, warm_start=warm, speed=args.speed_range,
                                effort=args.effort, weights=weights, max_wall_time=args.max_time,
+                               hat_tilt_weight=args.hat_tilt_weight, max_iter=args.max_iter,
+                               grf_template=optimize.typical_grf if args.grf_weight > 0 else None,
+                               grf_weight=args.grf_weight,
                                name=args.name or args.samples,
                                source=f"flexgait.fit_gait --optimize (joints order {args.order}, HAT order "
                                       f"{args.hat_order}) from {args.samples}")
     for line in result.lines():
         print(line)
-    if not result.success:
-        print(f"error: the optimiser did not converge ({result.status}); nothing written", file=sys.stderr)
+    if result.max_hat_residual > _ACCEPT_HAT_RESIDUAL:
+        print(f"error: the optimiser left the HAT rows at {result.max_hat_residual:.2e} BW ({result.status}); "
+              "nothing written", file=sys.stderr)
         return 1
+    if not result.success:
+        print(f"note: {result.status}: the objective may still decrease with more --max-iter; the motion is "
+              "consistent (HAT rows below the tolerance and the orbit search decides)")
     if result.orbit is None or not result.orbit.converged:
         print("error: the constraint model has no periodic orbit near the optimised motion; nothing written",
               file=sys.stderr)

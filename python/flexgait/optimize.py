@@ -28,15 +28,18 @@ the intermittent controllers work on it unchanged.
 
 from __future__ import annotations
 
+import os
 import time
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from . import _core
+from ._core import PAPER_PERIOD
 from .gait import JOINTS, FourierSeries, JointReference, constraint_orbit, default_gait, reference_cycle
 
-__all__ = ["OptimizedGait", "optimize", "target_from_samples", "departure_table", "gait_phase_name", "departure_lines", "typical_grf",
+__all__ = ["OptimizedGait", "optimize", "target_from_samples", "departure_table", "gait_phase_name", "departure_lines", "typical_grf", "normative_gait",
+           "NORMATIVE_RECIPE",
            "CASADI_MISSING"]
 
 _DEG = np.pi / 180.0
@@ -319,7 +322,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         with weight ``double_support_weight`` on the squared departure.
     clearance: (height m, phase_low, phase_high): left heel and toe at least ``height`` above the
         ground at the collocation times in that phase window (the right foot half a cycle later).
-    slip_weight: weight of the no-slip term, mean over points of (F_y/BW) (v_x / 0.01 m/s)^2.
+    slip_weight: weight of the no-slip term, mean over points of ((F_y/BW) (v_x / 0.01 m/s))^2.
     between_weight: weight of the mean squared HAT rows (BW^2) midway between the collocation
         times (1e4: a residual of 0.01 BW there costs as much as 1 deg RMS of tracking).
     hat_tilt_weight: weight of the HAT's mean squared tilt (deg^2; upright is 0, the convention of
@@ -388,10 +391,10 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
 
     if method not in ("gauss-newton", "ipopt"):
         raise ValueError(f"method must be 'gauss-newton' or 'ipopt', got {method!r}")
-    if method == "gauss-newton" and ((double_support is not None and double_support_weight > 0) or slip_weight > 0
+    if method == "gauss-newton" and ((double_support is not None and double_support_weight > 0)
                                      or clearance is not None):
-        raise ValueError("method 'gauss-newton' takes least-squares terms only; double_support, slip_weight and "
-                         "clearance need method='ipopt'")
+        raise ValueError("method 'gauss-newton' takes least-squares terms only; double_support and clearance need "
+                         "method='ipopt'")
     stages = _check_int(stages, "stages", 1)
     if stages > 1:
         kw = dict(period=T, weights=w, order=order, hat_order=hat_order, collocation=collocation, effort=effort,
@@ -450,6 +453,8 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         off = 9 * Mt
         C = [ca.reshape(ys[off + k * 8 * Mt: off + (k + 1) * 8 * Mt], 8, Mt).T[:M, :] for k in range(3)]  # (M, 8)
         Fy = C[0][:, 1::2] / bw  # (M, 4) vertical force per point, BW
+        # the GRF template also midway: a heel strike's spike lasts a few ms
+        Fy_all = ca.reshape(ys[off: off + 8 * Mt], 8, Mt).T[:, 1::2] / bw  # (2M, 4)
         pos_y, vel_x = C[1][:, 1::2], C[2][:, 0::2]
 
     # tracking and smoothness: a quadratic form in the unknowns, 0.5 p'Hp + b'p + c, in NumPy
@@ -483,12 +488,17 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     if effort > 0:
         r_nl.append(np.sqrt(effort / M) / bw * ca.vec(U[:, 3:]))
     if grf_weight > 0 and grf_template is not None:
-        templ = np.asarray(grf_template(tc / T), float)
-        if templ.shape != (M,) or not np.all(np.isfinite(templ)):
-            raise ValueError("grf_template must return one finite number (BW) per phase")
-        r_nl.append(np.sqrt(grf_weight / M) * (Fy[:, 0] + Fy[:, 1] - ca.DM(templ)))
+        # the left foot on the template, the right foot on it half a cycle later
+        for foot, shift in ((0, 0.0), (1, 0.5)):
+            templ = np.asarray(grf_template(np.mod(t_all / T - shift, 1.0)), float)
+            if templ.shape != (Mt,) or not np.all(np.isfinite(templ)):
+                raise ValueError("grf_template must return one finite number (BW) per phase")
+            r_nl.append(np.sqrt(grf_weight / (2 * Mt)) * (Fy_all[:, 2 * foot] + Fy_all[:, 2 * foot + 1]
+                                                          - ca.DM(templ)))
     if slip_weight > 0:
-        obj += slip_weight * ca.sum1(ca.sum2(Fy * (vel_x / _SLIP_SPEED) ** 2)) / M
+        # force-weighted slip speed of each point, a least-squares residual (a loaded point
+        # sliding at 0.01 m/s under 1 BW costs slip_weight)
+        r_nl.append(np.sqrt(slip_weight / M) * ca.vec(Fy * vel_x / _SLIP_SPEED))
     if double_support is not None and double_support_weight > 0:
         s2 = _LOADED_FORCE ** 2
         fl, fr = Fy[:, 0] + Fy[:, 1], Fy[:, 2] + Fy[:, 3]
@@ -767,3 +777,27 @@ def departure_lines(table) -> list[str]:
     for j, rms, big, ph in table:
         out.append(f"{j:>12}  {rms:8.2f}  {big:+11.2f}  {ph:8.3f}  {gait_phase_name(ph)}")
     return out
+
+
+# The recipe of the gait optimised from the normative curves (docs/optimize.md): target order,
+# period and the optimiser's settings. bench/bench_optimize.py runs it.
+NORMATIVE_RECIPE = {"target_order": 12, "period": PAPER_PERIOD, "order": 16, "hat_order": 60, "hat_tilt_weight": 1.0,
+                    "max_iter": 150}
+
+
+def normative_gait(model, path, **changes):
+    """Optimise the gait nearest to the normative curves of ``path`` (the layout of
+    shared/data/normative-sagittal-gait.csv, gait.read_normative_csv) from the default gait,
+    with NORMATIVE_RECIPE (``changes`` override its entries or add optimize's keywords).
+    Returns (OptimizedGait, phase, angles) — the samples for departure_table."""
+    from .gait import read_normative_csv
+
+    recipe = dict(NORMATIVE_RECIPE, **changes)
+    phase, angles = read_normative_csv(path)
+    target = target_from_samples(phase, angles, recipe.pop("period"), recipe.pop("target_order"), "normative",
+                                 str(path))
+    result = optimize(model, target, name="normative",
+                      source=f"flexgait.optimize.normative_gait from {os.path.basename(str(path))}: "
+                             + ", ".join(f"{k}={v!r}" for k, v in sorted(recipe.items())
+                                         if not callable(v)), **recipe)
+    return result, phase, angles
