@@ -79,6 +79,7 @@ if(NOT FLEXGAIT_BUILD_PYTHON)
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexgait)
   # The default walking gait, for C++ apps: load_gait(<prefix>/share/flexgait/gaits/default.json).
   install(FILES python/flexgait/gaits/default.json python/flexgait/gaits/impact_landing.json
+                python/flexgait/gaits/normative.json
           DESTINATION ${CMAKE_INSTALL_DATADIR}/flexgait/gaits)
 endif()
 

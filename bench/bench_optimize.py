@@ -18,8 +18,10 @@ import os
 import sys
 import time
 
+import numpy as np
+
 import flexgait as fg
-from flexgait import gait, measures, optimize
+from flexgait import floquet, gait, measures, optimize
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 NORMATIVE = os.path.join(HERE, "..", "..", "shared", "data", "normative-sagittal-gait.csv")
@@ -51,6 +53,15 @@ def main(argv=None) -> int:
     if r.orbit is not None and r.orbit.converged:
         for line in measures.measure_walking(model, r.reference, r.orbit, args.normative).lines():
             print("   " + line)
+        cycle = gait.reference_cycle(model, r.reference, r.orbit)
+        for P in (1500.0, 700.0):
+            t1 = time.perf_counter()
+            mult = floquet.floquet(model, cycle, P).multipliers
+            # the unit multiplier of the x translation is not a stability property
+            rest = np.delete(mult, np.argmin(np.abs(mult - 1.0)))
+            m = rest[np.argmax(np.abs(rest))]
+            print(f"   full model, P = {P:g}, D = 10: max |multiplier| (x translation excluded) {abs(m):.3f} "
+                  f"({m:.3f}); {time.perf_counter() - t1:.1f} s")
     return 0
 
 

@@ -24,7 +24,7 @@ __all__ = [
     "ReferenceCycle", "TrackingLaw", "fit_fourier", "knee_bend_reference", "fit_reference", "read_gait_csv",
     "gait_csv_period",
     "read_normative_csv", "load_gait", "default_gait", "impact_landing_gait", "gait_from_argument", "DEFAULT_GAIT",
-    "IMPACT_LANDING_GAIT", "NAMED_GAITS", "constraint_orbit",
+    "IMPACT_LANDING_GAIT", "NORMATIVE_GAIT", "NAMED_GAITS", "constraint_orbit",
     "reference_cycle", "GaitChecks", "check_reference",
 ]
 
@@ -35,6 +35,9 @@ DEFAULT_GAIT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gaits",
 # It has the paper's stability pattern on the diagonal (stable at P = 1500, unstable at 700) but a
 # 2.79 BW heel-strike peak and 3.1 % double support, so it is not the default.
 IMPACT_LANDING_GAIT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gaits", "impact_landing.json")
+# The gait nearest to the normative curves that the model walks, by flexgait.optimize
+# (docs/optimize.md): python -m flexgait.optimize ../shared/data/normative-sagittal-gait.csv -o normative.json
+NORMATIVE_GAIT = os.path.join(os.path.dirname(os.path.abspath(__file__)), "gaits", "normative.json")
 
 
 def default_gait() -> JointReference:
@@ -50,12 +53,13 @@ def impact_landing_gait() -> JointReference:
 
 
 # Gaits a command accepts by name (--gait NAME) besides a file path.
-NAMED_GAITS = ("default", "impact-landing", "knee-bend")
+NAMED_GAITS = ("default", "impact-landing", "normative", "knee-bend")
 
 
 def gait_from_argument(model, name: str | os.PathLike | None) -> JointReference:
     """The gait a command was given: None or "default" for the default walking gait,
-    "impact-landing" for impact_landing_gait, "knee-bend" for the provisional knee-bend
+    "impact-landing" for impact_landing_gait, "normative" for NORMATIVE_GAIT (optimised from the
+    normative curves, docs/optimize.md), "knee-bend" for the provisional knee-bend
     reference (knee_bend_reference), else the path of a gait file."""
     if name is None or str(name) == "default":
         return default_gait()
@@ -63,6 +67,8 @@ def gait_from_argument(model, name: str | os.PathLike | None) -> JointReference:
         raise TypeError(f"name must be None, one of {NAMED_GAITS} or the path of a gait file, got {type(name).__name__}")
     if str(name) == "impact-landing":
         return impact_landing_gait()
+    if str(name) == "normative":
+        return load_gait(NORMATIVE_GAIT)
     if str(name) == "knee-bend":
         return knee_bend_reference(model)
     return load_gait(name)

@@ -649,6 +649,21 @@ def _gauss_newton(dyn, L, l0, r_terms, g_terms, p0, lbx, ubx, lbg, ubg, max_iter
             if actual > 1e-4 * pred or (pred <= 0 and actual >= 0):
                 accepted = True
                 break
+            # second-order correction: the least-norm step back onto the linearised constraints
+            # from the trial (the constraints' curvature can make the l1 merit reject a good step,
+            # the Maratos effect; without it the damping stayed high and convergence was linear)
+            zc = -Jgs.T @ np.linalg.lstsq(Jgs @ Jgs.T, Rg * g2, rcond=None)[0]
+            soc = trial.copy()
+            soc[free] += S * zc
+            soc = np.clip(soc, lbx, ubx)
+            try:
+                r3, J3, g3, Jg3 = evaluate(soc)
+                if merit(r, g, rho) - merit(r3, g3, rho) > 1e-4 * pred:
+                    d, trial, r2, J2, g2, Jg2 = d + S * zc, soc, r3, J3, g3, Jg3
+                    accepted = True
+                    break
+            except ValueError:
+                pass
             mu *= 10.0
         if not accepted:
             status = "Search_Direction_Becomes_Too_Small"
@@ -782,7 +797,7 @@ def departure_lines(table) -> list[str]:
 # The recipe of the gait optimised from the normative curves (docs/optimize.md): target order,
 # period and the optimiser's settings. bench/bench_optimize.py runs it.
 NORMATIVE_RECIPE = {"target_order": 12, "period": PAPER_PERIOD, "order": 16, "hat_order": 60, "hat_tilt_weight": 1.0,
-                    "max_iter": 150}
+                    "grf_template": typical_grf, "grf_weight": 300.0, "slip_weight": 10.0, "max_iter": 150}
 
 
 def normative_gait(model, path, **changes):
@@ -798,6 +813,45 @@ def normative_gait(model, path, **changes):
                                  str(path))
     result = optimize(model, target, name="normative",
                       source=f"flexgait.optimize.normative_gait from {os.path.basename(str(path))}: "
-                             + ", ".join(f"{k}={v!r}" for k, v in sorted(recipe.items())
-                                         if not callable(v)), **recipe)
+                             + ", ".join(f"{k}={getattr(v, '__name__', v)!r}" for k, v in sorted(recipe.items())),
+                      **recipe)
     return result, phase, angles
+
+
+def main(argv=None) -> int:
+    """python -m flexgait.optimize NORMATIVE.csv -o GAIT.json: the normative gait's recipe
+    (NORMATIVE_RECIPE), its report, departure table and measures."""
+    import argparse
+    import sys
+
+    from . import make_model
+    from .measures import measure_walking
+
+    ap = argparse.ArgumentParser(prog="python -m flexgait.optimize",
+                                 description="Optimise the gait nearest to the normative curves (NORMATIVE_RECIPE).")
+    ap.add_argument("normative", help="the normative CSV (shared/data/normative-sagittal-gait.csv)")
+    ap.add_argument("-o", "--output", help="write the gait file here")
+    args = ap.parse_args(argv)
+    model = make_model()
+    try:
+        t0 = time.perf_counter()
+        result, phase, angles = normative_gait(model, args.normative)
+    except (ValueError, FileNotFoundError) as err:
+        print(f"error: {err}", file=sys.stderr)
+        return 2
+    print(f"{time.perf_counter() - t0:.1f} s in all")
+    for line in result.lines() + departure_lines(departure_table(result.reference, phase, angles)):
+        print(line)
+    if result.orbit is None or not result.orbit.converged:
+        print("error: no constraint-model orbit", file=sys.stderr)
+        return 1
+    for line in measure_walking(model, result.reference, result.orbit, args.normative).lines():
+        print(line)
+    if args.output:
+        result.reference.save(args.output)
+        print(f"wrote {args.output}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -148,3 +148,22 @@ def test_fit_gait_optimize_rejects_bad_csv(tmp_path, capsys):
     assert fit_gait.main([str(nan), "--optimize", "--period", "0", "-o", str(out)]) == 2
     assert "--period" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_fit_gait_optimize_writes_a_consistent_gait_and_the_departure_table(tmp_path, capsys, model):
+    # one column per joint with a phase column: the knee bends (both limbs in phase), small orders
+    kb = gait.knee_bend_reference(model)
+    ph = np.linspace(0.0, 1.0, 60, endpoint=False)
+    q = np.degrees(kb.evaluate(ph * kb.period)[0])
+    src = tmp_path / "bends.csv"
+    lines = ["phase," + ",".join(f"{j}_deg" for j in gait.JOINTS)]
+    lines += [f"{p:.6f}," + ",".join(f"{v:.6f}" for v in row) for p, row in zip(ph, q)]
+    src.write_text("\n".join(lines) + "\n")
+    out = tmp_path / "bends.json"
+    assert fit_gait.main([str(src), "--optimize", "--order", "6", "--hat-order", "8", "--warm-start", "knee-bend",
+                          "--period", str(kb.period), "-o", str(out)]) == 0
+    text = capsys.readouterr().out
+    assert "departure of the consistent gait from the data" in text and "knee_right" in text
+    ref = gait.load_gait(out)
+    orbit = gait.constraint_orbit(model, ref)
+    assert orbit.converged and orbit.newton_iterations == 0
