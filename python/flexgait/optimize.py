@@ -245,10 +245,50 @@ def _sparse_times(m, dense: np.ndarray) -> np.ndarray:
     the callback's outputs are very sparse; a dense product was most of a Jacobian's cost)."""
     sp = m.sparsity()
     rows = np.asarray(sp.row(), int)
-    cols = np.repeat(np.arange(m.shape[1]), np.diff(np.asarray(sp.colind(), int)))
-    out = np.zeros((m.shape[0], dense.shape[1]))
-    np.add.at(out, rows, np.asarray(m.nonzeros())[:, None] * dense[cols])
-    return out
+    values = np.asarray(m.nonzeros(), float)
+    try:  # SciPy's sparse product when it is there (10x faster than np.add.at)
+        from scipy.sparse import csc_matrix
+    except ImportError:
+        cols = np.repeat(np.arange(m.shape[1]), np.diff(np.asarray(sp.colind(), int)))
+        out = np.zeros((m.shape[0], dense.shape[1]))
+        np.add.at(out, rows, values[:, None] * dense[cols])
+        return out
+    return np.asarray(csc_matrix((values, rows, np.asarray(sp.colind(), int)), shape=m.shape) @ dense)
+
+
+class _OneBlasThread:
+    """Runs NumPy's OpenBLAS on one thread while the solver runs, if it can find it (ctypes on
+    the loaded library; otherwise nothing changes). Why: the KKT solves are ~1000 x 1000, where
+    OpenBLAS's threads only contend — on the 2-core machine under load a solve took 0.40 s with
+    its threads and 0.04 s with one (OPENBLAS_NUM_THREADS=1 does the same from outside)."""
+
+    _NAMES = (("scipy_openblas_get_num_threads64_", "scipy_openblas_set_num_threads64_"),
+              ("openblas_get_num_threads64_", "openblas_set_num_threads64_"),
+              ("openblas_get_num_threads", "openblas_set_num_threads"))
+
+    def __enter__(self):
+        self._set, self._old = None, None
+        try:
+            import ctypes
+
+            with open("/proc/self/maps") as fh:
+                libs = sorted({ln.split()[-1] for ln in fh if "openblas" in ln.lower() and ln.rstrip().endswith(".so")
+                               or "openblas" in ln.lower() and ".so" in ln.split()[-1]})
+            for path in libs:
+                lib = ctypes.CDLL(path)
+                for get, set_ in self._NAMES:
+                    if hasattr(lib, get) and hasattr(lib, set_):
+                        self._old, self._set = getattr(lib, get)(), getattr(lib, set_)
+                        self._set(1)
+                        return self
+        except (OSError, AttributeError, ValueError):
+            pass
+        return self
+
+    def __exit__(self, *exc):
+        if self._set is not None and self._old:
+            self._set(int(self._old))
+        return False
 
 
 def _check_number(v, name, low=None, allow_none=False, strict=True):
@@ -437,7 +477,8 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
 
     # warm start
     tw, qw, vw = _warm_samples(model, default_gait() if warm_start is None else warm_start, T)
-    p0 = basis.fit(tw, qw, vw)
+    with _OneBlasThread():
+        p0 = basis.fit(tw, qw, vw)
     p0[basis.layout[1].start] = 0.0  # x's constant: the model is invariant under x shifts
 
     # The objective and constraints as an SX function of the unknowns and of the callback's
@@ -558,12 +599,14 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     lbg, ubg = np.concatenate([np.ravel(a) for a in lbg]), np.concatenate([np.ravel(a) for a in ubg])
     if method == "gauss-newton":
         r_terms = ca.Function("flexgait_residual_terms", [ys], [r_nl, ca.jacobian(r_nl, ys)])
-        popt, stats, solve_time = _gauss_newton(dyn, L, l0, r_terms, g_terms, p0, lbx, ubx, lbg, ubg, max_iter,
-                                                tol, max_wall_time, print_level)
+        with _OneBlasThread():
+            popt, stats, solve_time = _gauss_newton(dyn, L, l0, r_terms, g_terms, p0, lbx, ubx, lbg, ubg, max_iter,
+                                                    tol, max_wall_time, print_level)
         f_opt = float(at(popt)["f"])
     else:
-        popt, stats, solve_time, f_opt = _ipopt(ca, fcb, gcb, n, p0, lbx, ubx, lbg, ubg, max_iter, tol,
-                                               max_wall_time, print_level)
+        with _OneBlasThread():
+            popt, stats, solve_time, f_opt = _ipopt(ca, fcb, gcb, n, p0, lbx, ubx, lbg, ubg, max_iter, tol,
+                                                   max_wall_time, print_level)
     return _finish(model, basis, dyn, popt, stats, solve_time, f_opt, T, order, hat_order, M, n, n_g, name, source,
                    find_orbit)
 
@@ -652,7 +695,10 @@ def _gauss_newton(dyn, L, l0, r_terms, g_terms, p0, lbx, ubx, lbg, ubg, max_iter
             # second-order correction: the least-norm step back onto the linearised constraints
             # from the trial (the constraints' curvature can make the l1 merit reject a good step,
             # the Maratos effect; without it the damping stayed high and convergence was linear)
-            zc = -Jgs.T @ np.linalg.lstsq(Jgs @ Jgs.T, Rg * g2, rcond=None)[0]
+            try:
+                zc = -Jgs.T @ np.linalg.solve(Jgs @ Jgs.T, Rg * g2)
+            except np.linalg.LinAlgError:
+                zc = np.zeros(len(free))
             soc = trial.copy()
             soc[free] += S * zc
             soc = np.clip(soc, lbx, ubx)
