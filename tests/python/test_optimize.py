@@ -167,3 +167,30 @@ def test_fit_gait_optimize_writes_a_consistent_gait_and_the_departure_table(tmp_
     ref = gait.load_gait(out)
     orbit = gait.constraint_orbit(model, ref)
     assert orbit.converged and orbit.newton_iterations == 0
+
+
+def test_shipped_normative_gait_walks_and_is_stable_at_1500(model):
+    """The gait optimised from the normative curves (python -m flexgait.optimize, docs/optimize.md):
+    the targets it meets are asserted; those it does not are stated in docs/optimize.md."""
+    from flexgait import floquet, measures
+
+    ref = gait.gait_from_argument(model, "normative")
+    assert ref.hat_start is not None and ref.period == fg.PAPER_PERIOD
+    orbit = gait.constraint_orbit(model, ref)
+    assert orbit.converged and orbit.newton_iterations == 0
+    cycle = gait.reference_cycle(model, ref, orbit)
+    t = np.linspace(0.0, ref.period, 1000, endpoint=False)
+    assert np.abs(cycle.feedforward(model, t)[:, :3]).max() / model.body_weight < 1e-6  # eq. (2.8)
+    if os.path.isfile(NORMATIVE):
+        m = measures.measure_walking(model, ref, orbit, NORMATIVE)
+        assert all(v <= 5.0 for v in m.rms_vs_normative_deg.values()), m.rms_vs_normative_deg
+        first, valley, second = m.grf_peaks
+        assert 1.05 <= first <= 1.25 and 1.05 <= second <= 1.25 and 0.65 <= valley <= 0.85
+        assert m.stance_slip <= 2e-3 and m.min_swing_clearance >= 1e-2
+        q = cycle.evaluate(t)[0]
+        u = t / ref.period
+        assert np.degrees(q[(u >= 0.12) & (u <= 0.31), 4]).max() <= 20.0  # stance knee
+        assert 0.025 <= np.ptp(q[:, 2]) <= 0.05  # HAT CoM vertical excursion
+    mult = floquet.floquet(model, cycle, 1500.0).multipliers
+    rest = np.delete(mult, np.argmin(np.abs(mult - 1.0)))  # without the x translation's unit multiplier
+    assert np.abs(rest).max() <= 0.9
