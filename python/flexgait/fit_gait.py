@@ -25,9 +25,12 @@ import numpy as np
 from . import gait
 from ._core import PAPER_PERIOD
 from ._cli import ArgumentParser, check_writable_file
+from .optimize import NORMATIVE_RECIPE
 
 
 def main(argv=None) -> int:
+    # the --optimize defaults are the recipe of the shipped normative gait (docs/optimize.md)
+    optimize_defaults = NORMATIVE_RECIPE
     ap = ArgumentParser(prog="python -m flexgait.fit_gait", description="Fit a flexgait gait file from samples.")
     ap.add_argument("samples")
     ap.add_argument("-o", "--output", required=True)
@@ -39,7 +42,7 @@ def main(argv=None) -> int:
     ap.add_argument("--name", default="")
     ap.add_argument("--optimize", action="store_true",
                     help="find the nearest dynamically consistent gait to the data (flexgait.optimize)")
-    ap.add_argument("--hat-order", type=int, default=60, help="--optimize: Fourier order of the HAT motion")
+    ap.add_argument("--hat-order", type=int, default=optimize_defaults["hat_order"], help="--optimize: Fourier order of the HAT motion")
     ap.add_argument("--collocation", type=int, default=None,
                     help="--optimize: collocation times M (default 2 * hat order + 1)")
     ap.add_argument("--warm-start", default=None,
@@ -49,11 +52,13 @@ def main(argv=None) -> int:
     ap.add_argument("--effort", type=float, default=0.0, help="--optimize: weight of the effort term")
     ap.add_argument("--weights", type=float, nargs=3, default=None, metavar=("ANKLE", "KNEE", "HIP"),
                     help="--optimize: tracking weights of ankle, knee and hip (both limbs; default 1 1 1)")
-    ap.add_argument("--hat-tilt-weight", type=float, default=1.0,
+    ap.add_argument("--hat-tilt-weight", type=float, default=optimize_defaults["hat_tilt_weight"],
                     help="--optimize: weight of the HAT's mean squared tilt (deg^2)")
-    ap.add_argument("--grf-weight", type=float, default=0.0,
+    ap.add_argument("--grf-weight", type=float, default=optimize_defaults["grf_weight"],
                     help="--optimize: weight of the typical vertical GRF template (flexgait.optimize.typical_grf)")
-    ap.add_argument("--max-iter", type=int, default=150, help="--optimize: solver iterations at most")
+    ap.add_argument("--slip-weight", type=float, default=optimize_defaults["slip_weight"],
+                    help="--optimize: weight of the no-slip term")
+    ap.add_argument("--max-iter", type=int, default=optimize_defaults["max_iter"], help="--optimize: solver iterations at most")
     ap.add_argument("--max-time", type=float, default=600.0, help="--optimize: IPOPT's wall-time limit (s)")
     args = ap.parse_args(argv)
     if args.order is None:
@@ -104,7 +109,7 @@ def _optimize(args, phase, angles, period) -> int:
     if args.max_iter < 1:
         raise ValueError(f"--max-iter must be >= 1, got {args.max_iter}")
     for value, option in ((args.hat_tilt_weight, "--hat-tilt-weight"), (args.grf_weight, "--grf-weight"),
-                          (args.effort, "--effort")):
+                          (args.effort, "--effort"), (args.slip_weight, "--slip-weight")):
         if not (np.isfinite(value) and value >= 0):
             raise ValueError(f"{option} must be finite and >= 0, got {value}")
     if args.weights is not None and not all(np.isfinite(v) and v >= 0 for v in args.weights):
@@ -120,7 +125,7 @@ def _optimize(args, phase, angles, period) -> int:
                                effort=args.effort, weights=weights, max_wall_time=args.max_time,
                                hat_tilt_weight=args.hat_tilt_weight, max_iter=args.max_iter,
                                grf_template=optimize.typical_grf if args.grf_weight > 0 else None,
-                               grf_weight=args.grf_weight,
+                               grf_weight=args.grf_weight, slip_weight=args.slip_weight,
                                name=args.name or args.samples,
                                source=f"flexgait.fit_gait --optimize (joints order {args.order}, HAT order "
                                       f"{args.hat_order}) from {args.samples}")

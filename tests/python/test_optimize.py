@@ -194,3 +194,8 @@ def test_shipped_normative_gait_walks_and_is_stable_at_1500(model):
     mult = floquet.floquet(model, cycle, 1500.0).multipliers
     rest = np.delete(mult, np.argmin(np.abs(mult - 1.0)))  # without the x translation's unit multiplier
     assert np.abs(rest).max() <= 0.9
+
+
+def test_fit_gait_optimize_defaults_are_the_normative_recipe():
+    # fit_gait --optimize --normative reproduces the shipped gait: its defaults are the recipe
+    assert fit_gait.NORMATIVE_RECIPE is optimize.NORMATIVE_RECIPE
