@@ -90,6 +90,7 @@ class OptimizedGait:
     objective: float
     max_hat_residual: float  # max |U_HAT| / BW at the collocation times
     max_hat_residual_fine: float  # max |U_HAT| / BW on a grid 8x finer (between collocation times)
+    kkt_residual: float  # Gauss-Newton: |grad f + Jg' lambda|_inf / max(1, |grad f|_inf) (least-squares lambda)
     speed: float  # v, m/s
     orbit: object = None  # PeriodicOrbit of the result (None if not computed)
     orbit_time: float = 0.0
@@ -100,7 +101,7 @@ class OptimizedGait:
         out = [f"NLP: {self.n_variables} unknowns (joints order {self.order}, HAT order {self.hat_order}), "
                f"{self.n_constraints} constraints (HAT rows at M = {self.collocation} times)",
                f"{self.method}: {self.status} after {self.iterations} iterations, {self.solve_time:.1f} s; "
-               f"objective {self.objective:.4g}",
+               f"objective {self.objective:.4g}, KKT residual {self.kkt_residual:.1e}",
                f"eq. (2.8) on the series: max |U_HAT| / BW {self.max_hat_residual:.2e} at the collocation times, "
                f"{self.max_hat_residual_fine:.2e} between them; speed {self.speed:.3f} m/s"]
         if o is not None:
@@ -623,8 +624,9 @@ def _ipopt(ca, fcb, gcb, n, p0, lbx, ubx, lbg, ubg, max_iter, tol, max_wall_time
     sol = solver(x0=p0, lbx=lbx, ubx=ubx, lbg=lbg, ubg=ubg)
     solve_time = time.perf_counter() - t0
     stats = solver.stats()
-    return np.array(sol["x"]).ravel(), {"method": "ipopt", "return_status": stats["return_status"], "success": bool(stats["success"]),
-                                        "iter_count": int(stats["iter_count"])}, solve_time, float(sol["f"])
+    return np.array(sol["x"]).ravel(), {"method": "ipopt", "return_status": stats["return_status"],
+                                        "success": bool(stats["success"]), "iter_count": int(stats["iter_count"]),
+                                        "kkt": float("nan")}, solve_time, float(sol["f"])
 
 
 def _gauss_newton(dyn, L, l0, r_terms, g_terms, p0, lbx, ubx, lbg, ubg, max_iter, tol, max_wall_time, print_level):
@@ -724,7 +726,14 @@ def _gauss_newton(dyn, L, l0, r_terms, g_terms, p0, lbx, ubx, lbg, ubg, max_iter
             status = "Solve_Succeeded"
             break
     success = status == "Solve_Succeeded"
-    return p, {"method": "gauss-newton", "return_status": status, "success": success, "iter_count": it}, time.perf_counter() - t0
+    # first-order optimality at the last iterate: the objective's gradient less its best
+    # combination of the constraint gradients (least-squares multipliers), relative to the gradient
+    grad = J[:, free].T @ r
+    Jgf = Jg[:, free]
+    lam = np.linalg.lstsq(Jgf.T, -grad, rcond=None)[0]
+    kkt = float(np.abs(grad + Jgf.T @ lam).max() / max(1.0, np.abs(grad).max()))
+    return p, {"method": "gauss-newton", "return_status": status, "success": success, "iter_count": it,
+               "kkt": kkt}, time.perf_counter() - t0
 
 
 def _finish(model, basis, dyn, popt, stats, solve_time, f_opt, T, order, hat_order, M, n, n_g, name, source,
@@ -749,7 +758,7 @@ def _finish(model, basis, dyn, popt, stats, solve_time, f_opt, T, order, hat_ord
     ref.hat_start = np.array([q0[0], 0.0, q0[2], qd0[0], qd0[1], qd0[2]])
     result = OptimizedGait(ref, popt, dict(basis.layout), T, order, hat_order, M, n, n_g, stats["method"],
                            stats["return_status"], bool(stats["success"]), int(stats["iter_count"]), solve_time,
-                           f_opt, float(res_c), float(res_f), float(popt[basis.layout["v"]]))
+                           f_opt, float(res_c), float(res_f), float(stats["kkt"]), float(popt[basis.layout["v"]]))
     if find_orbit:
         t1 = time.perf_counter()
         orbit = constraint_orbit(model, ref)

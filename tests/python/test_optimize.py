@@ -199,3 +199,12 @@ def test_shipped_normative_gait_walks_and_is_stable_at_1500(model):
 def test_fit_gait_optimize_defaults_are_the_normative_recipe():
     # fit_gait --optimize --normative reproduces the shipped gait: its defaults are the recipe
     assert fit_gait.NORMATIVE_RECIPE is optimize.NORMATIVE_RECIPE
+
+
+def test_from_the_designed_gait_to_its_own_curves_converges_to_a_stationary_point(model):
+    # the default (designed) gait as warm start and target: Gauss-Newton reaches a KKT point
+    r = optimize.optimize(model, gait.default_gait(), order=16, hat_order=60)
+    assert r.success and r.iterations <= 30, r.lines()
+    assert r.kkt_residual < 1e-4, r.kkt_residual
+    assert r.max_hat_residual <= 1e-9 and r.max_hat_residual_fine < 1e-2
+    assert r.orbit.converged and r.orbit.newton_iterations <= 3
