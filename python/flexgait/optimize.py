@@ -852,7 +852,7 @@ def departure_lines(table) -> list[str]:
 # The recipe of the gait optimised from the normative curves (docs/optimize.md): target order,
 # period and the optimiser's settings. bench/bench_optimize.py runs it.
 NORMATIVE_RECIPE = {"target_order": 12, "period": PAPER_PERIOD, "order": 16, "hat_order": 60, "hat_tilt_weight": 1.0,
-                    "grf_template": typical_grf, "grf_weight": 300.0, "slip_weight": 10.0, "max_iter": 150}
+                    "grf_template": typical_grf, "grf_weight": 300.0, "slip_weight": 10.0, "max_iter": 300}
 
 
 def normative_gait(model, path, **changes):
