@@ -208,3 +208,33 @@ def test_from_the_designed_gait_to_its_own_curves_converges_to_a_stationary_poin
     assert r.kkt_residual < 1e-4, r.kkt_residual
     assert r.max_hat_residual <= 1e-9 and r.max_hat_residual_fine < 1e-2
     assert r.orbit.converged and r.orbit.newton_iterations <= 3
+
+
+def test_ipopt_route_and_the_contact_terms_on_the_knee_bends(model):
+    kb = gait.knee_bend_reference(model)
+    j = kb.joints
+    knee = [gait.FourierSeries(kb.period, s.a0 + np.radians(3.0), list(s.a), list(s.b)) for s in (j[1], j[4])]
+    target = gait.JointReference(kb.period, [j[0], knee[0], j[2], j[3], knee[1], j[5]])
+    r = optimize.optimize(model, target, warm_start=kb, order=6, hat_order=8, method="ipopt", max_iter=200, tol=1e-6,
+                          between_weight=0.0)  # IPOPT's quasi-Newton Hessian does not resolve that stiff penalty
+    assert r.success and r.method == "ipopt", r.lines()
+    assert r.max_hat_residual <= 1e-8 and r.orbit.converged
+    # the contact terms through Gauss-Newton: the knee bends' feet stay put under a no-slip term
+    r = optimize.optimize(model, kb, warm_start=kb, order=6, hat_order=8, slip_weight=1.0, grf_weight=1.0,
+                          grf_template=lambda phase: 0.5 + 0.0 * phase)
+    assert r.success and r.max_hat_residual <= 1e-9, r.lines()
+    with pytest.raises(ValueError, match="double_support"):
+        optimize.optimize(model, kb, warm_start=kb, order=6, hat_order=8, double_support=0.1, double_support_weight=1.0)
+
+
+def test_new_bindings_name_bad_arguments(model):
+    q = np.zeros((2, 9))
+    q[:, 2] = 1.0
+    with pytest.raises(ValueError, match="qdd"):
+        _core.inverse_dynamics_jacobian(model, q, q, np.zeros((3, 9)))
+    bad = q.copy()
+    bad[1, 4] = np.nan
+    with pytest.raises(ValueError, match="q has a non-finite entry 4"):
+        _core.inverse_dynamics_jacobian(model, bad, q, q)
+    with pytest.raises(ValueError, match="omega"):
+        _core.contact_jacobian(model, q, np.zeros((2, 8)))
