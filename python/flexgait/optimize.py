@@ -372,9 +372,9 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     smoothness: weight of sum k^4 (a_k^2 + b_k^2) over the joint series (deg^2), which keeps the
         harmonics the target does not ask for small.
     method: "gauss-newton" (default): constrained Gauss-Newton with Levenberg-Marquardt damping,
-        exact KKT step per iteration, for the least-squares terms (tracking, tilt, smoothness,
-        between, effort, GRF template) and speed fixed or free; "ipopt": IPOPT with a
-        limited-memory Hessian, for every term (slip, double support, clearance, speed range).
+        exact KKT step per iteration, for every term but ``clearance`` (all are least squares;
+        speed bounds are projected); "ipopt": IPOPT with a limited-memory Hessian, for every
+        term including the clearance inequalities.
     max_iter, tol, max_wall_time, print_level: the solver's.
     find_orbit: search the constraint-model orbit of the result from the series' HAT state at
         phase 0 and store its converged state as ``hat_start``.
@@ -432,10 +432,8 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
 
     if method not in ("gauss-newton", "ipopt"):
         raise ValueError(f"method must be 'gauss-newton' or 'ipopt', got {method!r}")
-    if method == "gauss-newton" and ((double_support is not None and double_support_weight > 0)
-                                     or clearance is not None):
-        raise ValueError("method 'gauss-newton' takes least-squares terms only; double_support and clearance need "
-                         "method='ipopt'")
+    if method == "gauss-newton" and clearance is not None:
+        raise ValueError("method 'gauss-newton' takes equality constraints only; clearance needs method='ipopt'")
     stages = _check_int(stages, "stages", 1)
     if stages > 1:
         kw = dict(period=T, weights=w, order=order, hat_order=hat_order, collocation=collocation, effort=effort,
@@ -546,7 +544,8 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         fl, fr = Fy[:, 0] + Fy[:, 1], Fy[:, 2] + Fy[:, 3]
         ind = (fl ** 2 / (fl ** 2 + s2)) * (fr ** 2 / (fr ** 2 + s2))
         share = ca.sum1(ind) / (2 * M)
-        obj += double_support_weight * (share / max(double_support, 1e-3) - 1.0) ** 2
+        # a least-squares residual: its square is the term
+        r_nl.append(np.sqrt(double_support_weight) * (share / max(double_support, 1e-3) - 1.0))
     if clearance is not None:
         ph = tc / T
         left = np.flatnonzero((ph >= c0) & (ph <= c1))

@@ -223,8 +223,8 @@ def test_ipopt_route_and_the_contact_terms_on_the_knee_bends(model):
     r = optimize.optimize(model, kb, warm_start=kb, order=6, hat_order=8, slip_weight=1.0, grf_weight=1.0,
                           grf_template=lambda phase: 0.5 + 0.0 * phase)
     assert r.success and r.max_hat_residual <= 1e-9, r.lines()
-    with pytest.raises(ValueError, match="double_support"):
-        optimize.optimize(model, kb, warm_start=kb, order=6, hat_order=8, double_support=0.1, double_support_weight=1.0)
+    with pytest.raises(ValueError, match="clearance"):
+        optimize.optimize(model, kb, warm_start=kb, order=6, hat_order=8, clearance=(0.01, 0.7, 0.9))
 
 
 def test_new_bindings_name_bad_arguments(model):
