@@ -79,6 +79,7 @@ if(NOT FLEXGAIT_BUILD_PYTHON)
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexgait)
   # The default walking gait, for C++ apps: load_gait(<prefix>/share/flexgait/gaits/default.json).
   install(FILES python/flexgait/gaits/default.json python/flexgait/gaits/impact_landing.json
+                python/flexgait/gaits/normative.json
           DESTINATION ${CMAKE_INSTALL_DATADIR}/flexgait/gaits)
 endif()
 
@@ -94,7 +95,8 @@ endif()
 if(FLEXGAIT_BUILD_PYTHON)
   find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
   find_package(pybind11 CONFIG REQUIRED)
-  pybind11_add_module(_core MODULE python/src/bindings.cpp python/src/bind_gait.cpp python/src/bind_options.cpp python/src/bind_intermittent.cpp)
+  pybind11_add_module(_core MODULE python/src/bindings.cpp python/src/bind_gait.cpp python/src/bind_options.cpp python/src/bind_intermittent.cpp
+                    python/src/bind_optimize.cpp)
   target_link_libraries(_core PRIVATE flexgait::flexgait)
   install(TARGETS _core LIBRARY DESTINATION flexgait)
 endif()

@@ -10,7 +10,7 @@ import pytest
 import flexgait as fg
 from flexgait import fit_gait, gait, plots
 
-NORMATIVE = pathlib.Path(__file__).resolve().parents[2].parent / "shared" / "data" / "normative-sagittal-gait.csv"
+NORMATIVE = pathlib.Path(gait.NORMATIVE_DATA)  # shipped with the package
 
 
 @pytest.fixture(scope="module")
@@ -100,7 +100,6 @@ def test_gait_from_argument(model):
     assert kb.hat_start is None and "knee" in kb.name.lower()
 
 
-@pytest.mark.skipif(not NORMATIVE.exists(), reason="shared/data not beside the repository")
 def test_normative_curves_fit(tmp_path):
     phase, angles = gait.read_normative_csv(NORMATIVE)
     assert len(phase) == 50 and phase[0] == 0.0  # the 100 % row repeats 0 %
@@ -131,8 +130,6 @@ def test_knee_bend_orbit_and_reference_checks(model, knee_bend):
 
 def test_constraint_model_topples_on_the_normative_curves(model):
     # Textbook curves are not consistent with this body (docs/default_gait.md).
-    if not NORMATIVE.exists():
-        pytest.skip("shared/data not beside the repository")
     phase, angles = gait.read_normative_csv(NORMATIVE)
     ref = gait.fit_reference(phase, angles, 1.135, 8)
     q, qd, _ = ref.evaluate(np.array(0.0))
