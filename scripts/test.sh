@@ -8,7 +8,8 @@ JOBS=${JOBS:-2}
 bash scripts/setup.sh
 
 echo "== C++: Release build and Catch2 tests"
-cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLEXGAIT_BENCH_PINOCCHIO=OFF -DCMAKE_INSTALL_PREFIX="$ROOT/build/install" >/dev/null
+# benchmarks are built and run by scripts/bench.sh, not here: CI time goes to the tests
+cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLEXGAIT_BUILD_BENCH=OFF -DCMAKE_INSTALL_PREFIX="$ROOT/build/install" >/dev/null
 cmake --build build/release -j "$JOBS"
 ctest --test-dir build/release --output-on-failure
 
