@@ -1,8 +1,8 @@
 """Study files: the one list of every setting a ``flexgait`` command reads, with its default,
-unit, rule and meaning (``SETTINGS``), and the resolution of a TOML study file plus ``--set``
+unit, rule and meaning (``settings()``), and the resolution of a TOML study file plus ``--set``
 overrides into a checked configuration.
 
-A study file is TOML with the sections of SETTINGS::
+A study file is TOML with the sections of settings()::
 
     [gait]
     name = "impact-landing"
