@@ -215,25 +215,32 @@ def run_cells(task, cells, store: CellStore, executor: Executor, progress: bool 
     try:
         with executor as pool:
             pending = {}
+
+            def collect(fut):
+                cid = pending.pop(fut)
+                try:
+                    values = fut.result()
+                except KeyboardInterrupt:
+                    raise
+                except Exception as err:  # noqa: BLE001 - reported with the cell's name
+                    if type(err).__name__ == "BrokenProcessPool":
+                        raise SweepFailed(f"a worker process died ({err}); {len(store.done())} of {total} "
+                                          f"{label} are stored in {store.folder}: run again to resume") from None
+                    raise SweepFailed(f"cell {cid} failed: {type(err).__name__}: {err}") from None
+                store.write(cid, values)
+                if bar is not None:
+                    bar.update(1)
+
             try:
                 for cid, args in todo:
-                    pending[pool.submit(task, *args)] = cid
+                    fut = pool.submit(task, *args)
+                    pending[fut] = cid
+                    if isinstance(pool, _Inline):  # computed already: store it before the next one starts
+                        collect(fut)
                 while pending:
                     finished, _ = wait(list(pending), timeout=0.2, return_when=FIRST_COMPLETED)
                     for fut in finished:
-                        cid = pending.pop(fut)
-                        try:
-                            values = fut.result()
-                        except KeyboardInterrupt:
-                            raise
-                        except Exception as err:  # noqa: BLE001 - reported with the cell's name
-                            if type(err).__name__ == "BrokenProcessPool":
-                                raise SweepFailed(f"a worker process died ({err}); {len(store.done())} of {total} "
-                                                  f"{label} are stored in {store.folder}: run again to resume") from None
-                            raise SweepFailed(f"cell {cid} failed: {type(err).__name__}: {err}") from None
-                        store.write(cid, values)
-                        if bar is not None:
-                            bar.update(1)
+                        collect(fut)
             except KeyboardInterrupt:
                 for fut in pending:
                     fut.cancel()

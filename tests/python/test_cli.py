@@ -302,3 +302,22 @@ def test_reproduce_at_a_tiny_size_then_report_from_files(tmp_path):
     (out / "report.md").unlink()
     assert flexgait("report", out).returncode == 0 and (out / "report.md").read_text() == text.replace(
         text.split("\n")[2], (out / "report.md").read_text().split("\n")[2])  # same table; the header's wall time
+
+
+def test_single_process_sweep_stores_each_cell_before_the_next(tmp_path):
+    """workers = 1 runs in this process: a cell that fails leaves the ones before it stored."""
+    calls = []
+
+    def task(i):
+        calls.append(i)
+        if i == 2:
+            raise KeyboardInterrupt  # Ctrl-C during the third cell
+        return {"v": np.array([i])}
+
+    store = sweeps.CellStore(tmp_path / "c", {"t": 1})
+    with pytest.raises(sweeps.SweepInterrupted, match="2 of 4"):
+        sweeps.run_cells(task, [(f"c{i}", (i,)) for i in range(4)], store, sweeps.Executor(1), progress=False)
+    assert store.done() == {"c0", "c1"} and calls == [0, 1, 2]
+    out = sweeps.run_cells(lambda i: {"v": np.array([i])}, [(f"c{i}", (i,)) for i in range(4)], store,
+                           sweeps.Executor(1), progress=False)
+    assert [int(out[f"c{i}"]["v"][0]) for i in range(4)] == [0, 1, 2, 3]
