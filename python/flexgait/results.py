@@ -17,7 +17,7 @@ import subprocess
 
 import numpy as np
 
-from . import _core
+from . import STATES, _core
 
 __all__ = ["load", "save", "provenance", "KINDS"]
 
@@ -103,8 +103,6 @@ def json_attr(ds, name: str, default=None):
 def simulation_dataset(result, P=None, D=None, law: str = ""):
     """A SimulationResult: x over (time, state), the events, status and counters."""
     xr = _xr()
-    from . import STATES
-
     ev = list(result.events)
     ds = xr.Dataset(
         {"x": (("time", "state"), np.asarray(result.x)),
@@ -294,16 +292,10 @@ def traces_dataset(traces: dict):
          "effort": (("controller",), np.array([traces[k].run.effort for k in names])),
          "power": (("controller",), np.array([traces[k].run.power for k in names]), {"units": "W"}),
          "P": (("controller",), np.array([traces[k].P for k in names]), {"units": "N m/rad"})},
-        coords={"controller": np.array(names, dtype=str), "state": np.array(_states(), dtype=str),
+        coords={"controller": np.array(names, dtype=str), "state": np.array(STATES, dtype=str),
                 "foot": np.array(["left", "right"])},
         attrs={"kind": "traces", "period": float(first.period), "settings": json.dumps(_plain(first.settings)),
                "double_support": json.dumps(_plain(first.double_support))})
-
-
-def _states():
-    from . import STATES
-
-    return STATES
 
 
 def traces_from(ds) -> dict:

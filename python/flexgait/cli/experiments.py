@@ -254,10 +254,4 @@ def check_intermittent_sizes(config: dict, ctx) -> None:
     w = config["intermittent"]["w"]
     if w >= T / 2:
         raise InputError(f"intermittent.w must be < T/2 = {T / 2:g} s (one window per step), got {w:g}")
-    if config["window_map"]["w_to"] * T >= T / 2:
-        raise InputError("window_map.w_to must be < 0.5 (a window per step)")
-
-
-def period(config: dict) -> float:
-    return float(context(config).cycle.period)
 
