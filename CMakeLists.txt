@@ -25,7 +25,7 @@ include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
-find_package(SUNDIALS REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense sunlinsoldense)
+find_package(SUNDIALS REQUIRED COMPONENTS cvodes nvecserial sunmatrixdense)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(Threads REQUIRED)
 
@@ -56,7 +56,7 @@ target_include_directories(flexgait PUBLIC
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(flexgait PUBLIC cxx_std_17)
 target_link_libraries(flexgait
-  PUBLIC Eigen3::Eigen Threads::Threads SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixdense SUNDIALS::sunlinsoldense
+  PUBLIC Eigen3::Eigen Threads::Threads SUNDIALS::cvodes SUNDIALS::nvecserial SUNDIALS::sunmatrixdense
   PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_options(flexgait PRIVATE -Wall -Wextra -Wpedantic)
 

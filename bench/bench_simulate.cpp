@@ -5,7 +5,6 @@
 // forward Euler at dt = 1e-5 s and CVODE, and where CVODE's time goes. Medians of repeated runs.
 #include <flexgait/flexgait.hpp>
 
-#include <sundials/sundials_dense.h>
 
 #include <algorithm>
 #include <chrono>
@@ -56,8 +55,8 @@ template <class F> double per_call(F&& body, int n) {
 volatile double sink = 0.0;
 
 // Where a CVODE run's wall time goes: the counts of its callbacks times their cost per call,
-// measured here on the run's own samples; the rest is CVODE itself (Newton iterations' dense
-// back-substitutions, step control, interpolation, root finding).
+// measured here on the run's own samples; the rest is CVODE itself (vector operations, step
+// and order control, interpolation, root finding, the copies of J and M).
 template <class Law> void cvode_breakdown(const Model& m, const Law& law, const Run& run) {
   const SimulationResult& r = run.result;
   const std::vector<Vec18>& xs = r.x;
@@ -65,28 +64,26 @@ template <class Law> void cvode_breakdown(const Model& m, const Law& law, const 
   const double t_f = per_call([&](int i) { sink += rhs<double>(m, law, xs[i % n], r.t[i % n])(12); }, 20000);
   const double t_j = per_call([&](int i) { sink += rhs_jacobian(m, law, xs[i % n], r.t[i % n])(12, 3); }, 2000);
   const double t_g = per_call([&](int i) { sink += detail::contact_heights(m, xs[i % n])[0] + detail::fall_margins(m, xs[i % n], FallCriteria{})[0]; }, 20000);
-  // CVODE's dense linear solver: M = I - gamma J, then SUNDlsMat_denseGETRF; each Newton
-  // iteration one SUNDlsMat_denseGETRS.
+  // CVODE's linear solver (integrators/fixed_lu.hpp): M = I - gamma J, factored by a fixed-size
+  // LU; each Newton iteration one solve with it.
   const Mat18 J = rhs_jacobian(m, law, xs[n / 2], r.t[n / 2]);
   Mat18 M;
-  double* cols[kNx];
-  sunindextype piv[kNx];
+  Eigen::PartialPivLU<Mat18> lu(kNx);
   Vec18 b;
   const double t_lu = per_call([&](int) {
     M = Mat18::Identity() - 1e-4 * J;
-    for (int c = 0; c < kNx; ++c) cols[c] = M.data() + kNx * c;
-    SUNDlsMat_denseGETRF(cols, kNx, kNx, piv);
-    sink += M(3, 3);
+    lu.compute(M);
+    sink += lu.matrixLU()(3, 3);
   }, 20000);
   const double t_bs = per_call([&](int) {
     b.setConstant(1.0);
-    SUNDlsMat_denseGETRS(cols, kNx, piv, b.data());
+    b = lu.solve(b);
     sink += b(3);
   }, 20000);
   const double w = run.wall;
   const double parts[5] = {r.n_rhs * t_f, r.n_jacobian * t_j, r.n_linear_setups * t_lu, r.n_nonlinear_iterations * t_bs,
                            r.n_root_evaluations * t_g};
-  const char* names[5] = {"f(x, t)", "exact Jacobian (AD)", "LU of I - gamma J", "Newton back-substitutions",
+  const char* names[5] = {"f(x, t)", "exact Jacobian (AD)", "LU of I - gamma J", "Newton solves with the LU",
                           "event (root) functions"};
   const long counts[5] = {r.n_rhs, r.n_jacobian, r.n_linear_setups, r.n_nonlinear_iterations, r.n_root_evaluations};
   const double costs[5] = {t_f, t_j, t_lu, t_bs, t_g};
@@ -144,7 +141,8 @@ int main(int argc, char** argv) {
   std::printf("  per Euler step: table %.0f ns, direct %.0f ns, standing PD %.0f ns (same run); table / standing = %.2f\n",
               1e9 * ew.wall / ew.result.n_steps, 1e9 * ewd.wall / ewd.result.n_steps, 1e9 * e.wall / e.result.n_steps,
               (ew.wall / ew.result.n_steps) / (e.wall / e.result.n_steps));
-  std::printf("cvode tolerances: rtol %g, atol %g, dense direct solver, exact (AD) Jacobian\n", cvode.rtol, cvode.atol);
+  std::printf("cvode tolerances: rtol %g, atol %g, Newton convergence coefficient %g, fixed-size LU, exact (AD) Jacobian\n",
+              cvode.rtol, cvode.atol, cvode.newton_convergence);
   const Run cw = median_run(m, walk, xw, cvode, reps, t_walk);
   report("walk CVODE, table", cw, 0.8);
   cvode_breakdown(m, walk, cw);
@@ -155,5 +153,23 @@ int main(int argc, char** argv) {
               (ew.result.x_final - ewd.result.x_final).cwiseAbs().maxCoeff(),
               (cw.result.x_final - cwd.result.x_final).cwiseAbs().maxCoeff(),
               (ew.result.x_final - cw.result.x_final).cwiseAbs().maxCoeff());
+  // The Newton coefficient (docs/model.md): SUNDIALS' default against ours, 10 walking cycles,
+  // each final state against a run at rtol 1e-12, atol 1e-14.
+  {
+    SimulationOptions tight = cvode;
+    tight.rtol = 1e-12;
+    tight.atol = 1e-14;
+    const double t10 = 10 * cycle.period;
+    const SimulationResult ref10 = simulate(m, walk, xw, 0.0, t10, tight);
+    std::printf("Newton convergence coefficient, 10 walking cycles at rtol %g (error: max abs against rtol 1e-12):\n", cvode.rtol);
+    for (const double coef : {0.1, cvode.newton_convergence}) {
+      SimulationOptions o = cvode;
+      o.newton_convergence = coef;
+      const Run r = median_run(m, walk, xw, o, reps, t10);
+      std::printf("  %-6g wall %7.3f s  steps %7ld  error-test failures %6ld  Newton iterations %7ld  error %.2e\n", coef,
+                  r.wall, r.result.n_steps, r.result.n_error_test_failures, r.result.n_nonlinear_iterations,
+                  (r.result.x_final - ref10.x_final).cwiseAbs().maxCoeff());
+    }
+  }
   return e.result.success() && c.result.success() && ew.result.success() && cw.result.success() ? 0 : 1;
 }

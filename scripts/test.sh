@@ -11,14 +11,15 @@ echo "== C++: Release build and Catch2 tests"
 # benchmarks are built and run by scripts/bench.sh, not here: CI time goes to the tests
 cmake -S . -B build/release -G Ninja -DCMAKE_BUILD_TYPE=Release -DFLEXGAIT_BUILD_BENCH=OFF -DCMAKE_INSTALL_PREFIX="$ROOT/build/install" >/dev/null
 cmake --build build/release -j "$JOBS"
-ctest --test-dir build/release --output-on-failure
+ctest --test-dir build/release --output-on-failure -j "$JOBS"
 
 echo "== C++: AddressSanitizer + UndefinedBehaviorSanitizer"
-# -O1: the sanitizers need no more, and the AD-heavy tests compile three times faster.
-cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g" -DFLEXGAIT_SANITIZE=ON -DFLEXGAIT_BUILD_BENCH=OFF >/dev/null
+# -O1: the sanitizers need no more, and the AD-heavy tests compile three times faster; -g1 (line tables, enough for
+# the sanitizers' stack traces) instead of full debug info: the AD templates compile another two to three times faster.
+cmake -S . -B build/sanitize -G Ninja -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS_DEBUG="-O1 -g1" -DFLEXGAIT_SANITIZE=ON -DFLEXGAIT_BUILD_BENCH=OFF >/dev/null
 cmake --build build/sanitize -j "$JOBS"
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
-  ctest --test-dir build/sanitize --output-on-failure
+  ctest --test-dir build/sanitize --output-on-failure -j "$JOBS"
 
 echo "== C++ package: install, then build and run examples/standalone against it"
 cmake --install build/release >/dev/null

@@ -14,7 +14,11 @@ add_executable(flexgait_tests
   test_intermittent.cpp
   test_validation.cpp
   test_speed_equivalence.cpp
+  test_cvode_kernels.cpp
 )
 target_link_libraries(flexgait_tests PRIVATE flexgait::flexgait Catch2::Catch2)
 target_compile_definitions(flexgait_tests PRIVATE FLEXGAIT_DEFAULT_GAIT="${PROJECT_SOURCE_DIR}/python/flexgait/gaits/default.json")
-add_test(NAME flexgait_tests COMMAND flexgait_tests)
+# One CTest entry per TEST_CASE (Catch2's own discovery, after each build), so that `ctest -j` spreads the cases over
+# the cores; a name must not contain ';' (CMake's list separator).
+include(Catch)
+catch_discover_tests(flexgait_tests)

@@ -86,7 +86,7 @@ TEST_CASE("Liouville: det X(t) = exp(int tr D) along the cycle", "[floquet]") {
   }
 }
 
-TEST_CASE("multipliers do not depend on the phase; stable and unstable gains are told apart", "[floquet]") {
+TEST_CASE("multipliers do not depend on the phase, and stable and unstable gains are told apart", "[floquet]") {
   const test::KneeBend& c = test::knee_bend();
   const FloquetAnalysis f0 = analyze_monodromy(variational(c, 1500, 0.0).monodromy);
   const FloquetAnalysis f1 = analyze_monodromy(variational(c, 1500, 0.37).monodromy);

@@ -58,7 +58,7 @@ TEST_CASE("the least-squares fitter recovers known coefficients", "[gait][fourie
   CHECK_THROWS_WITH(fit_fourier(std::vector<double>(20, 0.1), std::vector<double>(20, 0.0), 2.0, 6), Catch::Contains("do not determine"));
 }
 
-TEST_CASE("gait files round-trip; malformed ones get clear errors", "[gait][files]") {
+TEST_CASE("gait files round-trip, and malformed ones get clear errors", "[gait][files]") {
   const Model m;
   const JointReference r = knee_bend_reference(m);
   const std::string path = "flexgait_test_gait.json";

@@ -241,7 +241,7 @@ TEST_CASE("the integrators stop exactly at the torque law's switching times", "[
   }
 }
 
-TEST_CASE("bad simulation input gets clear errors; a diverging run gets its status", "[integrators][errors]") {
+TEST_CASE("bad simulation input gets clear errors, and a diverging run gets its status", "[integrators][errors]") {
   const Model m;
   Vec18 x0 = Vec18::Zero();  // upright, at the height that carries the weight
   x0(kY) = standing_height(m, Vec9::Zero());

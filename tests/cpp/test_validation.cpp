@@ -160,7 +160,7 @@ TEST_CASE("MonodromyOptions and OrbitOptions: one validate() for every route", "
   CHECK_THROWS_WITH(simulate(kb.model, law, x0, 0.0, 0.01, so), Catch::Contains("rtol must be finite and > 0"));
 }
 
-TEST_CASE("the gain-affine path validates gains, grids and D; a worker's exception reaches the caller", "[validation]") {
+TEST_CASE("the gain-affine path validates gains, grids and D, and a worker's exception reaches the caller", "[validation]") {
   const auto& kb = test::knee_bend();
   for (double b : kBad)
     CHECK_THROWS_WITH(variational_grid(kb.model, kb.cycle, b, 20), Catch::Contains("phi0"));

@@ -48,14 +48,16 @@ def test_linear_prediction_matches_the_runs_and_the_variational_route(model, cyc
 
 def test_a_short_smc_run_reproduces_its_stored_result(model, cycle):
     # Euler over one cycle is deterministic; 1e-9 leaves room for libm and compiler differences
-    # in the last bits, amplified by the unstable mode (|lambda| 6.7 without the windows).
+    # in the last bits, amplified by the unstable mode (|lambda| 6.7 without the windows). The
+    # stored numbers move when x_r does: CVODE's Newton coefficient 0.1 -> 0.003 (the orbit
+    # search) moved x_r by ~1e-10 and these by up to 3e-10, and they were stored again.
     law = _paper(model, cycle, "SMC-phase")
     x0 = cycle.state(0.0)
     x0[0] += 0.001
     r = fg.simulate(model, x0, (0, cycle.period), law, "euler", sample_dt=0)
     assert r.success and r.n_switches == 18  # 2 windows x 8 pieces: 9 boundaries each
-    stored = [-2.1968155629694674e-04, 1.1227114824127167e+00, 1.3841894929825418e-01, 5.8955176115283578e-03,
-              7.4590981635897136e-01]
+    stored = [-2.1968153193577968e-04, 1.1227114824122819e+00, 1.3841894930061194e-01, 5.8955179059551081e-03,
+              7.4590981620939567e-01]
     np.testing.assert_allclose(r.x_final[[0, 2, 4, 9, 13]], stored, rtol=1e-9, atol=1e-12)
 
 

@@ -174,7 +174,7 @@ _CTRL_C_CHILD = textwrap.dedent("""
     print("ready", flush=True)
     t0 = time.perf_counter()
     try:
-        fg.simulate(model, x0, (0, 60 * cycle.period), law, sys.argv[1], sample_dt=0.01)
+        fg.simulate(model, x0, (0, 600 * cycle.period), law, sys.argv[1], sample_dt=0.01)
     except KeyboardInterrupt:
         print(f"interrupted after {time.perf_counter() - t0:.2f} s", flush=True)
         sys.exit(3)
@@ -203,7 +203,7 @@ def test_ctrl_c_stops_a_long_run(method):
     code, out, waited = _interrupt(_CTRL_C_CHILD, method, after=1.0)
     assert code == 3, out
     assert "interrupted after" in out
-    assert waited < 2.0  # the 60-cycle run itself takes 5-60 s
+    assert waited < 2.0  # the 600-cycle run itself takes 5-120 s
 
 
 _CTRL_C_MAP_CHILD = textwrap.dedent("""

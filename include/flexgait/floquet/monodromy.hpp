@@ -77,7 +77,7 @@ MonodromyResult monodromy_variational(const Model& model, const Law& law, const 
   detail::CvodeSession cv;
   cv.state() = x0;
   void* mem = cv.mem();
-  detail::cvode_setup(cv, data, t0, opt.rtol, opt.atol, opt.max_steps);
+  detail::cvode_setup(cv, data, t0, opt.rtol, opt.atol, opt.max_steps, no_falls.newton_convergence);
   N_Vector* yS = N_VCloneVectorArray(kNx, cv.y());
   for (int i = 0; i < kNx; ++i) {
     N_VConst(0.0, yS[i]);

@@ -1,13 +1,15 @@
-// CVODE (SUNDIALS) integration of the 18-state model: BDF with a dense direct linear solver
-// and the exact Jacobian of the core, root finding for contact events and falls, and exact
-// stops (with re-initialisation) at the torque law's switching times.
+// CVODE (SUNDIALS) integration of the 18-state model: BDF on fixed-length vectors
+// (fixed_nvector.hpp) with a fixed-size direct linear solver (fixed_lu.hpp) and the exact
+// Jacobian of the core, root finding for contact events and falls, and exact stops (with
+// re-initialisation) at the torque law's switching times.
 #pragma once
 
 #include "flexgait/integrators/detail.hpp"
+#include "flexgait/integrators/fixed_lu.hpp"
+#include "flexgait/integrators/fixed_nvector.hpp"
 
 #include <cvodes/cvodes.h>
 #include <nvector/nvector_serial.h>
-#include <sunlinsol/sunlinsol_dense.h>
 #include <sunmatrix/sunmatrix_dense.h>
 
 #include <chrono>
@@ -25,8 +27,9 @@ class CvodeSession {
   CvodeSession() {
     if (SUNContext_Create(nullptr, &ctx_) != 0) throw std::runtime_error("SUNContext_Create failed");
     y_ = N_VNew_Serial(kNx, ctx_);
+    if (y_) use_fixed_length_ops(y_);
     A_ = SUNDenseMatrix(kNx, kNx, ctx_);
-    ls_ = SUNLinSol_Dense(y_, A_, ctx_);
+    ls_ = fixed_lu_solver(ctx_);
     mem_ = CVodeCreate(CV_BDF, ctx_);
     if (!y_ || !A_ || !ls_ || !mem_) throw std::runtime_error("could not allocate the CVODE solver");
   }
@@ -129,9 +132,10 @@ inline void cvode_silent_errors(int, const char*, const char*, char* msg, void* 
 }
 
 // The common setup of a run: BDF from (t0, the session's state), errors kept in data.error,
-// the exact Jacobian, tolerances and the step limit.
+// the exact Jacobian, tolerances, the Newton convergence coefficient and the step limit.
 template <class Law>
-void cvode_setup(CvodeSession& cv, CvodeData<Law>& data, double t0, double rtol, double atol, long max_steps) {
+void cvode_setup(CvodeSession& cv, CvodeData<Law>& data, double t0, double rtol, double atol, long max_steps,
+                 double newton_convergence) {
   void* mem = cv.mem();
   check_cv(CVodeInit(mem, cvode_rhs<Law>, t0, cv.y()), "CVodeInit");
   check_cv(CVodeSetErrHandlerFn(mem, cvode_silent_errors, &data.error), "CVodeSetErrHandlerFn");
@@ -140,6 +144,7 @@ void cvode_setup(CvodeSession& cv, CvodeData<Law>& data, double t0, double rtol,
   check_cv(CVodeSetLinearSolver(mem, cv.ls(), cv.A()), "CVodeSetLinearSolver");
   check_cv(CVodeSetJacFn(mem, cvode_jacobian<Law>), "CVodeSetJacFn");
   check_cv(CVodeSetMaxNumSteps(mem, max_steps), "CVodeSetMaxNumSteps");
+  check_cv(CVodeSetNonlinConvCoef(mem, newton_convergence), "CVodeSetNonlinConvCoef");
 }
 
 }  // namespace detail
@@ -156,7 +161,8 @@ SimulationResult integrate_cvode(const Model& model, const Law& law, const Vec18
   detail::CvodeSession cv;
   cv.state() = x0;
   void* mem = cv.mem();
-  detail::cvode_setup(cv, data, t0, opt.rtol, opt.atol, opt.max_steps > 0 ? opt.max_steps : 100000);
+  detail::cvode_setup(cv, data, t0, opt.rtol, opt.atol, opt.max_steps > 0 ? opt.max_steps : 100000,
+                      opt.newton_convergence);
   if (opt.max_step > 0) detail::check_cv(CVodeSetMaxStep(mem, opt.max_step), "CVodeSetMaxStep");
   const int n_roots = detail::root_count(opt.fall);
   detail::check_cv(CVodeRootInit(mem, n_roots, detail::cvode_roots<Law>), "CVodeRootInit");

@@ -79,6 +79,7 @@ struct Event {
   X(double, dt, 1e-5, "s", positive, "fixed step of euler and rk4 (the paper's 1e-5 s)")                      \
   X(double, rtol, 1e-8, "1", positive, "CVODE relative tolerance")                                            \
   X(double, atol, 1e-10, "1", positive, "CVODE absolute tolerance")                                           \
+  X(double, newton_convergence, 0.003, "1", positive, "CVODE Newton convergence coefficient: the corrector stops below this fraction of the local error tolerance (SUNDIALS' default 0.1; docs/model.md)") \
   X(long, max_steps, 0, "1", nonnegative, "euler/rk4: stop after this many steps (0: no limit); cvode: internal steps between outputs (0: 100000)") \
   X(double, max_step, 0.0, "s", nonnegative, "CVODE largest step (0: unlimited)")                             \
   X(double, sample_dt, 1e-3, "s", finite, "without t_eval: a sample every sample_dt from t_start (<= 0: none; t_final/x_final are always set)") \
