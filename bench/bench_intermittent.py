@@ -2,7 +2,7 @@
 
     PYTHONPATH=python python3 bench/bench_intermittent.py [--cells N] [--cycles 100] [--workers 2] [--repeat 3]
 
-1. figure 10's grid, 20 phi_on x 20 w x 2 controllers (SMC onset basis, LCC) x 100 cycles, CVODE,
+1. figure 10's grid, 20 phi_on x 20 w x 2 controllers (SMC phase basis, the headline's; LCC) x 100 cycles, CVODE,
    through flexgait.intermittent.window_map's threads; target <= 10 min on 2 cores. ``--cells N``
    runs N cells per controller spread over the grid (every k-th cell) and extrapolates to 400,
    labelled as such;
@@ -12,7 +12,8 @@
    linear_monodromy per cell) timed on every 20th cell and extrapolated, and their agreement;
 3. one 100-cycle SMC run (phase basis, walks all cycles) with CVODE and with Euler dt = 1e-5,
    side by side (medians of --repeat; Euler's is extrapolated from 10 cycles), with the base
-   law as SMC() builds it and on the feed-forward table, and figure 10 projected at that cost.
+   law as SMC() builds it (on the feed-forward table) and evaluated directly, and figure 10
+   projected at that cost.
 """
 
 from __future__ import annotations
@@ -55,7 +56,7 @@ def main(argv=None) -> int:
 
         def one(c):  # one-cell maps, threaded here, run exactly the chosen cells
             m = it.window_map(model, cycle, P, phi_on=[c[0]], w=[c[1]], controllers=(name,), cycles=a.cycles,
-                              workers=1, predict=False)
+                              workers=1, predict=False, basis="phase")
             return m.ratio[name][0, 0]
 
         with ThreadPoolExecutor(max_workers=a.workers) as pool:
@@ -92,10 +93,10 @@ def main(argv=None) -> int:
 
     x0 = cycle.state(0.0)
     x0[0] += 0.001
-    # The base law as SMC() builds it (time-only part evaluated directly), and the same law on
-    # the cycle's feed-forward table (TrackingLaw table=True): what the runs could gain from it.
-    for label, base in (("direct", gait.TrackingLaw(model, cycle, P, 10.0)),
-                        ("table=True", gait.TrackingLaw(model, cycle, P, 10.0, 0.0, table=True))):
+    # The base law as SMC() builds it (the time-only part from the cycle's feed-forward table),
+    # and the same law evaluating it directly (TrackingLaw table=False), the peer.
+    for label, base in (("on the table, the default", gait.TrackingLaw(model, cycle, P, 10.0)),
+                        ("direct, table=False", gait.TrackingLaw(model, cycle, P, 10.0, 0.0, table=False))):
         law = it.IntermittentLaw(model, base, "stable_manifold", 500.0, 10.0, 0.003, 0.10, "phase")
         cv, eu, steps = [], [], 0
         for _ in range(a.repeat):

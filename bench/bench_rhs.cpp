@@ -75,7 +75,7 @@ struct Walking {
   }
   TrackingLaw law(bool table) const {
     TrackingLaw l(m, cycle, {1500, 1500, 1500}, {10, 10, 10});
-    if (table) l.use_table();
+    if (!table) l.use_direct();
     return l;
   }
   // x_r at phase 0.3 (single stance), theta + 0.001 rad.

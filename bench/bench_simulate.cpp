@@ -125,9 +125,9 @@ int main(int argc, char** argv) {
   const JointReference ref = load_gait(FLEXGAIT_DEFAULT_GAIT);
   const PeriodicOrbit orbit = constraint_orbit(m, ref);
   const ReferenceCycle cycle = reference_cycle(m, ref, orbit);
-  const TrackingLaw walk_direct(m, cycle, {1500, 1500, 1500}, {10, 10, 10});
-  TrackingLaw walk = walk_direct;
-  walk.use_table();
+  const TrackingLaw walk(m, cycle, {1500, 1500, 1500}, {10, 10, 10});  // on the cycle's table: the default
+  TrackingLaw walk_direct = walk;
+  walk_direct.use_direct();
   Vec18 xw = cycle.state(0.0);
   xw(kTheta) += 0.001;
   const double t_walk = 100 * cycle.period;

@@ -32,7 +32,7 @@ VariationalGrid variational_grid(const Model& model, const ReferenceCycle& cycle
   g.D0.resize(steps + 1);
   g.J_inv.resize(steps + 1);
   TrackingLaw zero_gains(model, cycle, {}, {}, phi0);
-  zero_gains.table = nullptr;  // the direct evaluation: the grid is built once per gait
+  zero_gains.use_direct();  // the grid is built once per gait
   for (int k = 0; k <= steps; ++k) {
     const double t = g.period * k / steps;
     const Vec18 x = cycle.state(t, phi0);

@@ -57,16 +57,17 @@ def impact_landing_gait() -> JointReference:
     return load_gait(IMPACT_LANDING_GAIT)
 
 
-# Gaits a command accepts by name (--gait NAME) besides a file path.
-NAMED_GAITS = ("default", "impact-landing", "normative", "knee-bend")
+# Gaits a command accepts by name (--gait NAME) besides a file path. "designed" is the gait of
+# flexgait.design (today the default; it keeps its name if the default changes).
+NAMED_GAITS = ("default", "designed", "impact-landing", "normative", "knee-bend")
 
 
 def gait_from_argument(model, name: str | os.PathLike | None) -> JointReference:
     """The gait a command was given: None or "default" for the default walking gait,
-    "impact-landing" for impact_landing_gait, "normative" for NORMATIVE_GAIT (optimised from the
+    "designed" for the designer's gait (flexgait.design; the default today), "impact-landing" for impact_landing_gait, "normative" for NORMATIVE_GAIT (optimised from the
     normative curves, docs/optimize.md), "knee-bend" for the provisional knee-bend
     reference (knee_bend_reference), else the path of a gait file."""
-    if name is None or str(name) == "default":
+    if name is None or str(name) in ("default", "designed"):
         return default_gait()
     if not isinstance(name, (str, os.PathLike)):
         raise TypeError(f"name must be None, one of {NAMED_GAITS} or the path of a gait file, got {type(name).__name__}")

@@ -1,6 +1,9 @@
 // Bindings of the desired-gait machinery: Fourier series, joint references and gait files, the
 // constraint model, its periodic orbit, the reference cycle x_r and the tracking law.
+#include <cstring>
 #include "common.hpp"
+
+#include <cstring>
 
 namespace flexgait_py {
 
@@ -176,12 +179,22 @@ void bind_gait(py::module_& mod) {
       .def(py::pickle(
           [](const ReferenceCycle& c) {
             auto table = [](const PeriodicTable& p) { return py::make_tuple(p.period, p.y, p.dy, p.ddy, p.dddy); };
+            // The feed-forward table travels too (5.9 MB for 4096 knots): a worker process would
+            // otherwise run TrackingLaw's direct evaluation, 3.6x slower per walking step.
+            py::object ff = py::none();
+            if (const FeedforwardTable* f = c.feedforward_table.get()) {
+              const py::bytes coeffs(reinterpret_cast<const char*>(f->coeffs.data()),
+                                     f->coeffs.size() * sizeof(FeedforwardTable::Coeffs));
+              ff = py::make_tuple(f->period, f->pieces, f->piece_length, coeffs, parameters_to_json(f->parameters),
+                                  py::make_tuple(f->max_error[0], f->max_error[1], f->max_error[2]),
+                                  f->max_relative_error);
+            }
             return py::make_tuple(gait_to_json(c.joints), c.period, c.speed, c.x_start,
                                   py::make_tuple(c.fit_residual[0], c.fit_residual[1], c.fit_residual[2]), table(c.theta),
-                                  table(c.y), table(c.x_wave));
+                                  table(c.y), table(c.x_wave), ff);
           },
           [](const py::tuple& s) {
-            if (s.size() != 8) throw py::value_error("ReferenceCycle: bad pickle state");
+            if (s.size() != 9) throw py::value_error("ReferenceCycle: bad pickle state");
             ReferenceCycle c;
             c.joints = gait_from_json(s[0].cast<std::string>(), "<pickle>");
             c.period = s[1].cast<double>();
@@ -198,6 +211,27 @@ void bind_gait(py::module_& mod) {
               tab[k]->ddy = t[3].cast<std::vector<double>>();
               tab[k]->dddy = t[4].cast<std::vector<double>>();
             }
+            if (!s[8].is_none()) {
+              const py::tuple t = s[8].cast<py::tuple>();
+              auto f = std::make_shared<FeedforwardTable>();
+              f->period = t[0].cast<double>();
+              f->pieces = t[1].cast<int>();
+              f->piece_length = t[2].cast<double>();
+              const std::string bytes = t[3].cast<std::string>();
+              if (f->pieces < 1 || bytes.size() != static_cast<std::size_t>(f->pieces) * sizeof(FeedforwardTable::Coeffs))
+                throw py::value_error("ReferenceCycle: bad pickle state (feed-forward table)");
+              f->coeffs.resize(static_cast<std::size_t>(f->pieces));
+              std::memcpy(f->coeffs.data(), bytes.data(), bytes.size());
+              f->parameters = parameters_from_json(t[4].cast<std::string>(), "<pickle>");
+              const py::tuple e = t[5].cast<py::tuple>();
+              for (int k = 0; k < 3; ++k) f->max_error[k] = e[k].cast<double>();
+              f->max_relative_error = t[6].cast<double>();
+              for (const auto& k : f->coeffs)
+                if (!k.allFinite()) throw py::value_error("ReferenceCycle: bad pickle state (feed-forward table)");
+              if (f->period != c.period || std::abs(f->pieces * f->piece_length - f->period) > 1e-9 * f->period)
+                throw py::value_error("ReferenceCycle: bad pickle state (feed-forward table of another period)");
+              c.feedforward_table = std::move(f);
+            }
             c.validate();
             return c;
           }));
@@ -210,17 +244,26 @@ void bind_gait(py::module_& mod) {
 
   py::class_<TrackingLaw>(mod, "TrackingLaw")
       .def(py::init([](const Model& m, const ReferenceCycle& c, const py::object& P, const py::object& D, double phi0,
-                       bool table) {
+                       const py::object& table) {
              TrackingLaw law = TrackingLaw::from_diagonals(m, c, gains_arg(P, "P"), gains_arg(D, "D"), phi0);
-             if (table && !law.use_table())
+             if (!table.is_none() && !py::isinstance<py::bool_>(table))
+               throw py::type_error("TrackingLaw: table must be True, False or None, got " +
+                                    py::repr(table).cast<std::string>());
+             if (table.is_none()) return law;  // the table when the cycle has one
+             if (!table.cast<bool>()) {
+               law.use_direct();
+             } else if (!law.tabulated()) {
                throw py::value_error("TrackingLaw: table=True but the cycle has no feed-forward table for this model");
+             }
              return law;
            }),
            py::arg("model"), py::arg("cycle"), py::arg("P"), py::arg("D"), py::arg("phi0") = 0.0, py::kw_only(),
-           py::arg("table") = false, py::keep_alive<1, 2>(), py::keep_alive<1, 3>(),
+           py::arg("table") = py::none(), py::keep_alive<1, 2>(), py::keep_alive<1, 3>(),
            "U = U_ff(t + T phi0) + P (qbar - q) + D (qbar' - omega), eq. (2.6)-(2.7), HAT rows 0. The time-only part "
-           "is evaluated directly at every call; table=True reads it from the cycle's feed-forward table (4x cheaper per "
-           "walking step; U_ff within 7e-9 N m of the direct evaluation, docs/model.md).")
+           "is read from the cycle's feed-forward table when it has one for this model (table=None, the default; "
+           "reference_cycle builds it): 3.6x cheaper per walking step, U_ff within 7e-11 of its largest value of the "
+           "direct evaluation (docs/model.md). table=True requires the table, table=False evaluates the series and "
+           "the inverse dynamics at every call.")
       .def_property_readonly("tabulated", &TrackingLaw::tabulated, "True when the time-only part is read from the table")
       .def_readonly("P", &TrackingLaw::P)
       .def_readonly("D", &TrackingLaw::D)

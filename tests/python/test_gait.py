@@ -98,6 +98,10 @@ def test_gait_from_argument(model):
     assert gait.gait_from_argument(model, None).name == gait.default_gait().name
     kb = gait.gait_from_argument(model, "knee-bend")
     assert kb.hat_start is None and "knee" in kb.name.lower()
+    assert gait.gait_from_argument(model, "designed").to_json() == gait.default_gait().to_json()
+    assert gait.gait_from_argument(model, "normative").name == "normative"
+    for name in gait.NAMED_GAITS:  # every listed name loads
+        assert gait.gait_from_argument(model, name).period > 0
 
 
 def test_normative_curves_fit(tmp_path):

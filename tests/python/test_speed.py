@@ -18,8 +18,9 @@ def test_table_agrees_with_direct_evaluation_through_the_seam(model, default_cyc
     err = cycle.feedforward_table_error
     assert err is not None and err["relative"] < 1e-10 and err["q"] < 1e-13
     fast = gait.TrackingLaw(model, cycle, 1500.0, 10.0, table=True)
-    direct = gait.TrackingLaw(model, cycle, 1500.0, 10.0)
+    direct = gait.TrackingLaw(model, cycle, 1500.0, 10.0, table=False)
     assert fast.tabulated and not direct.tabulated
+    assert gait.TrackingLaw(model, cycle, 1500.0, 10.0).tabulated  # the default: the table when there is one
     T = cycle.period
     t = np.concatenate([np.linspace(0.998 * T, 1.002 * T, 2001), np.linspace(0.0, T, 2001)])
     x = cycle.state(t)
@@ -43,3 +44,32 @@ def test_two_walking_cycles_table_vs_direct(model, default_cycle):
     a, b = (np.asarray(r.x) for r in runs)
     scale = np.maximum(np.abs(b).max(axis=0), 1.0)
     assert (np.abs(a - b).max(axis=0) / scale).max() <= 3e-11
+
+
+def test_table_argument(model, default_cycle):
+    with pytest.raises(TypeError, match="table must be True, False or None"):
+        gait.TrackingLaw(model, default_cycle, 1500.0, 10.0, table=1)
+    other = fg.make_model(mass_hat=model.parameters.mass_hat + 1.0)
+    assert not gait.TrackingLaw(other, default_cycle, 1500.0, 10.0).tabulated  # built for another model: direct
+    with pytest.raises(ValueError, match="no feed-forward table for this model"):
+        gait.TrackingLaw(other, default_cycle, 1500.0, 10.0, table=True)
+    assert not gait.TrackingLaw(model, default_cycle, 1500.0, 10.0, table=False).tabulated
+
+
+def test_a_pickled_cycle_keeps_its_table(model, default_cycle):
+    """Sweep workers receive x_r pickled: without the table their laws would run direct."""
+    import pickle
+
+    c2 = pickle.loads(pickle.dumps(default_cycle))
+    assert c2.feedforward_table_error == default_cycle.feedforward_table_error
+    a, b = gait.TrackingLaw(model, default_cycle, 1500.0, 10.0), gait.TrackingLaw(model, c2, 1500.0, 10.0)
+    assert b.tabulated
+    for t in (0.0, 0.3, default_cycle.period * 0.999):
+        x = default_cycle.state(t)
+        assert np.array_equal(_core.torque(a, x, t), _core.torque(b, x, t))
+    state = list(default_cycle.__getstate__())
+    ff = list(state[8])
+    ff[3] = ff[3][:-8]  # a truncated coefficient block
+    state[8] = tuple(ff)
+    with pytest.raises(ValueError, match="feed-forward table"):
+        gait.ReferenceCycle.__new__(gait.ReferenceCycle).__setstate__(tuple(state))

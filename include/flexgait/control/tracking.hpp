@@ -10,23 +10,25 @@ namespace flexgait {
 // Eq. (2.6)-(2.7): U = U_ff(t + T phi0) + P (qbar - q) + D (qbar' - omega), with P, D diagonal
 // and zero on the HAT rows; x_r(t; phi0) solves the full model for any gains (eq. 2.8).
 //
-// The time-only part (U_ff and qbar, qbar' of the joints) is by default evaluated directly at
-// every call: Fourier series, HAT tables, inverse dynamics. use_table() (Python: table=True)
-// reads it from the cycle's FeedforwardTable instead, when the cycle has one built for this
-// model: 4x cheaper per walking step, agreeing with the direct evaluation to 7e-9 N m in U_ff and
-// 1e-11 relative over a 10-cycle Euler run (docs/model.md, "Integrators";
-// tests/cpp/test_speed_equivalence.cpp) — close to, but not at, round-off, hence an option.
+// The time-only part (U_ff and qbar, qbar' of the joints) is read from the cycle's
+// FeedforwardTable when the cycle has one built for this model (reference_cycle builds it):
+// 3.6x cheaper per walking Euler step, U_ff within 7e-11 of its largest value of the direct
+// evaluation, 10-cycle runs as close to the direct ones as one ulp of theta(0) moves them
+// (docs/model.md, "The walking loop's time-only part"; tests/cpp/test_speed_equivalence.cpp).
+// use_direct() (Python: table=False) evaluates it at every call instead: Fourier series, HAT
+// tables, inverse dynamics — the reference the table is checked against.
 struct TrackingLaw {
   const Model* model;
   const ReferenceCycle* cycle;
   double phi0 = 0.0;
   Vec9 P = Vec9::Zero(), D = Vec9::Zero();
-  const FeedforwardTable* table = nullptr;  // owned by *cycle; nullptr (default): direct evaluation
+  const FeedforwardTable* table = nullptr;  // owned by *cycle; nullptr: direct evaluation
 
   // Throws std::invalid_argument for a non-finite phi0 or a gain that is not finite and >= 0.
   TrackingLaw(const Model& m, const ReferenceCycle& c, const JointGains& p, const JointGains& d, double phase0 = 0.0)
       : model(&m), cycle(&c), phi0(phase0), P(gain_diagonal(p)), D(gain_diagonal(d)) {
     validate();
+    use_table();
   }
   // The same from the 9-vector diagonals; a non-zero HAT entry (0..2) is refused as well.
   static TrackingLaw from_diagonals(const Model& m, const ReferenceCycle& c, const Vec9& p, const Vec9& d,
@@ -51,6 +53,7 @@ struct TrackingLaw {
     table = cycle->feedforward_table && cycle->feedforward_table->built_for(*model) ? cycle->feedforward_table.get() : nullptr;
     return table != nullptr;
   }
+  void use_direct() { table = nullptr; }
   bool tabulated() const { return table != nullptr; }
 
   template <class S, class Dx> Vector9<S> torque(const Eigen::MatrixBase<Dx>& x, double t) const {

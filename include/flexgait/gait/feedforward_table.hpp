@@ -12,8 +12,9 @@
 // heel strikes — not round-off, and not the HAT accelerations' round-off either (taking those
 // from the HAT tables' own arithmetic changed nothing); degree 13 or two pieces per interval gain
 // one decade only. The cause is not pinned down (a candidate: U_ff's terms quadratic in the HAT
-// rates, of degree 12 within an interval). So the table is an explicit option of TrackingLaw, not its
-// default (tracking.hpp).
+// rates, of degree 12 within an interval). A walking run under it stays as close to the direct
+// evaluation's as one ulp of the start moves that one, so TrackingLaw reads it by default
+// (tracking.hpp; docs/model.md).
 #pragma once
 
 #include "flexgait/model/model.hpp"
