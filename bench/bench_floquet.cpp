@@ -58,8 +58,8 @@ int main(int argc, char** argv) {
   std::sort(fast.begin(), fast.end());
   const double fmed = fast[fast.size() / 2];
   std::printf("gain-affine fast path (grid of 2000 steps built once in %.0f ms): median %.1f ms per gain set "
-              "(target <= 20 ms: %s); max relative difference to the variational route %.1e\n",
-              1e3 * grid_s, 1e3 * fmed, fmed <= 0.020 ? "met" : "NOT met", max_rel);
+              "(target <= 5 ms, the speed issue: %s); max relative difference to the variational route %.1e\n",
+              1e3 * grid_s, 1e3 * fmed, fmed <= 0.005 ? "met" : "NOT met", max_rel);
   std::vector<double> axis(16);
   for (int i = 0; i < 16; ++i) axis[i] = 1500.0 * i / 15.0;
   const auto s0 = std::chrono::steady_clock::now();

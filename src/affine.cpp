@@ -99,7 +99,8 @@ Mat18 monodromy_affine(const VariationalGrid& g, const Vec9& P, const Vec9& D) {
   require_built(g);
   // The trapezoidal rule on every grid point and on every other one, in one pass over the grid
   // (each point's bottom rows formed once); the error is even in h: (4 X_h - X_2h) / 3
-  // cancels its leading term.
+  // cancels its leading term. D is continuous along the grid, so each step takes B0 X from
+  // the one before (BlockTrapezoid::step_continued).
   const double a = 0.5 * g.period / g.steps;
   detail::BlockTrapezoid fine, coarse;
   Mat9x18 B_prev2, B_prev, B;
@@ -107,9 +108,9 @@ Mat18 monodromy_affine(const VariationalGrid& g, const Vec9& P, const Vec9& D) {
   B_prev2 = B_prev;
   for (int k = 1; k <= g.steps; ++k) {
     detail::bottom_rows(g, k, 0.0, P, D, nullptr, B);
-    fine.step(a, B_prev, B);
+    fine.step_continued(a, B_prev, B);
     if (k % 2 == 0) {
-      coarse.step(2.0 * a, B_prev2, B);
+      coarse.step_continued(2.0 * a, B_prev2, B);
       B_prev2 = B;
     }
     B_prev = B;

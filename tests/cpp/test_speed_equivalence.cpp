@@ -6,9 +6,12 @@
 
 #include "helpers.hpp"
 
+#include <flexgait/floquet/block_trapezoid.hpp>
+
 #include <Eigen/LU>
 
 #include <cstdio>
+#include <random>
 
 using namespace flexgait;
 
@@ -185,4 +188,36 @@ TEST_CASE("the block-structured gain-affine monodromy equals the dense trapezoid
     worst_mu = std::max(worst_mu, dmu);
   }
   std::printf("monodromy_affine: block vs dense, max relative difference %.3g, max multiplier %.3g\n", worst, worst_mu);
+}
+
+TEST_CASE("the fast path's 9 x 9 solve and its carried B X are the plain ones to round-off", "[speed][floquet]") {
+  std::mt19937 g(11);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  for (int trial = 0; trial < 20; ++trial) {
+    Mat9 S;
+    for (int i = 0; i < 81; ++i) S.data()[i] = u(g);
+    if (trial % 2) S.diagonal().setZero();  // pivoting needed
+    Mat9x18 R;
+    for (int i = 0; i < 162; ++i) R.data()[i] = u(g);
+    Mat9x18 Y = R;
+    detail::solve9x18(S, Y);
+    const Mat9x18 ref = Eigen::PartialPivLU<Mat9>(S).solve(R);
+    CHECK((Y - ref).norm() <= 1e-12 * ref.norm());
+    CHECK((S * Y - R).norm() <= 1e-12 * R.norm());
+  }
+  // 200 continued steps on smooth B(t) against 200 plain ones
+  auto B = [](double t) {
+    Mat9x18 b;
+    for (int i = 0; i < 9; ++i)
+      for (int j = 0; j < 18; ++j) b(i, j) = std::sin(0.3 * i + 0.7 * j + t) * (j < 9 ? 50.0 : 5.0) - (i == j - 9 ? 200.0 : 0.0);
+    return b;
+  };
+  detail::BlockTrapezoid plain, carried;
+  const double a = 0.5 * 1e-3;
+  for (int k = 0; k < 200; ++k) {
+    plain.step(a, B(k * 1e-3), B((k + 1) * 1e-3));
+    carried.step_continued(a, B(k * 1e-3), B((k + 1) * 1e-3));
+  }
+  const Mat18 x = plain.matrix(), y = carried.matrix();
+  CHECK((x - y).cwiseAbs().maxCoeff() <= 1e-12 * x.cwiseAbs().maxCoeff());
 }
