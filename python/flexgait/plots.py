@@ -262,6 +262,98 @@ def save_reference_figures(model, cycle, folder, normative=None, samples: int = 
     return paths
 
 
+def _normative_bands(path):
+    """Mean and SD (rad) of the normative curves at their phases, in flexgait's convention (hip
+    relative to the HAT = hip flexion − pelvic tilt; its SD taken as sqrt(sd_hip² + sd_tilt²),
+    the two treated as independent — the file gives no covariance)."""
+    from .gait import _number, _read_rows
+
+    rows = _read_rows(path)
+    col = {c: np.array([_number(r, c, path, i) for i, r in enumerate(rows)]) for c in rows[0]}
+    d = np.pi / 180.0
+    phase = col["percent_cycle"] / 100.0
+    mean = {"ankle": d * col["ankle_dorsiflexion_mean_deg"], "knee": d * col["knee_flexion_mean_deg"],
+            "hip": d * (col["hip_flexion_mean_deg"] - col["pelvic_tilt_anterior_mean_deg"])}
+    sd = {"ankle": d * col["ankle_dorsiflexion_sd_deg"], "knee": d * col["knee_flexion_sd_deg"],
+          "hip": d * np.hypot(col["hip_flexion_sd_deg"], col["pelvic_tilt_anterior_sd_deg"])}
+    return phase, mean, sd
+
+
+_GAIT_COLORS = ("tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:cyan")
+
+
+def compare_gaits(model, cycles: dict, normative=None, samples: int = 400,
+                  title: str = "gaits side by side: one cycle of x_r, left limb"):
+    """One figure comparing reference cycles x_r (``{name: ReferenceCycle}``) against measured
+    walking: ankle, knee and hip of the left limb over the normative mean ± 1 SD (``normative``:
+    a CSV in the layout of ``gait.NORMATIVE_DATA``, which is the default), the left foot's
+    vertical and fore–aft GRF (BW) over the typical two-hump pattern of
+    ``flexgait.optimize.typical_grf`` (a template, not data) and the realism targets' bands, the
+    HAT centre of mass's height about its mean (cm), and stick pictures of each gait."""
+    from .gait import NORMATIVE_DATA
+    from .optimize import typical_grf
+
+    plt = _plt()
+    if not cycles:
+        raise ValueError("cycles must name at least one reference cycle")
+    if len(cycles) > len(_GAIT_COLORS):
+        raise ValueError(f"at most {len(_GAIT_COLORS)} gaits fit one figure, got {len(cycles)}")
+    phase_n, mean, sd = _normative_bands(normative or NORMATIVE_DATA)
+    n = len(cycles)
+    fig = plt.figure(figsize=(7.2, 11.5), layout="constrained")
+    grid = fig.add_gridspec(7, n, height_ratios=[1, 1, 1, 1, 1, 0.8, 1.1])
+    curve_axes = [fig.add_subplot(grid[r, :]) for r in range(6)]
+    u = np.linspace(0.0, 1.0, samples)
+    W = model.body_weight
+    ax = curve_axes
+    for k, j in enumerate(("ankle", "knee", "hip")):
+        ax[k].fill_between(100 * phase_n, np.degrees(mean[j] - sd[j]), np.degrees(mean[j] + sd[j]), color="0.85",
+                           lw=0, label="normative ±1 SD")
+        ax[k].plot(100 * phase_n, np.degrees(mean[j]), color="0.4", lw=0.8, label="normative mean")
+        ax[k].set_ylabel({"ankle": "ankle dorsiflexion", "knee": "knee flexion", "hip": "hip flexion re HAT"}[j]
+                         + " (deg)", fontsize=8)
+    ax[3].plot(100 * u, typical_grf(u), color="0.4", lw=0.8, ls="--", label="typical pattern (template)")
+    ax[3].axhspan(1.05, 1.25, color="0.92", lw=0)
+    ax[3].axhspan(0.65, 0.85, color="0.92", lw=0)
+    ax[3].set_ylabel("vertical GRF, left (BW)", fontsize=8)
+    ax[4].axhspan(0.10, 0.25, color="0.92", lw=0)
+    ax[4].axhspan(-0.25, -0.10, color="0.92", lw=0)
+    ax[4].axhline(0.0, color="0.4", lw=0.6)
+    ax[4].set_ylabel("fore–aft GRF, left (BW)", fontsize=8)
+    ax[5].axhspan(1.25, 2.5, color="0.92", lw=0)  # where a 2.5-5 cm peak-to-peak excursion peaks
+    ax[5].axhspan(-2.5, -1.25, color="0.92", lw=0)
+    ax[5].set_ylabel("HAT CoM − mean (cm)", fontsize=8)
+    for i, (name, cycle) in enumerate(cycles.items()):
+        c = _GAIT_COLORS[i]
+        t = u * cycle.period
+        x = cycle.state(t)
+        for k in range(3):
+            ax[k].plot(100 * u, np.degrees(x[:, 3 + k]), color=c, lw=1.2, label=name)
+        F = _core.contact_forces(model, x[:, :9], x[:, 9:])
+        ax[3].plot(100 * u, (F[:, 0, 1] + F[:, 1, 1]) / W, color=c, lw=1.2, label=name)
+        ax[4].plot(100 * u, (F[:, 0, 0] + F[:, 1, 0]) / W, color=c, lw=1.2, label=name)
+        y = _core.body_points(model, x[:, :9])["hat_com"][:, 1]
+        ax[5].plot(100 * u, 100 * (y - y.mean()), color=c, lw=1.2,
+                   label=f"{name}: {100 * (y.max() - y.min()):.1f} cm peak to peak")
+        sax = fig.add_subplot(grid[6, i])
+        stick_figure(model, t, x, every=max(1, samples // 12), ax=sax, title=name)
+        sax.title.set_fontsize(8)
+        sax.tick_params(labelsize=7)
+        sax.set_xlabel("x (m)", fontsize=7)
+        sax.set_ylabel("y (m)" if i == 0 else "", fontsize=7)
+    for a in ax:
+        a.set_xlim(0, 100)
+        a.tick_params(labelsize=7)
+    for a in ax[:5]:
+        a.tick_params(labelbottom=False)
+    ax[5].set_xlabel("gait cycle (%)", fontsize=8)
+    ax[0].legend(loc="upper left", fontsize=6, ncol=2)
+    ax[3].legend(loc="upper right", fontsize=6)
+    ax[5].legend(loc="upper right", fontsize=6)
+    ax[0].set_title(title + "\n(light grey: the realism targets' bands)", fontsize=9)
+    return fig
+
+
 def _default_sections(n: int, k: int = 4) -> list[int]:
     """Up to ``k`` indices spread over 0..n-1, both ends included."""
     return sorted({int(round(v)) for v in np.linspace(0, n - 1, min(k, n))})

@@ -321,3 +321,31 @@ def test_a_change_of_stability_without_an_event_is_still_marked():
     fig = plots.root_locus_plot(locus)
     assert mark["label"] in [t.get_text() for t in fig.legends[0].get_texts()]
     plt.close(fig)
+
+
+def test_gaits_side_by_side(model, cycle, tmp_path):
+    normative = gait.reference_cycle(model, gait.load_gait(gait.NORMATIVE_GAIT))
+    fig = plots.compare_gaits(model, {"default": cycle, "normative": normative})
+    texts = _texts(fig)
+    # the CoM excursions in the legend are the cycles' own
+    for name, c in (("default", cycle), ("normative", normative)):
+        y = fg._core.body_points(model, c.state(np.linspace(0, c.period, 400))[:, :9])["hat_com"][:, 1]
+        assert f"{name}: {100 * (y.max() - y.min()):.1f} cm peak to peak" in texts
+    assert "normative ±1 SD" in texts and "typical pattern (template)" in texts
+    assert len(fig.axes) == 6 + 2  # six curve panels, one stick picture per gait
+    lo, hi = fig.axes[1].get_ylim()  # knee: the normative band lies inside
+    assert lo < 0.0 and hi > 60.0
+    with pytest.raises(ValueError, match="at least one"):
+        plots.compare_gaits(model, {})
+    with pytest.raises(ValueError, match="at most 5 gaits"):
+        plots.compare_gaits(model, {str(i): cycle for i in range(6)})
+    plt = plots._plt()
+    plt.close("all")
+
+
+def test_reference_report_compare_names_a_bad_gait(tmp_path, capsys):
+    from flexgait import reference_report
+
+    code = reference_report.main(["--no-euler", "--figures", str(tmp_path), "--compare", str(tmp_path / "none.json")])
+    assert code == 2
+    assert "--compare" in capsys.readouterr().err
