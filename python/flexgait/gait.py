@@ -64,9 +64,10 @@ NAMED_GAITS = ("default", "designed", "impact-landing", "normative", "knee-bend"
 
 def gait_from_argument(model, name: str | os.PathLike | None) -> JointReference:
     """The gait a command was given: None or "default" for the default walking gait,
-    "designed" for the designer's gait (flexgait.design; the default today), "impact-landing" for impact_landing_gait, "normative" for NORMATIVE_GAIT (optimised from the
-    normative curves, docs/optimize.md), "knee-bend" for the provisional knee-bend
-    reference (knee_bend_reference), else the path of a gait file."""
+    "designed" for the designer's gait (flexgait.design; the default today), "impact-landing"
+    for impact_landing_gait, "normative" for NORMATIVE_GAIT (optimised from the normative
+    curves, docs/optimize.md), "knee-bend" for the provisional knee-bend reference
+    (knee_bend_reference), else the path of a gait file."""
     if name is None or str(name) in ("default", "designed"):
         return default_gait()
     if not isinstance(name, (str, os.PathLike)):
@@ -179,18 +180,25 @@ def read_normative_csv(path: str | os.PathLike) -> tuple[np.ndarray, dict[str, n
     """The normative curves of ``NORMATIVE_DATA`` (or a file in its layout) as left-limb samples
     in flexgait's convention: hip relative to the HAT = hip flexion − anterior pelvic tilt
     (its README), knee flexion and ankle dorsiflexion as they are, in radians."""
+    return _normative(path, "mean")
+
+
+def _normative(path, stat: str):
+    """read_normative_csv's curves (``stat="mean"``) or their standard deviations (``"sd"``; the
+    hip's is sqrt(sd_hip² + sd_tilt²): the two taken as independent, the file gives no covariance)."""
     rows = _read_rows(path)
-    need = ("percent_cycle", "hip_flexion_mean_deg", "knee_flexion_mean_deg", "ankle_dorsiflexion_mean_deg",
-            "pelvic_tilt_anterior_mean_deg")
+    need = ("percent_cycle", f"hip_flexion_{stat}_deg", f"knee_flexion_{stat}_deg", f"ankle_dorsiflexion_{stat}_deg",
+            f"pelvic_tilt_anterior_{stat}_deg")
     for c in need:
         if c not in rows[0]:
             raise ValueError(f"{path}: missing column '{c}'")
     get = {c: np.array([_number(r, c, path, i) for i, r in enumerate(rows)]) for c in need}
     d = np.pi / 180.0
+    hip, tilt = get[f"hip_flexion_{stat}_deg"], get[f"pelvic_tilt_anterior_{stat}_deg"]
     angles = {
-        "ankle_left": d * get["ankle_dorsiflexion_mean_deg"],
-        "knee_left": d * get["knee_flexion_mean_deg"],
-        "hip_left": d * (get["hip_flexion_mean_deg"] - get["pelvic_tilt_anterior_mean_deg"]),
+        "ankle_left": d * get[f"ankle_dorsiflexion_{stat}_deg"],
+        "knee_left": d * get[f"knee_flexion_{stat}_deg"],
+        "hip_left": d * (hip - tilt if stat == "mean" else np.hypot(hip, tilt)),
     }
     return _one_cycle(get["percent_cycle"] / 100.0, angles, path)
 

@@ -262,23 +262,6 @@ def save_reference_figures(model, cycle, folder, normative=None, samples: int = 
     return paths
 
 
-def _normative_bands(path):
-    """Mean and SD (rad) of the normative curves at their phases, in flexgait's convention (hip
-    relative to the HAT = hip flexion − pelvic tilt; its SD taken as sqrt(sd_hip² + sd_tilt²),
-    the two treated as independent — the file gives no covariance)."""
-    from .gait import _number, _read_rows
-
-    rows = _read_rows(path)
-    col = {c: np.array([_number(r, c, path, i) for i, r in enumerate(rows)]) for c in rows[0]}
-    d = np.pi / 180.0
-    phase = col["percent_cycle"] / 100.0
-    mean = {"ankle": d * col["ankle_dorsiflexion_mean_deg"], "knee": d * col["knee_flexion_mean_deg"],
-            "hip": d * (col["hip_flexion_mean_deg"] - col["pelvic_tilt_anterior_mean_deg"])}
-    sd = {"ankle": d * col["ankle_dorsiflexion_sd_deg"], "knee": d * col["knee_flexion_sd_deg"],
-          "hip": d * np.hypot(col["hip_flexion_sd_deg"], col["pelvic_tilt_anterior_sd_deg"])}
-    return phase, mean, sd
-
-
 _GAIT_COLORS = ("tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:cyan")
 
 
@@ -286,11 +269,12 @@ def compare_gaits(model, cycles: dict, normative=None, samples: int = 400,
                   title: str = "gaits side by side: one cycle of x_r, left limb"):
     """One figure comparing reference cycles x_r (``{name: ReferenceCycle}``) against measured
     walking: ankle, knee and hip of the left limb over the normative mean ± 1 SD (``normative``:
-    a CSV in the layout of ``gait.NORMATIVE_DATA``, which is the default), the left foot's
+    a CSV in the layout of ``gait.NORMATIVE_DATA``, which is the default; the hip's SD combines
+    hip flexion's and pelvic tilt's as independent), the left foot's
     vertical and fore–aft GRF (BW) over the typical two-hump pattern of
     ``flexgait.optimize.typical_grf`` (a template, not data) and the realism targets' bands, the
     HAT centre of mass's height about its mean (cm), and stick pictures of each gait."""
-    from .gait import NORMATIVE_DATA
+    from .gait import NORMATIVE_DATA, _normative
     from .optimize import typical_grf
 
     plt = _plt()
@@ -298,7 +282,10 @@ def compare_gaits(model, cycles: dict, normative=None, samples: int = 400,
         raise ValueError("cycles must name at least one reference cycle")
     if len(cycles) > len(_GAIT_COLORS):
         raise ValueError(f"at most {len(_GAIT_COLORS)} gaits fit one figure, got {len(cycles)}")
-    phase_n, mean, sd = _normative_bands(normative or NORMATIVE_DATA)
+    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
+        raise ValueError(f"samples must be an integer >= 2, got {samples!r}")
+    phase_n, mean = _normative(normative or NORMATIVE_DATA, "mean")
+    _, sd = _normative(normative or NORMATIVE_DATA, "sd")
     n = len(cycles)
     fig = plt.figure(figsize=(7.2, 11.5), layout="constrained")
     grid = fig.add_gridspec(7, n, height_ratios=[1, 1, 1, 1, 1, 0.8, 1.1])
@@ -306,12 +293,11 @@ def compare_gaits(model, cycles: dict, normative=None, samples: int = 400,
     u = np.linspace(0.0, 1.0, samples)
     W = model.body_weight
     ax = curve_axes
-    for k, j in enumerate(("ankle", "knee", "hip")):
+    for k, j in enumerate(("ankle_left", "knee_left", "hip_left")):
         ax[k].fill_between(100 * phase_n, np.degrees(mean[j] - sd[j]), np.degrees(mean[j] + sd[j]), color="0.85",
                            lw=0, label="normative ±1 SD")
         ax[k].plot(100 * phase_n, np.degrees(mean[j]), color="0.4", lw=0.8, label="normative mean")
-        ax[k].set_ylabel({"ankle": "ankle dorsiflexion", "knee": "knee flexion", "hip": "hip flexion re HAT"}[j]
-                         + " (deg)", fontsize=8)
+        ax[k].set_ylabel(("ankle dorsiflexion", "knee flexion", "hip flexion re HAT")[k] + " (deg)", fontsize=8)
     ax[3].plot(100 * u, typical_grf(u), color="0.4", lw=0.8, ls="--", label="typical pattern (template)")
     ax[3].axhspan(1.05, 1.25, color="0.92", lw=0)
     ax[3].axhspan(0.65, 0.85, color="0.92", lw=0)

@@ -1,6 +1,5 @@
 // Bindings of the desired-gait machinery: Fourier series, joint references and gait files, the
 // constraint model, its periodic orbit, the reference cycle x_r and the tracking law.
-#include <cstring>
 #include "common.hpp"
 
 #include <cstring>

@@ -4,7 +4,7 @@
 // their coefficients, and on the walking loop they were the largest part of "CVODE itself"
 // (bench/bench_simulate.cpp). Each replacement does, element by element and case by case, the
 // arithmetic of the serial operation it replaces (nvector_serial.c of SUNDIALS 6), so a run
-// gives the same numbers to the bit (tests/cpp/test_integrators.cpp checks every operation
+// gives the same numbers to the bit (tests/cpp/test_cvode_kernels.cpp checks every operation
 // against the library's). Clones (CVODE's work vectors, CVODES' sensitivities) copy the table.
 #pragma once
 
@@ -22,31 +22,24 @@ constexpr int N = kNx;
 
 inline realtype* d(N_Vector v) { return NV_DATA_S(v); }
 
+// w <- c v + w, the serial library's Vaxpy (its own cases for c = +-1).
+inline void axpy(realtype c, const realtype* v, realtype* w) {
+  if (c == 1.0) {
+    for (int i = 0; i < N; ++i) w[i] += v[i];
+  } else if (c == -1.0) {
+    for (int i = 0; i < N; ++i) w[i] -= v[i];
+  } else {
+    for (int i = 0; i < N; ++i) w[i] += c * v[i];
+  }
+}
+
 inline void linear_sum(realtype a, N_Vector x, realtype b, N_Vector y, N_Vector z) {
   const realtype* xd = d(x);
   const realtype* yd = d(y);
   realtype* zd = d(z);
   // The serial operation's cases, in its order (each one rounds differently).
-  if (b == 1.0 && z == y) {  // y <- a x + y
-    if (a == 1.0) {
-      for (int i = 0; i < N; ++i) zd[i] += xd[i];
-    } else if (a == -1.0) {
-      for (int i = 0; i < N; ++i) zd[i] -= xd[i];
-    } else {
-      for (int i = 0; i < N; ++i) zd[i] += a * xd[i];
-    }
-    return;
-  }
-  if (a == 1.0 && z == x) {  // x <- b y + x
-    if (b == 1.0) {
-      for (int i = 0; i < N; ++i) zd[i] += yd[i];
-    } else if (b == -1.0) {
-      for (int i = 0; i < N; ++i) zd[i] -= yd[i];
-    } else {
-      for (int i = 0; i < N; ++i) zd[i] += b * yd[i];
-    }
-    return;
-  }
+  if (b == 1.0 && z == y) return axpy(a, xd, zd);  // y <- a x + y
+  if (a == 1.0 && z == x) return axpy(b, yd, zd);  // x <- b y + x
   if (a == 1.0 && b == 1.0) {
     for (int i = 0; i < N; ++i) zd[i] = xd[i] + yd[i];
     return;
