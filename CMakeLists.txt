@@ -33,6 +33,7 @@ configure_file(cmake/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/include/flexgait
 
 add_library(flexgait
   src/affine.cpp
+  src/sampled.cpp
   src/feedforward_table.cpp
   src/floquet.cpp
   src/fourier.cpp

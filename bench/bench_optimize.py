@@ -1,6 +1,8 @@
 """Benchmark of flexgait.optimize (docs/optimize.md): problem size, IPOPT iterations and time.
 
     PYTHONPATH=python python3 bench/bench_optimize.py [--normative CSV] [--quick]
+    PYTHONPATH=python python3 bench/bench_optimize.py --measure GAIT     # the issue's targets of a gait
+    PYTHONPATH=python python3 bench/bench_optimize.py --stability [GAIT] # the stability term's cost
 
 Two solves, each from the default gait as the warm start:
 1. the default gait's own curves as the target (how far from consistent its series are at the
@@ -25,36 +27,18 @@ from flexgait import floquet, gait, measures, optimize
 NORMATIVE = gait.NORMATIVE_DATA  # shipped with the package
 
 
-def extra_measures(model, reference, orbit, samples: int = 2000) -> list[str]:
-    """The issue's targets that measure_walking does not give: the stance knee from mid-stance to
-    heel-off (Perry's 12-31 % of the cycle), the HAT CoM's vertical excursion, the left foot's
-    fore-aft GRF (braking and propulsion peaks, sign changes while the other foot is off)."""
-    T = reference.period
-    t = np.linspace(0.0, T, samples, endpoint=False)
-    cycle = gait.reference_cycle(model, reference, orbit)
-    q, qd, _ = cycle.evaluate(t)
-    F = fg.contact_forces(model, q, qd) / model.body_weight  # (N, 4, 2)
-    u = t / T
-    knee = np.degrees(q[(u >= 0.12) & (u <= 0.31), 4])
-    fx = F[:, 0, 0] + F[:, 1, 0]
-    left_on = F[:, :2, 1].sum(axis=1) > 1e-3
-    right_on = F[:, 2:, 1].sum(axis=1) > 1e-3
-    single = left_on & ~right_on
-    s = np.sign(fx[single])
-    crossings = int(np.count_nonzero(np.diff(s[s != 0]) != 0))
-    return [f"stance knee (phase 0.12-0.31): {knee.min():.1f} to {knee.max():.1f} deg (target <= 20)",
-            f"HAT CoM vertical excursion {100 * np.ptp(q[:, 2]):.2f} cm peak to peak (target 2.5-5)",
-            f"fore-aft GRF of the left foot: braking peak {-fx.min():.3f} BW, propulsion peak {fx.max():.3f} BW "
-            f"(targets 0.1-0.25); {crossings} sign change(s) in single support (target 1)"]
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="bench/bench_optimize.py")
     ap.add_argument("--normative", default=NORMATIVE)
     ap.add_argument("--quick", action="store_true")
     ap.add_argument("--measure", metavar="GAIT", help="only measure a gait (file or name), no optimisation")
+    ap.add_argument("--stability", metavar="GAIT", nargs="?", const="normative",
+                    help="only the stability term's cost and accuracy on a gait's series (default: normative)")
     args = ap.parse_args(argv)
     model = fg.make_model()
+    if args.stability:
+        stability_cost(model, args.stability)
+        return 0
     if args.measure:
         ref = gait.gait_from_argument(model, args.measure)
         orbit = gait.constraint_orbit(model, ref)
@@ -82,12 +66,51 @@ def main(argv=None) -> int:
     return 0
 
 
+def stability_cost(model, name: str, repeat: int = 5) -> None:
+    """The stability term (optimize's multiplier_bounds) on the series of a gait — its joints and
+    the Fourier fit of its x_r's HAT motion at the optimiser's orders (16, 60): one evaluation (the
+    moduli at P = 1500, D = 10) and one finite-difference gradient (562 unknowns), medians, at
+    several grid sizes, against the fast path and the CVODES route on the gait's own x_r."""
+    ref = gait.gait_from_argument(model, name)
+    orbit = gait.constraint_orbit(model, ref)
+    cycle = gait.reference_cycle(model, ref, orbit)
+    t1 = time.perf_counter()
+    exact = floquet.floquet(model, cycle, 1500.0).max_multiplier
+    t_exact = time.perf_counter() - t1
+    basis = optimize._Basis(ref.period, 16, 60)
+    tw, qw, vw = optimize._warm_samples(model, ref, ref.period)
+    p = basis.fit(tw, qw, vw)
+    p[basis.layout[1].start] = 0.0
+    free = np.flatnonzero(np.arange(basis.n) != basis.layout[1].start)
+    print(f"{name}: P = 1500, D = 10, max |multiplier| on x_r by CVODES {exact:.4f} ({t_exact:.1f} s); "
+          f"by the fast path on the cycle's grid (2000 steps) "
+          f"{floquet.analyze_monodromy(floquet.monodromy_affine(floquet.variational_grid(model, cycle), 1500.0, 10.0)).max_multiplier:.4f}")
+    print("stability term on the series (joints order 16, HAT order 60, 562 unknowns), 2 threads:")
+    for steps in (500, 1000, 2000):
+        st = optimize._Stability(model, basis, [(np.full(3, 1500.0), 10.0, None, 0.0)], 1.0, steps, free)
+        ev, gr = [], []
+        for _ in range(repeat):
+            t1 = time.perf_counter()
+            m = st._moduli(p)
+            ev.append(time.perf_counter() - t1)
+        for _ in range(max(1, repeat // 2)):
+            st._values = (None, None)
+            t1 = time.perf_counter()
+            st.jacobian(p, basis.n)
+            gr.append(time.perf_counter() - t1)
+        print(f"   {steps:5d} steps: max |multiplier| {m[0, 0, 0]:.4f} (x_r {exact:.4f}); one evaluation "
+              f"{1e3 * np.median(ev):.1f} ms, one gradient {np.median(gr):.2f} s (medians of {repeat} and "
+              f"{max(1, repeat // 2)})")
+
+
 def report(model, ref, orbit, normative) -> None:
     """measure_walking, the extra measures, eq. (2.8) on x_r and the full model's multipliers."""
-    for line in measures.measure_walking(model, ref, orbit, normative).lines():
+    m = measures.measure_walking(model, ref, orbit, normative)
+    for line in m.lines():
         print("   " + line)
-    for line in extra_measures(model, ref, orbit):
-        print("   " + line)
+    print("   the issue's realism targets (flexgait.measures.REALISM_TARGETS):")
+    for target, value, met in measures.realism_checks(m):
+        print(f"     {'met ' if met else 'MISS'}  {target}: {value}")
     cycle = gait.reference_cycle(model, ref, orbit)
     t = np.linspace(0.0, ref.period, 2000, endpoint=False)
     print(f"   eq. (2.8) on x_r: max |U_ff HAT rows| / BW = "

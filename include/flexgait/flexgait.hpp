@@ -7,6 +7,7 @@
 #include "flexgait/floquet/affine.hpp"
 #include "flexgait/floquet/analysis.hpp"
 #include "flexgait/floquet/monodromy.hpp"
+#include "flexgait/floquet/sampled.hpp"
 #include "flexgait/gait/constraint_model.hpp"
 #include "flexgait/intermittent/intermittent.hpp"
 #include "flexgait/gait/fourier.hpp"

@@ -58,6 +58,19 @@ def main(argv=None) -> int:
                     help="--optimize: weight of the typical vertical GRF template (flexgait.optimize.typical_grf)")
     ap.add_argument("--slip-weight", type=float, default=optimize_defaults["slip_weight"],
                     help="--optimize: weight of the no-slip term")
+    ap.add_argument("--fore-aft-weight", type=float, default=optimize_defaults.get("fore_aft_weight", 0.0),
+                    help="--optimize: weight of the typical fore-aft GRF template (flexgait.optimize.typical_fore_aft_grf)")
+    ap.add_argument("--touchdown-weight", type=float, default=optimize_defaults.get("touchdown_weight", 0.0),
+                    help="--optimize: weight of a foot's height (mm) where the vertical GRF template loads it")
+    ap.add_argument("--total-grf-max", type=float, default=optimize_defaults.get("total_grf_max"),
+                    help="--optimize: cap on the total vertical GRF of both feet (BW), with --total-grf-weight")
+    ap.add_argument("--total-grf-weight", type=float, default=optimize_defaults.get("total_grf_weight", 0.0),
+                    help="--optimize: weight of the squared excess over --total-grf-max")
+    ap.add_argument("--double-support", type=float, nargs=2, default=None, metavar=("SHARE", "WEIGHT"),
+                    help="--optimize: target double-support share per step and its weight")
+    ap.add_argument("--stability", type=float, default=None, metavar="HIGH",
+                    help="--optimize: every non-unit multiplier of the full model at P = 1500, D = 10 (optimize.STABLE_AT_1500) within HIGH "
+                         "(the issue's 0.9), a penalty inside the optimisation (docs/optimize.md)")
     ap.add_argument("--max-iter", type=int, default=optimize_defaults["max_iter"], help="--optimize: solver iterations at most")
     ap.add_argument("--max-time", type=float, default=600.0, help="--optimize: IPOPT's wall-time limit (s)")
     args = ap.parse_args(argv)
@@ -109,7 +122,9 @@ def _optimize(args, phase, angles, period) -> int:
     if args.max_iter < 1:
         raise ValueError(f"--max-iter must be >= 1, got {args.max_iter}")
     for value, option in ((args.hat_tilt_weight, "--hat-tilt-weight"), (args.grf_weight, "--grf-weight"),
-                          (args.effort, "--effort"), (args.slip_weight, "--slip-weight")):
+                          (args.effort, "--effort"), (args.slip_weight, "--slip-weight"),
+                          (args.fore_aft_weight, "--fore-aft-weight"), (args.touchdown_weight, "--touchdown-weight"),
+                          (args.total_grf_weight, "--total-grf-weight")):
         if not (np.isfinite(value) and value >= 0):
             raise ValueError(f"{option} must be finite and >= 0, got {value}")
     if args.weights is not None and not all(np.isfinite(v) and v >= 0 for v in args.weights):
@@ -126,6 +141,13 @@ def _optimize(args, phase, angles, period) -> int:
                                hat_tilt_weight=args.hat_tilt_weight, max_iter=args.max_iter,
                                grf_template=optimize.typical_grf if args.grf_weight > 0 else None,
                                grf_weight=args.grf_weight, slip_weight=args.slip_weight,
+                               fore_aft_template=optimize.typical_fore_aft_grf if args.fore_aft_weight > 0 else None,
+                               fore_aft_weight=args.fore_aft_weight, touchdown_weight=args.touchdown_weight,
+                               total_grf_max=args.total_grf_max, total_grf_weight=args.total_grf_weight,
+                               double_support=None if args.double_support is None else args.double_support[0],
+                               double_support_weight=0.0 if args.double_support is None else args.double_support[1],
+                               multiplier_bounds=None if args.stability is None else
+                               [(optimize.STABLE_P, optimize.PAPER_D, None, args.stability)],
                                name=args.name or args.samples,
                                source=f"flexgait.fit_gait --optimize (joints order {args.order}, HAT order "
                                       f"{args.hat_order}) from {args.samples}")

@@ -13,7 +13,7 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["WalkingMeasures", "measure_walking"]
+__all__ = ["WalkingMeasures", "measure_walking", "REALISM_TARGETS", "realism_checks"]
 
 _DEG = np.pi / 180.0
 # of body weight: a contact point carrying less is unloaded (the compliant contact never gives
@@ -25,6 +25,26 @@ _SWING_MIDDLE = (0.1, 0.9)
 # phase windows of the stance foot's two GRF humps: loading response before 0.25, push-off
 # from 0.25 to 0.6 (toe-off is near 0.6 at 10 % double support per step)
 _FIRST_HUMP_END, _SECOND_HUMP_END = 0.25, 0.6
+# Perry's mid-stance to heel-off, where the stance knee is measured (phase, cycles)
+_STANCE_KNEE_WINDOW = (0.12, 0.31)
+
+# The issue's realism targets of a walking gait (issue 15; docs/optimize.md), each (low, high)
+# in the unit of its measure (None: no bound on that side). One table: the bench, the tests and
+# the docs read it.
+REALISM_TARGETS = {
+    "rms_deg": (None, 5.0),                 # RMS from the normative curves, each of ankle, knee, hip
+    "stance_knee_deg": (None, 20.0),        # largest stance knee flexion, mid-stance to heel-off
+    "grf_hump_bw": (1.05, 1.25),            # each of the stance foot's two vertical GRF humps
+    "grf_valley_bw": (0.65, 0.85),          # the valley between them
+    "max_grf_bw": (None, 1.5),              # largest total vertical GRF (no spike)
+    "fore_aft_peak_bw": (0.1, 0.25),        # braking and propulsion peaks of the fore-aft GRF
+    "fore_aft_crossings": (1, 1),           # sign changes of the fore-aft GRF in single support
+    "com_excursion_m": (0.025, 0.05),       # HAT CoM vertical excursion, peak to peak
+    "speed_m_s": (1.1, 1.4),
+    "double_support": (0.08, 0.12),         # share of the cycle per step
+    "stance_slip_m": (None, 2e-3),
+    "swing_clearance_m": (1e-2, None),
+}
 
 
 @dataclass
@@ -42,6 +62,10 @@ class WalkingMeasures:
     max_grf: float  # largest total vertical GRF / BW
     rms_vs_normative_deg: dict = None  # per joint, if normative curves were given
     constraint_multipliers: tuple = ()
+    stance_knee_deg: tuple = ()  # (least, largest) left knee flexion from mid-stance to heel-off
+    com_excursion: float = float("nan")  # HAT CoM vertical excursion, peak to peak (m)
+    fore_aft_peaks: tuple = ()  # (braking, propulsion) peaks of the left foot's fore-aft GRF / BW
+    fore_aft_crossings: int = -1  # its sign changes while the right foot is off the ground
 
     def lines(self) -> list[str]:
         p = self.grf_peaks
@@ -52,6 +76,14 @@ class WalkingMeasures:
                f"stance slip (largest travel of a loaded point) {1e3 * self.stance_slip:.1f} mm",
                f"vertical GRF of the stance foot: peaks {p[0]:.2f} and {p[2]:.2f} BW, valley {p[1]:.2f} BW; "
                f"largest total {self.max_grf:.2f} BW"]
+        if self.stance_knee_deg:
+            out.append(f"stance knee (phase {_STANCE_KNEE_WINDOW[0]}-{_STANCE_KNEE_WINDOW[1]}) "
+                       f"{self.stance_knee_deg[0]:.1f} to {self.stance_knee_deg[1]:.1f} deg; HAT CoM vertical "
+                       f"excursion {100 * self.com_excursion:.2f} cm peak to peak")
+        if self.fore_aft_peaks:
+            out.append(f"fore-aft GRF of the stance foot: braking peak {self.fore_aft_peaks[0]:.3f} BW, propulsion "
+                       f"peak {self.fore_aft_peaks[1]:.3f} BW, {self.fore_aft_crossings} sign change(s) in single "
+                       "support")
         if self.rms_vs_normative_deg:
             out.append("RMS from the normative curves: " + ", ".join(
                 f"{k} {v:.1f} deg" for k, v in self.rms_vs_normative_deg.items()))
@@ -74,7 +106,8 @@ def measure_walking(model, reference, orbit, normative: str | None = None, sampl
                  t_eval=t)
     if r.status != "success":
         raise RuntimeError(f"the constraint model did not complete its period: {r.message}")
-    F = np.array([_core.contact_forces(model, x[:9], x[9:]) for x in r.x])[:, :, 1]  # (N, 4) vertical
+    F2 = np.array([_core.contact_forces(model, x[:9], x[9:]) for x in r.x])  # (N, 4, 2)
+    F = F2[:, :, 1]  # (N, 4) vertical
     pts = np.array([_core.contact_points(model, x[:9], x[9:])[0] for x in r.x])  # (N, 4, 2)
     bw = model.body_weight
     loaded = F > _LOADED_SHARE * bw
@@ -118,5 +151,55 @@ def measure_walking(model, reference, orbit, normative: str | None = None, sampl
         rms = {j: float(np.sqrt(np.mean((q[:, k] - ang[j]) ** 2)) / _DEG)
                for k, j in enumerate(("ankle_left", "knee_left", "hip_left"))}
     mult = tuple(sorted((abs(m) for m in orbit.multipliers), reverse=True))
+    q = np.asarray(r.x)[:, :9]
+    knee = np.degrees(q[(u >= _STANCE_KNEE_WINDOW[0]) & (u <= _STANCE_KNEE_WINDOW[1]), 4])
+    fx = F2[:, :2, 0].sum(axis=1) / bw
+    sign = np.sign(fx[left & ~right])
+    crossings = int(np.count_nonzero(np.diff(sign[sign != 0]) != 0))
     return WalkingMeasures(float(orbit.speed), float(orbit.stride), heel_phase, ds, clearance, slip,
-                           (float(first), float(valley), float(second)), float(F.sum(axis=1).max() / bw), rms, mult)
+                           (float(first), float(valley), float(second)), float(F.sum(axis=1).max() / bw), rms, mult,
+                           (float(knee.min()), float(knee.max())), float(np.ptp(q[:, 2])),
+                           (float(-fx.min()), float(fx.max())), crossings)
+
+
+def realism_checks(m: WalkingMeasures) -> list[tuple[str, str, bool]]:
+    """Each REALISM_TARGETS entry on measures ``m``: (target, measured value, met)."""
+
+    def inside(v, key):
+        lo, hi = REALISM_TARGETS[key]
+        return bool(np.isfinite(v) and (lo is None or v >= lo) and (hi is None or v <= hi))
+
+    def bounds(key, scale=1.0, unit=""):
+        lo, hi = REALISM_TARGETS[key]
+        if lo is not None and hi is not None:
+            return f"{lo * scale:g}-{hi * scale:g}{unit}" if lo != hi else f"{lo * scale:g}{unit}"
+        return (f"<= {hi * scale:g}{unit}" if lo is None else f">= {lo * scale:g}{unit}")
+
+    p = m.grf_peaks
+    out = []
+    if m.rms_vs_normative_deg:
+        out.append((f"RMS from the normative curves {bounds('rms_deg', unit=' deg')}",
+                    ", ".join(f"{v:.1f}" for v in m.rms_vs_normative_deg.values()) + " deg",
+                    all(inside(v, "rms_deg") for v in m.rms_vs_normative_deg.values())))
+    out += [(f"stance knee {bounds('stance_knee_deg', unit=' deg')}", f"{m.stance_knee_deg[1]:.1f} deg",
+             inside(m.stance_knee_deg[1], "stance_knee_deg")),
+            (f"vertical GRF humps {bounds('grf_hump_bw', unit=' BW')}", f"{p[0]:.2f}, {p[2]:.2f} BW",
+             inside(p[0], "grf_hump_bw") and inside(p[2], "grf_hump_bw")),
+            (f"vertical GRF valley {bounds('grf_valley_bw', unit=' BW')}", f"{p[1]:.2f} BW", inside(p[1], "grf_valley_bw")),
+            (f"largest total vertical GRF {bounds('max_grf_bw', unit=' BW')}", f"{m.max_grf:.2f} BW",
+             inside(m.max_grf, "max_grf_bw")),
+            (f"fore-aft GRF peaks {bounds('fore_aft_peak_bw', unit=' BW')}",
+             f"{m.fore_aft_peaks[0]:.2f}, {m.fore_aft_peaks[1]:.2f} BW",
+             all(inside(v, "fore_aft_peak_bw") for v in m.fore_aft_peaks)),
+            (f"fore-aft sign changes in single support {bounds('fore_aft_crossings')}", f"{m.fore_aft_crossings}",
+             inside(m.fore_aft_crossings, "fore_aft_crossings")),
+            (f"HAT CoM excursion {bounds('com_excursion_m', 100, ' cm')}", f"{100 * m.com_excursion:.2f} cm",
+             inside(m.com_excursion, "com_excursion_m")),
+            (f"speed {bounds('speed_m_s', unit=' m/s')}", f"{m.speed:.3f} m/s", inside(m.speed, "speed_m_s")),
+            (f"double support {bounds('double_support', 100, ' %')}", f"{100 * m.double_support:.1f} %",
+             inside(m.double_support, "double_support")),
+            (f"stance slip {bounds('stance_slip_m', 1e3, ' mm')}", f"{1e3 * m.stance_slip:.1f} mm",
+             inside(m.stance_slip, "stance_slip_m")),
+            (f"swing clearance {bounds('swing_clearance_m', 1e3, ' mm')}", f"{1e3 * m.min_swing_clearance:.1f} mm",
+             inside(m.min_swing_clearance, "swing_clearance_m"))]
+    return out

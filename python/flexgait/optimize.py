@@ -14,12 +14,14 @@ Formulation (direct collocation on a spectral basis):
   of x);
 - equality constraints: U_HAT(t_i) / body weight = 0 at M equally spaced times;
 - objective: weighted mean squared departure of the joints from the target curves (deg^2),
-  plus optional effort, GRF-template, double-support, no-slip and smoothness terms; optional
-  bounds on the speed and swing-clearance inequalities;
+  plus optional effort, GRF-template (vertical, fore-aft), total-GRF cap, touchdown,
+  double-support, no-slip and smoothness terms, speed range and swing clearance, and the full
+  model's multipliers at given gains (stability inside the optimisation, ``multiplier_bounds``);
 - derivatives exact: the inverse dynamics and contact quantities with their Jacobians come
   from the C++ core by forward-mode AD (``_core.inverse_dynamics_jacobian``,
-  ``_core.contact_jacobian``), chained through the linear Fourier map; IPOPT (bundled with
-  CasADi) solves with a limited-memory Hessian.
+  ``_core.contact_jacobian``), chained through the linear Fourier map (the multipliers' by
+  finite differences of the fast path); a constrained Gauss-Newton method solves (default), or
+  IPOPT (bundled with CasADi) with a limited-memory Hessian.
 
 The result is an ordinary gait file (``OptimizedGait.reference``, a JointReference with
 ``hat_start`` on its constraint-model orbit), so constraint_orbit, reference_cycle, Floquet and
@@ -35,11 +37,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _core
-from ._core import PAPER_PERIOD
+from ._core import PAPER_D, PAPER_PERIOD
 from .gait import JOINTS, FourierSeries, JointReference, constraint_orbit, default_gait, reference_cycle
 
-__all__ = ["OptimizedGait", "optimize", "target_from_samples", "departure_table", "gait_phase_name", "departure_lines", "typical_grf", "normative_gait",
-           "NORMATIVE_RECIPE",
+__all__ = ["OptimizedGait", "optimize", "target_from_samples", "departure_table", "gait_phase_name", "departure_lines", "typical_grf", "typical_fore_aft_grf", "normative_gait",
+           "NORMATIVE_RECIPE", "NORMATIVE_STAGES", "STABLE_P", "STABLE_AT_1500", "STABILITY_STEPS",
            "CASADI_MISSING"]
 
 _DEG = np.pi / 180.0
@@ -51,12 +53,30 @@ _TRACKING_SAMPLES = 200
 _LOADED_FORCE = 0.02
 # Speed scale of the no-slip penalty (m/s): the friction law's smoothing speed is 0.02 m/s.
 _SLIP_SPEED = 0.01
+# Intervals of the stability term's grid over one period: its multipliers are within ~1e-4 of the
+# 2000-interval grid's on the shipped gaits (bench/bench_optimize.py --stability), at half the cost.
+STABILITY_STEPS = 1000
+# The paper's stable gains (P on every joint, N m/rad; with PAPER_D) and the issue's stability
+# criterion there: every non-unit multiplier within 0.9.
+STABLE_P = 1500.0
+STABLE_AT_1500 = ((STABLE_P, PAPER_D, None, 0.9),)
+# Template force (BW) above which the touchdown term wants the foot on the ground.
+_LOADED_TEMPLATE = 0.05
+# Speed by which the Gauss-Newton route's speed-range hinge is scaled (m/s).
+_SPEED_SCALE = 1e-3
+# Width eps of the stability term's smoothed hinge s(c) = (c + sqrt(c^2 + eps^2)) / 2 (modulus):
+# at the bound s = eps / 2, 0.01 below it s = 4e-4.
+_STABILITY_SMOOTHING = 0.002
 # Samples used to fit the warm start's HAT motion (per period).
 _WARM_SAMPLES = 512
 # A typical vertical GRF of one foot over the cycle (phase, BW), shaped like measured walking:
 # loading to 1.15 BW at 12 %, valley 0.75 BW at 30 %, push-off 1.15 BW at 48 %, toe-off at 60 %.
 _TYPICAL_GRF = (np.array([0.0, 0.02, 0.06, 0.12, 0.20, 0.30, 0.40, 0.48, 0.54, 0.58, 0.60, 1.0]),
                 np.array([0.0, 0.15, 0.75, 1.15, 0.95, 0.75, 0.90, 1.15, 0.70, 0.15, 0.0, 0.0]))
+# A typical fore-aft GRF of one foot (phase, BW; + forward): braking to -0.2 BW at 10 %, one
+# crossing at mid-stance (30 %), propulsion to +0.2 BW at 50 %, toe-off at 60 %.
+_TYPICAL_FORE_AFT = (np.array([0.0, 0.02, 0.10, 0.20, 0.30, 0.40, 0.50, 0.56, 0.60, 1.0]),
+                     np.array([0.0, -0.05, -0.20, -0.12, 0.0, 0.12, 0.20, 0.10, 0.0, 0.0]))
 CASADI_MISSING = "flexgait.optimize needs CasADi (pip install casadi; it bundles IPOPT)"
 
 
@@ -66,6 +86,14 @@ def typical_grf(phase) -> np.ndarray:
     for the ``grf_template`` term, not data."""
     phase = np.mod(np.asarray(phase, float), 1.0)
     return np.interp(phase, *_TYPICAL_GRF)
+
+
+def typical_fore_aft_grf(phase) -> np.ndarray:
+    """A typical fore-aft ground reaction of the left foot (body weights, + forward) at ``phase``
+    (cycles): braking to -0.2 BW at 0.10, one crossing at mid-stance (0.30), propulsion to
+    +0.2 BW at 0.50, toe-off at 0.6. A template for the ``fore_aft_template`` term, not data."""
+    phase = np.mod(np.asarray(phase, float), 1.0)
+    return np.interp(phase, *_TYPICAL_FORE_AFT)
 
 
 @dataclass
@@ -95,6 +123,12 @@ class OptimizedGait:
     orbit: object = None  # PeriodicOrbit of the result (None if not computed)
     orbit_time: float = 0.0
     log: list = field(default_factory=list)
+    # the stability term (``multiplier_bounds``): per bound the series' largest multiplier modulus at the
+    # end, the evaluations (values) and finite-difference gradients it took, and their time (s)
+    stability: list = field(default_factory=list)
+    stability_evaluations: int = 0
+    stability_gradients: int = 0
+    stability_time: float = 0.0
 
     def lines(self) -> list[str]:
         o = self.orbit
@@ -104,6 +138,11 @@ class OptimizedGait:
                f"objective {self.objective:.4g}, KKT residual {self.kkt_residual:.1e}",
                f"eq. (2.8) on the series: max |U_HAT| / BW {self.max_hat_residual:.2e} at the collocation times, "
                f"{self.max_hat_residual_fine:.2e} between them; speed {self.speed:.3f} m/s"]
+        if self.stability:
+            bounds = ", ".join(f"P = {_gain_text(P)}: {m:.3f} ({_bound_text(lo, hi)})" for (P, D, lo, hi), m in self.stability)
+            out.append(f"stability term on the series (fast path, D = {self.stability[0][0][1]:g}): max |multiplier| "
+                       f"{bounds}; {self.stability_evaluations} evaluations, {self.stability_gradients} gradients, "
+                       f"{self.stability_time:.1f} s")
         if o is not None:
             out.append(f"constraint-model orbit: {o.message} ({self.orbit_time:.1f} s)")
         return out
@@ -181,6 +220,169 @@ class _Dynamics:
         self._out = (np.concatenate(values), np.vstack(jac))
         self._p = p.copy()
         return self._out
+
+
+def _gain_text(P) -> str:
+    P = np.atleast_1d(P)
+    return f"{P[0]:g}" if np.all(P == P[0]) else "(" + ", ".join(f"{v:g}" for v in P) + ")"
+
+
+def _bound_text(lo, hi) -> str:
+    return " and ".join(t for t in ((f">= {lo:g}" if lo is not None else ""), (f"<= {hi:g}" if hi is not None else "")) if t)
+
+
+def _check_multiplier_bounds(bounds) -> list:
+    """``multiplier_bounds`` as a list of (P (3,), D, low | None, high | None)."""
+    out = []
+    try:
+        items = list(bounds)
+    except TypeError:
+        raise TypeError(f"multiplier_bounds must be a sequence of (P, D, low, high), got {bounds!r}") from None
+    for i, b in enumerate(items):
+        if np.isscalar(b) or len(b) != 4:
+            raise ValueError(f"multiplier_bounds[{i}] must be (P, D, low, high), got {b!r}")
+        P, D, lo, hi = b
+        P = np.full(3, P, float) if np.isscalar(P) else np.asarray(P, float)
+        if P.shape != (3,) or not np.all(np.isfinite(P)) or np.any(P < 0):
+            raise ValueError(f"multiplier_bounds[{i}]: P must be a number or (ankle, knee, hip), finite and >= 0 "
+                             f"(N m/rad), got {b[0]!r}")
+        D = _check_number(D, f"multiplier_bounds[{i}] D", 0.0, strict=False)
+        lo = None if lo is None else _check_number(lo, f"multiplier_bounds[{i}] low", 0.0)
+        hi = None if hi is None else _check_number(hi, f"multiplier_bounds[{i}] high", 0.0)
+        if lo is None and hi is None:
+            raise ValueError(f"multiplier_bounds[{i}]: give low, high or both, got {b!r}")
+        if lo is not None and hi is not None and lo > hi:
+            raise ValueError(f"multiplier_bounds[{i}]: low {lo:g} > high {hi:g}")
+        out.append((P, D, lo, hi))
+    if not out:
+        raise ValueError("multiplier_bounds must not be empty (None: no stability term)")
+    return out
+
+
+class _SpeedRange:
+    """Speed bounds as a hinge residual for the Gauss-Newton route: sqrt(w) max(0, low - v, v - high)
+    with v in units of _SPEED_SCALE (a range missed by 1 mm/s costs 1)."""
+
+    rows = 1
+
+    def __init__(self, index: int, low: float, high: float):
+        self.i, self.lo, self.hi = index, low, high
+
+    def values(self, p: np.ndarray) -> np.ndarray:
+        v = p[self.i]
+        return np.array([max(0.0, self.lo - v, v - self.hi) / _SPEED_SCALE])
+
+    def jacobian(self, p: np.ndarray, n: int) -> np.ndarray:
+        J = np.zeros((1, n))
+        v = p[self.i]
+        J[0, self.i] = -1.0 / _SPEED_SCALE if v < self.lo else (1.0 / _SPEED_SCALE if v > self.hi else 0.0)
+        return J
+
+
+class _Stability:
+    """The full model's multipliers along the candidate's own motion as smoothed hinge
+    residuals sqrt(w) s(c(p)), s(c) = (c + sqrt(c^2 + eps^2)) / 2, of the constraints c <= 0:
+    |mu_k| - high for every non-unit multiplier of a bound's gain set, low - max |mu| for a
+    lower bound. The candidate's x_r is its series (joints and HAT) sampled at ``steps`` + 1
+    times, fed forward its own inverse dynamics (``_core.sampled_moduli``: the gain-affine fast
+    path on that grid), so no orbit search is needed per evaluation. The Jacobian is by forward
+    differences in every free coefficient, in parallel over the cores, formed only while a
+    constraint is within 10 eps of its bound. Smoothed: with max(0, c) the iterates zigzagged
+    across the kink. A penalty, not a constraint: as an SQP inequality the step that satisfied
+    its linearisation left the range where the moduli are near linear, and the line search
+    failed."""
+
+    def __init__(self, model, basis: _Basis, bounds: list, weight: float, steps: int, free: np.ndarray,
+                 step: float = 1e-6):
+        self.model, self.bounds, self.h, self.sw = model, bounds, step, np.sqrt(weight)
+        self.period = basis.period
+        t = np.arange(steps + 1) * (basis.period / steps)
+        w = 2.0 * np.pi / basis.period
+        # per coordinate: its own columns of the basis (value, rate, acceleration) at the samples
+        self.cols = {}
+        for c, K in enumerate(basis.orders):
+            k = np.arange(1, K + 1)
+            ph = np.outer(t, k) * w
+            cos, sin, kw = np.cos(ph), np.sin(ph), k * w
+            self.cols[c] = (basis.layout[c], np.stack([np.hstack([np.ones((len(t), 1)), cos, sin]),
+                                                       np.hstack([np.zeros((len(t), 1)), -sin * kw, cos * kw]),
+                                                       np.hstack([np.zeros((len(t), 1)), -cos * kw ** 2,
+                                                                  -sin * kw ** 2])]))  # (3, N, 2K + 1)
+        self.t, self.iv = t, basis.layout["v"]
+        coord = np.empty(basis.n, int)
+        for c in range(9):
+            coord[basis.layout[c]] = c
+        coord[self.iv] = 1
+        self.free = np.asarray(free)
+        self.coord = coord[self.free]
+        dirs = np.empty((len(self.free), len(t), 3))
+        for a, j in enumerate(self.free):
+            if j == self.iv:
+                dirs[a] = np.stack([t, np.ones_like(t), np.zeros_like(t)], axis=1)
+            else:
+                sl, B = self.cols[coord[j]]
+                dirs[a] = B[:, :, j - sl.start].T
+        self.directions = dirs
+        self.gains = [(np.asarray(P), np.full(3, D)) for P, D, _, _ in bounds]
+        self.rows = sum(17 if hi is not None else 0 for _, _, _, hi in bounds) + sum(lo is not None for _, _, lo, _ in bounds)
+        self.evaluations = self.gradients = 0
+        self.time = 0.0
+        self._values = (None, None)
+
+    def samples(self, p: np.ndarray) -> np.ndarray:
+        s = np.empty((len(self.t), 27))
+        for c in range(9):
+            sl, B = self.cols[c]
+            s[:, [c, 9 + c, 18 + c]] = (B @ p[sl]).T
+        s[:, 1] += p[self.iv] * self.t
+        s[:, 10] += p[self.iv]
+        return s
+
+    def _constraints(self, moduli: np.ndarray) -> np.ndarray:
+        """moduli (..., n_gains, 17) -> c (..., rows)."""
+        parts = []
+        for i, (_, _, lo, hi) in enumerate(self.bounds):
+            if hi is not None:
+                parts.append(moduli[..., i, :] - hi)
+            if lo is not None:
+                parts.append(lo - moduli[..., i, :1])
+        return np.concatenate(parts, axis=-1)
+
+    def _moduli(self, p: np.ndarray, directions=None) -> np.ndarray:
+        t0 = time.perf_counter()
+        d = np.empty((0, len(self.t), 3)) if directions is None else directions
+        out = _core.sampled_moduli(self.model, self.period, self.samples(p), self.gains, d,
+                                   [] if directions is None else list(map(int, self.coord)), self.h)
+        self.time += time.perf_counter() - t0
+        return out
+
+    def _c(self, p: np.ndarray) -> np.ndarray:
+        if self._values[0] is None or not np.array_equal(self._values[0], p):
+            self.evaluations += 1
+            self._values = (p.copy(), self._constraints(self._moduli(p)[0]))
+        return self._values[1]
+
+    def values(self, p: np.ndarray) -> np.ndarray:
+        c, e = self._c(p), _STABILITY_SMOOTHING
+        return self.sw * 0.5 * (c + np.sqrt(c * c + e * e))
+
+    def jacobian(self, p: np.ndarray, n: int) -> np.ndarray:
+        """The hinges' Jacobian (rows, n): s'(c) times the constraints' by forward differences,
+        for the constraints above -10 eps (below, s' < 0.0025: taken as 0)."""
+        c, e = self._c(p), _STABILITY_SMOOTHING
+        J = np.zeros((self.rows, n))
+        near = c > -10.0 * e
+        if not np.any(near):
+            return J  # every hinge far below its bound: no differences needed
+        self.gradients += 1
+        cc = self._constraints(self._moduli(p, self.directions))
+        ds = 0.5 * (1.0 + c / np.sqrt(c * c + e * e))
+        J[:, self.free] = np.where(near[:, None], ds[:, None] * ((cc[1:] - cc[:1]) / self.h).T, 0.0)
+        return self.sw * J
+
+    def report(self, p: np.ndarray) -> list:
+        m = self._moduli(p)[0]
+        return [((P, D, lo, hi), float(m[i, 0])) for i, (P, D, lo, hi) in enumerate(self.bounds)]
 
 
 def _callback(name: str, n: int, rows: int, value, jacobian):
@@ -342,10 +544,14 @@ def _target_values(target, period: float, t: np.ndarray) -> np.ndarray:
 def optimize(model, target: JointReference, *, period: float | None = None, weights=None, order: int = 12,
              hat_order: int = 30, collocation: int | None = None, warm_start=None, effort: float = 0.0,
              speed=None, grf_template=None, grf_weight: float = 0.0, double_support: float | None = None,
-             double_support_weight: float = 0.0, clearance: tuple | None = None, slip_weight: float = 0.0,
+             double_support_weight: float = 0.0, clearance: tuple | None = None, clearance_weight: float = 100.0,
+             slip_weight: float = 0.0,
              smoothness: float = 1e-6, between_weight: float = 1e4, hat_tilt_weight: float = 0.0, max_iter: int = 1000, tol: float = 1e-8, max_wall_time: float = 600.0,
              print_level: int = 0, method: str = "gauss-newton", find_orbit: bool = True, stages: int = 1, name: str = "",
-             source: str = "") -> OptimizedGait:
+             source: str = "", fore_aft_template=None, fore_aft_weight: float = 0.0,
+             total_grf_max: float | None = None, total_grf_weight: float = 0.0, touchdown_weight: float = 0.0,
+             multiplier_bounds=None,
+             stability_weight: float = 1e4, stability_steps: int = STABILITY_STEPS) -> OptimizedGait:
     """The nearest dynamically consistent gait to ``target`` (module docstring, docs/optimize.md).
 
     target: a JointReference of the curves to track (e.g. ``gait.fit_reference`` of data); its
@@ -359,10 +565,20 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     speed: (low, high) bounds on the walking speed v (m/s), or a number to fix it.
     grf_template: a callable phase -> vertical GRF of the left foot in BW (e.g. ``typical_grf``)
         with weight ``grf_weight`` on its mean squared departure.
+    fore_aft_template, fore_aft_weight: the same for the fore-aft GRF (BW, + forward; e.g.
+        ``typical_fore_aft_grf``: braking, one crossing, propulsion).
+    total_grf_max: a cap on the total vertical GRF of both feet (BW) at the collocation times and
+        midway, a hinge with weight ``total_grf_weight`` on the squared excess (a per-foot template
+        leaves the sum free where the feet's loading and unloading overlap).
+    touchdown_weight: weight of the mean squared height (mm) of a foot's lowest contact point
+        where ``grf_template`` loads it (> 0.05 BW): the template's force has no gradient while
+        the foot is in the air, so without it a late touchdown stays late.
     double_support: target share of the cycle per step with both feet loaded (smooth indicator),
         with weight ``double_support_weight`` on the squared departure.
     clearance: (height m, phase_low, phase_high): left heel and toe at least ``height`` above the
-        ground at the collocation times in that phase window (the right foot half a cycle later).
+        ground at the collocation times in that phase window (the right foot half a cycle later):
+        inequalities with IPOPT; with Gauss-Newton a hinge on the shortfall (mm) with weight
+        ``clearance_weight`` on its mean square.
     slip_weight: weight of the no-slip term, mean over points of ((F_y/BW) (v_x / 0.01 m/s))^2.
     between_weight: weight of the mean squared HAT rows (BW^2) midway between the collocation
         times (1e4: a residual of 0.01 BW there costs as much as 1 deg RMS of tracking).
@@ -371,10 +587,21 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         pitching to keep the feet on the ground for joint curves that do not.
     smoothness: weight of sum k^4 (a_k^2 + b_k^2) over the joint series (deg^2), which keeps the
         harmonics the target does not ask for small.
+    multiplier_bounds: stability inside the optimisation — a sequence of (P, D, low, high): at
+        gains P (N m/rad; a number or (ankle, knee, hip)) and D (N m s/rad) the full model's
+        multipliers along the candidate's own motion (the series, fed forward its inverse
+        dynamics; the gain-affine fast path on ``stability_steps`` intervals) must have moduli
+        <= high (every non-unit one) and a largest modulus >= low (None: no such side), as hinge
+        penalties with weight ``stability_weight`` on the squared excess (1e4: an excess of 0.01
+        costs 1, as 1 deg RMS of tracking; the hinge smoothed over 0.002), their gradient by
+        forward differences in every free coefficient, formed only near a bound.
+        ``STABLE_AT_1500`` is the issue's criterion (<= 0.9 at P = 1500, D = 10). Gauss-Newton
+        only.
     method: "gauss-newton" (default): constrained Gauss-Newton with Levenberg-Marquardt damping,
-        exact KKT step per iteration, for every term but ``clearance`` (all are least squares;
-        speed bounds are projected); "ipopt": IPOPT with a limited-memory Hessian, for every
-        term including the clearance inequalities.
+        exact KKT step per iteration, for every term (all are least squares; a speed range and
+        the clearance are hinges on their excess, a fixed speed a fixed unknown); "ipopt": IPOPT
+        with a limited-memory Hessian, for every term but ``multiplier_bounds``, with the
+        clearance as inequalities and the speed range as bounds.
     max_iter, tol, max_wall_time, print_level: the solver's.
     find_orbit: search the constraint-model orbit of the result from the series' HAT state at
         phase 0 and store its converged state as ``hat_start``.
@@ -414,6 +641,14 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
             raise ValueError(f"weights must be a dict or 6 finite numbers >= 0 (JOINTS order), got {weights!r}")
     if grf_template is not None and not callable(grf_template):
         raise TypeError("grf_template must be a callable phase -> GRF (BW), e.g. flexgait.optimize.typical_grf")
+    if fore_aft_template is not None and not callable(fore_aft_template):
+        raise TypeError("fore_aft_template must be a callable phase -> fore-aft GRF (BW), e.g. "
+                        "flexgait.optimize.typical_fore_aft_grf")
+    _check_number(fore_aft_weight, "fore_aft_weight", 0.0, strict=False)
+    _check_number(total_grf_weight, "total_grf_weight", 0.0, strict=False)
+    _check_number(touchdown_weight, "touchdown_weight", 0.0, strict=False)
+    if total_grf_max is not None:
+        _check_number(total_grf_max, "total_grf_max", 0.0)
     if double_support is not None:
         _check_number(double_support, "double_support", 0.0, strict=False)
         if double_support >= 0.5:
@@ -432,15 +667,25 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
 
     if method not in ("gauss-newton", "ipopt"):
         raise ValueError(f"method must be 'gauss-newton' or 'ipopt', got {method!r}")
-    if method == "gauss-newton" and clearance is not None:
-        raise ValueError("method 'gauss-newton' takes equality constraints only; clearance needs method='ipopt'")
+    if multiplier_bounds is not None:
+        multiplier_bounds = _check_multiplier_bounds(multiplier_bounds)
+        _check_number(stability_weight, "stability_weight", 0.0)
+        stability_steps = _check_int(stability_steps, "stability_steps", 2)
+        _core._require_grid_steps(stability_steps)
+        if method != "gauss-newton":
+            raise ValueError("multiplier_bounds needs method='gauss-newton' (its gradient is by finite differences)")
+    _check_number(clearance_weight, "clearance_weight", 0.0)
     stages = _check_int(stages, "stages", 1)
     if stages > 1:
         kw = dict(period=T, weights=w, order=order, hat_order=hat_order, collocation=collocation, effort=effort,
                   speed=speed, grf_template=grf_template, grf_weight=grf_weight, double_support=double_support,
-                  double_support_weight=double_support_weight, clearance=clearance, slip_weight=slip_weight,
+                  double_support_weight=double_support_weight, clearance=clearance, clearance_weight=clearance_weight,
+                  slip_weight=slip_weight,
                   method=method, smoothness=smoothness, between_weight=between_weight, hat_tilt_weight=hat_tilt_weight, max_iter=max_iter, tol=tol, print_level=print_level, name=name,
-                  source=source)
+                  source=source, fore_aft_template=fore_aft_template, fore_aft_weight=fore_aft_weight,
+                  total_grf_max=total_grf_max, total_grf_weight=total_grf_weight, touchdown_weight=touchdown_weight,
+                  multiplier_bounds=multiplier_bounds,
+                  stability_weight=stability_weight, stability_steps=stability_steps)
         start = default_gait() if warm_start is None else warm_start
         start_ref = start.reference if isinstance(start, OptimizedGait) else start
         prev, log, iters, secs = start, [], 0, 0.0
@@ -465,7 +710,9 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     bw = model.body_weight
     tc = np.arange(M) * (T / M)
     contact = (grf_weight > 0 and grf_template is not None) or slip_weight > 0 or clearance is not None or (
-        double_support is not None and double_support_weight > 0)
+        double_support is not None and double_support_weight > 0) or (
+        fore_aft_weight > 0 and fore_aft_template is not None) or (total_grf_max is not None and total_grf_weight > 0) or (
+        touchdown_weight > 0 and grf_template is not None)
     # U and the contact quantities at the collocation times and midway between them: eq. (2.8)
     # holds exactly at the first, and its squared residual at the second is a penalty
     # (``between_weight``) — without it the optimiser found motions whose contact forces spike
@@ -494,8 +741,10 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         C = [ca.reshape(ys[off + k * 8 * Mt: off + (k + 1) * 8 * Mt], 8, Mt).T[:M, :] for k in range(3)]  # (M, 8)
         Fy = C[0][:, 1::2] / bw  # (M, 4) vertical force per point, BW
         # the GRF template also midway: a heel strike's spike lasts a few ms
-        Fy_all = ca.reshape(ys[off: off + 8 * Mt], 8, Mt).T[:, 1::2] / bw  # (2M, 4)
+        F_all = ca.reshape(ys[off: off + 8 * Mt], 8, Mt).T / bw
+        Fy_all, Fx_all = F_all[:, 1::2], F_all[:, 0::2]  # (2M, 4)
         pos_y, vel_x = C[1][:, 1::2], C[2][:, 0::2]
+        pos_y_all = ca.reshape(ys[off + 8 * Mt: off + 16 * Mt], 8, Mt).T[:, 1::2]  # (2M, 4), m
 
     # tracking and smoothness: a quadratic form in the unknowns, 0.5 p'Hp + b'p + c, in NumPy
     # (as SX expressions they were most of the cost of every evaluation)
@@ -527,14 +776,27 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         r_nl.append(np.sqrt(between_weight / M) / bw * ca.vec(U_mid[:, :3]))
     if effort > 0:
         r_nl.append(np.sqrt(effort / M) / bw * ca.vec(U[:, 3:]))
-    if grf_weight > 0 and grf_template is not None:
-        # the left foot on the template, the right foot on it half a cycle later
+    # GRF templates: the left foot on the template, the right foot on it half a cycle later
+    for fn, weight, F_c, nm in ((grf_template, grf_weight, Fy_all if dyn.contact else None, "grf_template"),
+                                (fore_aft_template, fore_aft_weight, Fx_all if dyn.contact else None,
+                                 "fore_aft_template")):
+        if weight > 0 and fn is not None:
+            for foot, shift in ((0, 0.0), (1, 0.5)):
+                templ = np.asarray(fn(np.mod(t_all / T - shift, 1.0)), float)
+                if templ.shape != (Mt,) or not np.all(np.isfinite(templ)):
+                    raise ValueError(f"{nm} must return one finite number (BW) per phase")
+                r_nl.append(np.sqrt(weight / (2 * Mt)) * (F_c[:, 2 * foot] + F_c[:, 2 * foot + 1] - ca.DM(templ)))
+    if touchdown_weight > 0 and grf_template is not None:
+        # the template's force has no gradient while the foot is in the air (the contact law is
+        # zero above the ground), so a late touchdown is pulled down by the height of the foot's
+        # lowest point, in mm, wherever the template loads the foot
         for foot, shift in ((0, 0.0), (1, 0.5)):
-            templ = np.asarray(grf_template(np.mod(t_all / T - shift, 1.0)), float)
-            if templ.shape != (Mt,) or not np.all(np.isfinite(templ)):
-                raise ValueError("grf_template must return one finite number (BW) per phase")
-            r_nl.append(np.sqrt(grf_weight / (2 * Mt)) * (Fy_all[:, 2 * foot] + Fy_all[:, 2 * foot + 1]
-                                                          - ca.DM(templ)))
+            loaded = np.flatnonzero(np.asarray(grf_template(np.mod(t_all / T - shift, 1.0)), float) > _LOADED_TEMPLATE)
+            if len(loaded):
+                low = ca.fmin(pos_y_all[loaded, 2 * foot], pos_y_all[loaded, 2 * foot + 1])
+                r_nl.append(np.sqrt(touchdown_weight / Mt) * ca.fmax(0, low) / 1e-3)
+    if total_grf_max is not None and total_grf_weight > 0:
+        r_nl.append(np.sqrt(total_grf_weight / Mt) * ca.fmax(0, ca.sum2(Fy_all) - total_grf_max))
     if slip_weight > 0:
         # force-weighted slip speed of each point, a least-squares residual (a loaded point
         # sliding at 0.01 m/s under 1 BW costs slip_weight)
@@ -550,12 +812,18 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         ph = tc / T
         left = np.flatnonzero((ph >= c0) & (ph <= c1))
         right = np.flatnonzero((np.mod(ph - 0.5, 1.0) >= c0) & (np.mod(ph - 0.5, 1.0) <= c1))
+        short = []
         for idx, pts in ((left, (0, 1)), (right, (2, 3))):
             for i in idx:
                 for c in pts:
-                    g.append(pos_y[int(i), c])
-                    lbg.append([h])
-                    ubg.append([np.inf])
+                    if method == "ipopt":
+                        g.append(pos_y[int(i), c])
+                        lbg.append([h])
+                        ubg.append([np.inf])
+                    else:  # Gauss-Newton: a hinge on the shortfall, in mm
+                        short.append(ca.fmax(0, h - pos_y[int(i), c]) / 1e-3)
+        if short:
+            r_nl.append(np.sqrt(clearance_weight / len(short)) * ca.vertcat(*short))
     r_nl = ca.vertcat(*r_nl)
     obj += ca.sumsqr(r_nl)
     gs = ca.vertcat(*g)
@@ -593,22 +861,37 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     gcb = _callback("flexgait_constraints", n, n_g, g_value, g_jac)
     lbx, ubx = -np.inf * np.ones(n), np.inf * np.ones(n)
     lbx[basis.layout[1].start] = ubx[basis.layout[1].start] = 0.0
-    if speed is not None:
+    extras = []
+    if speed is not None and method == "gauss-newton" and lo < hi:
+        # a hinge, not a projection: clipping a warm start's speed into the range would make its
+        # feet slide (the HAT rows ~1 BW off) where the hinge lets the gait change its stride
+        extras.append(_SpeedRange(basis.layout["v"], lo, hi))
+    elif speed is not None:
         lbx[basis.layout["v"]], ubx[basis.layout["v"]] = lo, hi
         p0[basis.layout["v"]] = np.clip(p0[basis.layout["v"]], lo, hi)
     lbg, ubg = np.concatenate([np.ravel(a) for a in lbg]), np.concatenate([np.ravel(a) for a in ubg])
+    stab = None
+    if multiplier_bounds is not None:
+        stab = _Stability(model, basis, multiplier_bounds, stability_weight, stability_steps,
+                          np.flatnonzero(lbx != ubx))
+        extras.append(stab)
     if method == "gauss-newton":
         r_terms = ca.Function("flexgait_residual_terms", [ys], [r_nl, ca.jacobian(r_nl, ys)])
         with _OneBlasThread():
             popt, stats, solve_time = _gauss_newton(dyn, L, l0, r_terms, g_terms, p0, lbx, ubx, lbg, ubg, max_iter,
-                                                    tol, max_wall_time, print_level)
-        f_opt = float(at(popt)["f"])
+                                                    tol, max_wall_time, print_level, extras)
+        f_opt = float(at(popt)["f"]) + sum(float(np.sum(e.values(popt) ** 2)) for e in extras)
     else:
         with _OneBlasThread():
             popt, stats, solve_time, f_opt = _ipopt(ca, fcb, gcb, n, p0, lbx, ubx, lbg, ubg, max_iter, tol,
                                                    max_wall_time, print_level)
-    return _finish(model, basis, dyn, popt, stats, solve_time, f_opt, T, order, hat_order, M, n, n_g, name, source,
-                   find_orbit)
+    result = _finish(model, basis, dyn, popt, stats, solve_time, f_opt, T, order, hat_order, M, n, n_g, name, source,
+                     find_orbit)
+    if stab is not None:
+        result.stability = stab.report(popt)
+        result.stability_evaluations, result.stability_gradients = stab.evaluations, stab.gradients
+        result.stability_time = stab.time
+    return result
 
 
 def _ipopt(ca, fcb, gcb, n, p0, lbx, ubx, lbg, ubg, max_iter, tol, max_wall_time, print_level):
@@ -628,12 +911,15 @@ def _ipopt(ca, fcb, gcb, n, p0, lbx, ubx, lbg, ubg, max_iter, tol, max_wall_time
                                         "kkt": float("nan")}, solve_time, float(sol["f"])
 
 
-def _gauss_newton(dyn, L, l0, r_terms, g_terms, p0, lbx, ubx, lbg, ubg, max_iter, tol, max_wall_time, print_level):
+def _gauss_newton(dyn, L, l0, r_terms, g_terms, p0, lbx, ubx, lbg, ubg, max_iter, tol, max_wall_time, print_level,
+                  extras=()):
     """Constrained Gauss-Newton (Levenberg-Marquardt damped) for min ||r(p)||^2 s.t. g(p) = 0:
     each step solves the KKT system of the linearised problem exactly, so the HAT rows are
     driven to zero with the exact Jacobian and the Hessian of the least-squares objective is
     J'J — exact for the tracking terms, which are linear. Equality constraints only; bounds that
-    fix a variable (lbx == ubx) remove it, other bounds are projected."""
+    fix a variable (lbx == ubx) remove it, other bounds are projected. ``extras`` (_Stability,
+    _SpeedRange) add residual rows whose Jacobians are formed only at accepted iterates (trial
+    points need values only; the stability term's Jacobian is by finite differences)."""
     t0 = time.perf_counter()
     if np.any(lbg != ubg):
         raise ValueError("method 'gauss-newton' takes equality constraints only")
@@ -647,83 +933,99 @@ def _gauss_newton(dyn, L, l0, r_terms, g_terms, p0, lbx, ubx, lbg, ubg, max_iter
         gv, dgv = g_terms(y)
         r = np.concatenate([L @ pv - l0, np.asarray(rn.full()).ravel()])
         J = np.vstack([L, _sparse_times(drn, Jy)]) if rn.shape[0] else L
+        for e in extras:
+            r = np.concatenate([r, e.values(pv)])
+            J = np.vstack([J, np.zeros((e.rows, len(pv)))])
         return r, J, np.asarray(gv.full()).ravel() - lbg, _sparse_times(dgv, Jy)
+
+    def with_gradient(pv, J):
+        end = J.shape[0]
+        for e in reversed(extras):
+            J[end - e.rows:end] = e.jacobian(pv, len(pv))
+            end -= e.rows
+        return J
 
     def merit(r, g, rho):
         return 0.5 * r @ r + rho * np.abs(g).sum()
 
     r, J, g, Jg = evaluate(p)
+    J = with_gradient(p, J)
     mu, rho, status, it = 1e-4, 1.0, "Maximum_Iterations_Exceeded", 0
-    for it in range(1, max_iter + 1):
-        if time.perf_counter() - t0 > max_wall_time:
-            status = "Maximum_WallTime_Exceeded"
-            it -= 1
-            break
-        # scaled: unit columns of [J; Jg] and unit constraint rows, or the KKT solve loses the
-        # digits the contact's stiffness puts between the HAT's and the joints' columns
-        Jf, Jgf = J[:, free], Jg[:, free]
-        S = 1.0 / np.sqrt((Jf ** 2).sum(axis=0) + (Jgf ** 2).sum(axis=0) + 1e-300)
-        Rg = 1.0 / np.sqrt(((Jgf * S) ** 2).sum(axis=1) + 1e-300)
-        Js, Jgs = Jf * S, (Jgf * S) * Rg[:, None]
-        A = Js.T @ Js
-        grad = Js.T @ r
-        m = len(g)
-        accepted = False
-        while mu < 1e12:
-            K = np.block([[A + mu * np.eye(len(free)), Jgs.T], [Jgs, np.zeros((m, m))]])
-            try:
-                sol = np.linalg.solve(K, -np.concatenate([grad, Rg * g]))
-            except np.linalg.LinAlgError:
-                mu *= 10.0
-                continue
-            z, lam = sol[:len(free)], sol[len(free):] * Rg
-            d = S * z
-            rho = max(rho, 1.1 * np.abs(lam).max())
-            trial = p.copy()
-            trial[free] += d
-            trial = np.clip(trial, lbx, ubx)
-            try:
-                r2, J2, g2, Jg2 = evaluate(trial)
-            except ValueError:  # a non-finite motion
-                mu *= 10.0
-                continue
-            # the predicted decrease of the l1 merit function of the linearised problem
-            pred = -(grad @ z + 0.5 * z @ (A @ z)) + rho * np.abs(g).sum()
-            actual = merit(r, g, rho) - merit(r2, g2, rho)
-            if actual > 1e-4 * pred or (pred <= 0 and actual >= 0):
-                accepted = True
+    # Ctrl-C ends the solve at the last accepted iterate, which is returned (status
+    # "User_Interrupt"), not lost
+    try:
+        for it in range(1, max_iter + 1):
+            if time.perf_counter() - t0 > max_wall_time:
+                status = "Maximum_WallTime_Exceeded"
+                it -= 1
                 break
-            # second-order correction: the least-norm step back onto the linearised constraints
-            # from the trial (the constraints' curvature can make the l1 merit reject a good step,
-            # the Maratos effect; without it the damping stayed high and convergence was linear)
-            try:
-                zc = -Jgs.T @ np.linalg.solve(Jgs @ Jgs.T, Rg * g2)
-            except np.linalg.LinAlgError:
-                zc = np.zeros(len(free))
-            soc = trial.copy()
-            soc[free] += S * zc
-            soc = np.clip(soc, lbx, ubx)
-            try:
-                r3, J3, g3, Jg3 = evaluate(soc)
-                if merit(r, g, rho) - merit(r3, g3, rho) > 1e-4 * pred:
-                    d, trial, r2, J2, g2, Jg2 = d + S * zc, soc, r3, J3, g3, Jg3
+            # scaled: unit columns of [J; Jg] and unit constraint rows, or the KKT solve loses the
+            # digits the contact's stiffness puts between the HAT's and the joints' columns
+            Jf, Jgf = J[:, free], Jg[:, free]
+            S = 1.0 / np.sqrt((Jf ** 2).sum(axis=0) + (Jgf ** 2).sum(axis=0) + 1e-300)
+            Rg = 1.0 / np.sqrt(((Jgf * S) ** 2).sum(axis=1) + 1e-300)
+            Js, Jgs = Jf * S, (Jgf * S) * Rg[:, None]
+            A = Js.T @ Js
+            grad = Js.T @ r
+            m = len(g)
+            accepted = False
+            while mu < 1e12:
+                K = np.block([[A + mu * np.eye(len(free)), Jgs.T], [Jgs, np.zeros((m, m))]])
+                try:
+                    sol = np.linalg.solve(K, -np.concatenate([grad, Rg * g]))
+                except np.linalg.LinAlgError:
+                    mu *= 10.0
+                    continue
+                z, lam = sol[:len(free)], sol[len(free):] * Rg
+                d = S * z
+                rho = max(rho, 1.1 * np.abs(lam).max())
+                trial = p.copy()
+                trial[free] += d
+                trial = np.clip(trial, lbx, ubx)
+                try:
+                    r2, J2, g2, Jg2 = evaluate(trial)
+                except ValueError:  # a non-finite motion
+                    mu *= 10.0
+                    continue
+                # the predicted decrease of the l1 merit function of the linearised problem
+                pred = -(grad @ z + 0.5 * z @ (A @ z)) + rho * np.abs(g).sum()
+                actual = merit(r, g, rho) - merit(r2, g2, rho)
+                if actual > 1e-4 * pred or (pred <= 0 and actual >= 0):
                     accepted = True
                     break
-            except ValueError:
-                pass
-            mu *= 10.0
-        if not accepted:
-            status = "Search_Direction_Becomes_Too_Small"
-            break
-        step = np.abs(d).max()
-        f_old = 0.5 * r @ r
-        p, r, J, g, Jg = trial, r2, J2, g2, Jg2
-        mu = max(mu / 10.0, 1e-12)
-        if print_level:
-            print(f"{it:4d}  f {0.5 * r @ r:.6e}  |g| {np.abs(g).max():.2e}  step {step:.2e}  mu {mu:.1e}")
-        if np.abs(g).max() < 1e-10 and (abs(f_old - 0.5 * r @ r) <= tol * max(1.0, f_old) or step < 1e-12):
-            status = "Solve_Succeeded"
-            break
+                # second-order correction: the least-norm step back onto the linearised constraints
+                # from the trial (the constraints' curvature can make the l1 merit reject a good step,
+                # the Maratos effect; without it the damping stayed high and convergence was linear)
+                try:
+                    zc = -Jgs.T @ np.linalg.solve(Jgs @ Jgs.T, Rg * g2)
+                except np.linalg.LinAlgError:
+                    zc = np.zeros(len(free))
+                soc = trial.copy()
+                soc[free] += S * zc
+                soc = np.clip(soc, lbx, ubx)
+                try:
+                    r3, J3, g3, Jg3 = evaluate(soc)
+                    if merit(r, g, rho) - merit(r3, g3, rho) > 1e-4 * pred:
+                        d, trial, r2, J2, g2, Jg2 = d + S * zc, soc, r3, J3, g3, Jg3
+                        accepted = True
+                        break
+                except ValueError:
+                    pass
+                mu *= 10.0
+            if not accepted:
+                status = "Search_Direction_Becomes_Too_Small"
+                break
+            step = np.abs(d).max()
+            f_old = 0.5 * r @ r
+            p, r, J, g, Jg = trial, r2, with_gradient(trial, J2), g2, Jg2
+            mu = max(mu / 10.0, 1e-12)
+            if print_level:
+                print(f"{it:4d}  f {0.5 * r @ r:.6e}  |g| {np.abs(g).max():.2e}  step {step:.2e}  mu {mu:.1e}")
+            if np.abs(g).max() < 1e-10 and (abs(f_old - 0.5 * r @ r) <= tol * max(1.0, f_old) or step < 1e-12):
+                status = "Solve_Succeeded"
+                break
+    except KeyboardInterrupt:
+        status = "User_Interrupt"
     success = status == "Solve_Succeeded"
     # first-order optimality at the last iterate: the objective's gradient less its best
     # combination of the constraint gradients (least-squares multipliers), relative to the gradient
@@ -854,53 +1156,100 @@ NORMATIVE_RECIPE = {"target_order": 12, "period": PAPER_PERIOD, "order": 16, "ha
                     "grf_template": typical_grf, "grf_weight": 300.0, "slip_weight": 10.0, "max_iter": 300}
 
 
-def normative_gait(model, path, **changes):
+# Stages 2 and 3 of the shipped normative gait, each started from the one before: 2 adds the
+# realism terms stage 1 misses (a speed range, touchdown where the GRF template loads a foot, the
+# fore-aft GRF template, a cap on the total vertical GRF, the vertical template at twice the
+# weight, swing clearance over the middle 80 % of swing with a 1 mm margin); 3 adds stability inside the
+# optimisation, every non-unit multiplier within 0.86 at P = 1500, D = 10 (a margin under the
+# issue's 0.9 for the series' difference from the gait's own orbit, 0.02 at most in the runs of
+# docs/optimize.md).
+_REALISM_TERMS = {"speed": (1.12, 1.4), "touchdown_weight": 100.0, "fore_aft_template": typical_fore_aft_grf,
+                  "fore_aft_weight": 1000.0, "total_grf_max": 1.35, "total_grf_weight": 1000.0, "grf_weight": 600.0,
+                  "clearance": (0.011, 0.64, 0.96)}
+NORMATIVE_STAGES = (NORMATIVE_RECIPE,
+                    dict(NORMATIVE_RECIPE, max_iter=60, **_REALISM_TERMS),
+                    dict(NORMATIVE_RECIPE, max_iter=80, multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86),),
+                         stability_weight=1000.0, **_REALISM_TERMS))
+
+
+def normative_gait(model, path, stages=NORMATIVE_STAGES, **changes):
     """Optimise the gait nearest to the normative curves of ``path`` (the layout of
-    flexgait.gait.NORMATIVE_DATA, gait.read_normative_csv) from the default gait,
-    with NORMATIVE_RECIPE (``changes`` override its entries or add optimize's keywords).
-    Returns (OptimizedGait, phase, angles) — the samples for departure_table."""
+    flexgait.gait.NORMATIVE_DATA, gait.read_normative_csv) from the default gait (or
+    ``warm_start``), in ``stages`` (each a recipe of optimize's keywords plus ``period`` and
+    ``target_order``; each started from the one before; default NORMATIVE_STAGES, the shipped
+    gait's; ``(NORMATIVE_RECIPE,)`` is its first stage alone). ``changes`` override or add
+    optimize's keywords in every stage. Returns (OptimizedGait of the last stage — iterations
+    and solve time summed, ``log`` each stage's report —, phase, angles) — the samples for
+    departure_table."""
     from .gait import read_normative_csv
 
-    recipe = dict(NORMATIVE_RECIPE, **changes)
+    stages = tuple(stages)
+    if not stages or not all(isinstance(st, dict) for st in stages):
+        raise ValueError("stages must be a non-empty sequence of recipes (dicts of optimize's keywords)")
     phase, angles = read_normative_csv(path)
-    target = target_from_samples(phase, angles, recipe.pop("period"), recipe.pop("target_order"), "normative",
-                                 str(path))
-    result = optimize(model, target, name="normative",
-                      source=f"flexgait.optimize.normative_gait from {os.path.basename(str(path))}: "
-                             + ", ".join(f"{k}={getattr(v, '__name__', v)!r}" for k, v in sorted(recipe.items())),
-                      **recipe)
+    warm = changes.pop("warm_start", None)
+    result, log, iters, secs = None, [], 0, 0.0
+    for k, stage in enumerate(stages, 1):
+        recipe = dict(stage, **changes)
+        target = target_from_samples(phase, angles, recipe.pop("period"), recipe.pop("target_order"), "normative",
+                                     str(path))
+        source = (f"flexgait.optimize.normative_gait from {os.path.basename(str(path))}, {len(stages)} stage(s); "
+                  + "; ".join(f"stage {j}: " + ", ".join(f"{key}={_recipe_text(v)}" for key, v in sorted(st.items()))
+                              for j, st in enumerate(stages, 1)))
+        result = optimize(model, target, name="normative", source=source,
+                          warm_start=result if result is not None else warm, **recipe)
+        iters, secs = iters + result.iterations, secs + result.solve_time
+        log += [f"stage {k}/{len(stages)}: " + line for line in result.lines()]
+    result.iterations, result.solve_time, result.log = iters, secs, log
     return result, phase, angles
 
 
+def _recipe_text(v) -> str:
+    return getattr(v, "__name__", None) or repr(v)
+
+
 def main(argv=None) -> int:
-    """python -m flexgait.optimize NORMATIVE.csv -o GAIT.json: the normative gait's recipe
-    (NORMATIVE_RECIPE), its report, departure table and measures."""
+    """python -m flexgait.optimize NORMATIVE.csv -o GAIT.json: the shipped normative gait's recipe
+    (NORMATIVE_STAGES), each stage's report, the departure table, the measures against the
+    realism targets and the full model's largest multiplier at P = 1500 and 700 (D = 10)."""
     import argparse
     import sys
 
-    from . import make_model
-    from .measures import measure_walking
+    from . import floquet, make_model
+    from .measures import measure_walking, realism_checks
 
     ap = argparse.ArgumentParser(prog="python -m flexgait.optimize",
-                                 description="Optimise the gait nearest to the normative curves (NORMATIVE_RECIPE).")
+                                 description="Optimise the gait nearest to the normative curves (NORMATIVE_STAGES).")
     ap.add_argument("normative", help="the normative CSV (the shipped one: python/flexgait/data/normative-sagittal-gait.csv, flexgait.gait.NORMATIVE_DATA)")
     ap.add_argument("-o", "--output", help="write the gait file here")
+    ap.add_argument("--stages", type=int, default=len(NORMATIVE_STAGES),
+                    help=f"run the first N of the {len(NORMATIVE_STAGES)} stages (1: tracking, GRF template, no slip)")
     args = ap.parse_args(argv)
+    if not 1 <= args.stages <= len(NORMATIVE_STAGES):
+        print(f"error: --stages must be in 1..{len(NORMATIVE_STAGES)}, got {args.stages}", file=sys.stderr)
+        return 2
     model = make_model()
     try:
         t0 = time.perf_counter()
-        result, phase, angles = normative_gait(model, args.normative)
+        result, phase, angles = normative_gait(model, args.normative, NORMATIVE_STAGES[:args.stages])
     except (ValueError, FileNotFoundError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2
     print(f"{time.perf_counter() - t0:.1f} s in all")
-    for line in result.lines() + departure_lines(departure_table(result.reference, phase, angles)):
+    for line in result.log + departure_lines(departure_table(result.reference, phase, angles)):
         print(line)
     if result.orbit is None or not result.orbit.converged:
         print("error: no constraint-model orbit", file=sys.stderr)
         return 1
-    for line in measure_walking(model, result.reference, result.orbit, args.normative).lines():
+    m = measure_walking(model, result.reference, result.orbit, args.normative)
+    for line in m.lines():
         print(line)
+    for target, value, met in realism_checks(m):
+        print(f"{'met ' if met else 'MISS'}  {target}: {value}")
+    cycle = reference_cycle(model, result.reference, result.orbit)
+    for P in (STABLE_P, 700.0):
+        print(f"full model, P = {P:g}, D = {PAPER_D:g}: max |multiplier| (x translation excluded) "
+              f"{floquet.floquet(model, cycle, P).max_multiplier:.3f}")
     if args.output:
         result.reference.save(args.output)
         print(f"wrote {args.output}")

@@ -4,6 +4,8 @@
 // hand-derived model), vectorised over the collocation samples with the GIL released.
 #include "common.hpp"
 
+#include "flexgait/floquet/sampled.hpp"
+
 #include <unsupported/Eigen/AutoDiff>
 
 namespace flexgait_py {
@@ -91,6 +93,46 @@ void bind_optimize(py::module_& mod) {
   }, py::arg("model"), py::arg("q"), py::arg("omega"),
      "Contact forces (N, 4, 2), positions and velocities of the contact points (N, 4, 2), each with its exact "
      "Jacobian in (q, omega), shape (N, 4, 2, 18), by forward-mode AD.");
+  mod.def("sampled_moduli", [](const Model& m, double period, const Array& samples, const py::object& gains,
+                               const Array& directions, const std::vector<int>& coordinate, double step, int threads) {
+    if (!(samples.ndim() == 2 && samples.shape(1) == 3 * kNq))
+      throw py::value_error("samples must have shape (steps + 1, 27) (q, omega, qdd per row), got " + shape_of(samples));
+    const py::ssize_t rows = samples.shape(0);
+    MotionSamples s(rows, 3 * kNq);
+    std::copy(samples.data(), samples.data() + rows * 3 * kNq, s.data());
+    std::vector<GainSet> gs;
+    for (const py::handle g : gains) {
+      const py::tuple t = py::cast<py::tuple>(g);
+      if (t.size() != 2) throw py::value_error("gains: each entry must be a pair (P, D)");
+      gs.push_back({gains_arg(t[0], "P"), gains_arg(t[1], "D")});
+    }
+    if (!(directions.ndim() == 3 && directions.shape(1) == rows && directions.shape(2) == 3))
+      throw py::value_error("directions must have shape (n, " + std::to_string(rows) + ", 3), got " + shape_of(directions));
+    std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>> dirs(static_cast<std::size_t>(directions.shape(0)));
+    for (std::size_t j = 0; j < dirs.size(); ++j) {
+      dirs[j].resize(rows, 3);
+      const double* d = directions.data() + static_cast<py::ssize_t>(j) * rows * 3;
+      for (py::ssize_t k = 0; k < rows; ++k)
+        for (int c = 0; c < 3; ++c) dirs[j](k, c) = d[k * 3 + c];
+    }
+    Eigen::MatrixXd out;
+    bool interrupted = false;
+    {
+      py::gil_scoped_release release;
+      out = sampled_moduli(m, period, s, gs, dirs, coordinate, step, threads, python_interrupt(), &interrupted);
+    }
+    if (interrupted) throw py::error_already_set();
+    Array a = new_array({out.rows(), static_cast<py::ssize_t>(gs.size()), kNx - 1});
+    for (Eigen::Index r = 0; r < out.rows(); ++r)
+      for (Eigen::Index c = 0; c < out.cols(); ++c) a.mutable_data()[r * out.cols() + c] = out(r, c);
+    return a;
+  }, py::arg("model"), py::arg("period"), py::arg("samples"), py::arg("gains"), py::arg("directions"),
+     py::arg("coordinate"), py::arg("step") = 1e-6, py::arg("threads") = 0,
+     "Multiplier moduli (the x translation's excluded, decreasing), shape (1 + n, len(gains), 17), of the motion "
+     "sampled at t = k period / steps (samples: (steps + 1, 27), q, omega, qdd) under its own inverse dynamics as "
+     "feed-forward plus PD gains (P, D) by the gain-affine fast path, and of the motion with coordinate[j] moved by "
+     "step * directions[j] (columns: q, omega, qdd) for each j: finite-difference columns (flexgait.optimize's "
+     "stability term).");
 }
 
 }  // namespace flexgait_py

@@ -169,9 +169,16 @@ def test_fit_gait_optimize_writes_a_consistent_gait_and_the_departure_table(tmp_
     assert orbit.converged and orbit.newton_iterations == 0
 
 
-def test_shipped_normative_gait_walks_and_is_stable_at_1500(model):
+# The realism targets the shipped normative gait misses (docs/optimize.md): its push-off hump
+# (1.31 BW) and its double support (6.6 % per step).
+_NORMATIVE_MISSES = ("vertical GRF humps", "double support")
+
+
+def test_shipped_normative_gait_walks_meets_its_targets_and_has_the_papers_stability_pattern(model):
     """The gait optimised from the normative curves (python -m flexgait.optimize, docs/optimize.md):
-    the targets it meets are asserted; those it does not are stated in docs/optimize.md."""
+    every realism target but the two it is documented to miss, measured here; stable at
+    P = 1500 and unstable at 700 (D = 10), the paper's pattern, with stability inside the
+    optimisation."""
     from flexgait import floquet, measures
 
     ref = gait.gait_from_argument(model, "normative")
@@ -181,19 +188,13 @@ def test_shipped_normative_gait_walks_and_is_stable_at_1500(model):
     cycle = gait.reference_cycle(model, ref, orbit)
     t = np.linspace(0.0, ref.period, 1000, endpoint=False)
     assert np.abs(cycle.feedforward(model, t)[:, :3]).max() / model.body_weight < 1e-6  # eq. (2.8)
-    if os.path.isfile(NORMATIVE):
-        m = measures.measure_walking(model, ref, orbit, NORMATIVE)
-        assert all(v <= 5.0 for v in m.rms_vs_normative_deg.values()), m.rms_vs_normative_deg
-        first, valley, second = m.grf_peaks
-        assert 1.05 <= first <= 1.25 and 1.05 <= second <= 1.25 and 0.65 <= valley <= 0.85
-        assert m.stance_slip <= 2e-3 and m.min_swing_clearance >= 1e-2
-        q = cycle.evaluate(t)[0]
-        u = t / ref.period
-        assert np.degrees(q[(u >= 0.12) & (u <= 0.31), 4]).max() <= 20.0  # stance knee
-        assert 0.025 <= np.ptp(q[:, 2]) <= 0.05  # HAT CoM vertical excursion
-    mult = floquet.floquet(model, cycle, 1500.0).multipliers
-    rest = np.delete(mult, np.argmin(np.abs(mult - 1.0)))  # without the x translation's unit multiplier
-    assert np.abs(rest).max() <= 0.9
+    m = measures.measure_walking(model, ref, orbit, NORMATIVE)
+    checks = measures.realism_checks(m)
+    assert len(checks) == len(measures.REALISM_TARGETS)  # one check per target
+    for target, value, met in checks:
+        assert met != target.startswith(_NORMATIVE_MISSES), (target, value)
+    assert floquet.floquet(model, cycle, 1500.0).max_multiplier <= 0.9
+    assert floquet.floquet(model, cycle, 700.0).max_multiplier > 1.0
 
 
 def test_fit_gait_optimize_defaults_are_the_normative_recipe():
@@ -223,8 +224,9 @@ def test_ipopt_route_and_the_contact_terms_on_the_knee_bends(model):
     r = optimize.optimize(model, kb, warm_start=kb, order=6, hat_order=8, slip_weight=1.0, grf_weight=1.0,
                           grf_template=lambda phase: 0.5 + 0.0 * phase)
     assert r.success and r.max_hat_residual <= 1e-9, r.lines()
-    with pytest.raises(ValueError, match="clearance"):
-        optimize.optimize(model, kb, warm_start=kb, order=6, hat_order=8, clearance=(0.01, 0.7, 0.9))
+    with pytest.raises(ValueError, match="clearance_weight"):
+        optimize.optimize(model, kb, warm_start=kb, order=6, hat_order=8, clearance=(0.01, 0.7, 0.9),
+                          clearance_weight=-1.0)
 
 
 def test_new_bindings_name_bad_arguments(model):
@@ -238,3 +240,127 @@ def test_new_bindings_name_bad_arguments(model):
         _core.inverse_dynamics_jacobian(model, bad, q, q)
     with pytest.raises(ValueError, match="omega"):
         _core.contact_jacobian(model, q, np.zeros((2, 8)))
+
+
+def _knee_bend_target(model):
+    kb = gait.knee_bend_reference(model)
+    j = kb.joints
+    knee = [gait.FourierSeries(kb.period, s.a0 + np.radians(3.0), list(s.a), list(s.b)) for s in (j[1], j[4])]
+    return kb, gait.JointReference(kb.period, [j[0], knee[0], j[2], j[3], knee[1], j[5]])
+
+
+def test_sampled_moduli_is_the_fast_path_along_the_cycle(model):
+    # x_r of the default gait sampled with qdd from the full model under U_ff: its moduli are the
+    # fast path's on the cycle's own grid (the HAT rows of U differ by round-off only)
+    ref = gait.default_gait()
+    cyc = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
+    steps = 400
+    t = np.arange(steps + 1) * (cyc.period / steps)
+    q, qd, qdd = cyc.evaluate(t)
+    samples = np.hstack([q, qd, qdd])
+    out = _core.sampled_moduli(model, cyc.period, samples, [(1500.0, 10.0), (700.0, 10.0)], np.zeros((0, steps + 1, 3)), [])
+    assert out.shape == (1, 2, 17)
+    for i, P in enumerate((1500.0, 700.0)):
+        a = _core.analyze_monodromy(_core.monodromy_affine(_core.variational_grid(model, cyc, 0.0, steps), P, 10.0))
+        assert abs(out[0, i, 0] - a.max_multiplier) < 1e-6 * a.max_multiplier
+        assert np.all(np.diff(out[0, i]) <= 0)  # decreasing
+    # bad input names what is wrong
+    with pytest.raises(ValueError, match=r"samples must have shape \(steps \+ 1, 27\)"):
+        _core.sampled_moduli(model, cyc.period, samples[:, :18], [(1500.0, 10.0)], np.zeros((0, steps + 1, 3)), [])
+    with pytest.raises(ValueError, match="steps even"):
+        _core.sampled_moduli(model, cyc.period, samples[:-1], [(1500.0, 10.0)], np.zeros((0, steps, 3)), [])
+    with pytest.raises(ValueError, match=r"directions must have shape \(n, 401, 3\)"):
+        _core.sampled_moduli(model, cyc.period, samples, [(1500.0, 10.0)], np.zeros((1, 5, 3)), [0])
+    bad = samples.copy()
+    bad[7, 3] = np.inf
+    with pytest.raises(ValueError, match=r"samples\[7, 3\] \(q ankle_left\) is not finite"):
+        _core.sampled_moduli(model, cyc.period, bad, [(1500.0, 10.0)], np.zeros((0, steps + 1, 3)), [])
+    with pytest.raises(ValueError, match="period"):
+        _core.sampled_moduli(model, float("nan"), samples, [(1500.0, 10.0)], np.zeros((0, steps + 1, 3)), [])
+    with pytest.raises(ValueError, match="P"):
+        _core.sampled_moduli(model, cyc.period, samples, [(-1.0, 10.0)], np.zeros((0, steps + 1, 3)), [])
+    with pytest.raises(ValueError, match="pair"):
+        _core.sampled_moduli(model, cyc.period, samples, [(1500.0,)], np.zeros((0, steps + 1, 3)), [])
+
+
+def test_stability_term_gradient_is_the_moduli_derivative(model):
+    # the finite-difference Jacobian of the stability hinges against central differences of
+    # the moduli themselves, in a joint and a HAT coefficient
+    kb, _ = _knee_bend_target(model)
+    basis = optimize._Basis(kb.period, 6, 8)
+    tw, qw, vw = optimize._warm_samples(model, kb, kb.period)
+    p = basis.fit(tw, qw, vw)
+    p[basis.layout[1].start] = 0.0
+    free = np.flatnonzero(np.arange(basis.n) != basis.layout[1].start)
+    st = optimize._Stability(model, basis, [(np.full(3, 1500.0), 10.0, None, 0.9)], 1.0, 200, free)
+    c = st._c(p)
+    assert c[0] > 0  # the knee bends' leading pair, 0.96 > 0.9: the hinge is active
+    J = st.jacobian(p, basis.n)
+    assert st.gradients == 1
+    for j in (basis.layout[4].start + 1, basis.layout[2].start + 2):
+        h = 1e-7
+        e = np.zeros(basis.n)
+        e[j] = h
+        dc = (st._constraints(st._moduli(p + e)[0]) - st._constraints(st._moduli(p - e)[0])) / (2 * h)
+        ds = 0.5 * (1 + c[0] / np.hypot(c[0], optimize._STABILITY_SMOOTHING))
+        assert J[0, j] == pytest.approx(ds * dc[0], rel=1e-3, abs=1e-6)
+    # far below its bound (10 eps) no differences are taken
+    loose = optimize._Stability(model, basis, [(np.full(3, 1500.0), 10.0, None, 2.0)], 1.0, 200, free)
+    assert not np.any(loose.jacobian(p, basis.n)) and loose.gradients == 0
+
+
+def test_stability_inside_the_optimisation_moves_the_multiplier(model):
+    # the knee bends + 3 deg knee: 0.964 at P = 1500 unconstrained; asked for <= 0.94, a few
+    # Gauss-Newton steps bring the series' multiplier down, and the real one (constraint orbit,
+    # x_r, variational route) follows the series'
+    kb, target = _knee_bend_target(model)
+    r = optimize.optimize(model, target, warm_start=kb, order=6, hat_order=8, max_iter=40,
+                          multiplier_bounds=[(1500.0, 10.0, None, 0.94)], stability_steps=200)
+    (bound, series_max), = r.stability
+    assert bound[3] == 0.94 and r.stability_gradients >= 1 and r.stability_time > 0
+    assert series_max < 0.95, r.lines()
+    # 40 steps, not converged: the HAT rows are still falling (the gait file's own motion is its
+    # constraint-model orbit, where eq. 2.8 holds whatever they are)
+    assert r.max_hat_residual <= 1e-5 and r.orbit.converged
+    cyc = gait.reference_cycle(model, r.reference, r.orbit)
+    from flexgait import floquet
+    assert abs(floquet.floquet(model, cyc, 1500.0).max_multiplier - series_max) < 0.01
+    assert any("stability term" in line for line in r.lines())
+
+
+def test_stability_speed_and_grf_terms_name_bad_arguments(model):
+    kb = gait.knee_bend_reference(model)
+    for bounds, match in (([(1500.0, 10.0, None, None)], "give low, high or both"),
+                          ([(1500.0, 10.0, 1.2, 0.9)], "low 1.2 > high 0.9"),
+                          ([(-1.0, 10.0, None, 0.9)], "P must be"),
+                          ([(1500.0, float("nan"), None, 0.9)], "D"),
+                          ([(1500.0, 10.0, None, float("inf"))], "high"),
+                          ([(1500.0, 10.0)], r"must be \(P, D, low, high\)"), ([], "must not be empty")):
+        with pytest.raises(ValueError, match=match):
+            optimize.optimize(model, kb, order=6, hat_order=8, multiplier_bounds=bounds)
+    with pytest.raises(TypeError, match="multiplier_bounds"):
+        optimize.optimize(model, kb, order=6, hat_order=8, multiplier_bounds=0.9)
+    with pytest.raises(ValueError, match="gauss-newton"):
+        optimize.optimize(model, kb, order=6, hat_order=8, method="ipopt", multiplier_bounds=optimize.STABLE_AT_1500)
+    with pytest.raises(ValueError, match="steps"):
+        optimize.optimize(model, kb, order=6, hat_order=8, multiplier_bounds=optimize.STABLE_AT_1500, stability_steps=7)
+    with pytest.raises(ValueError, match="stability_weight"):
+        optimize.optimize(model, kb, order=6, hat_order=8, multiplier_bounds=optimize.STABLE_AT_1500,
+                          stability_weight=-1.0)
+    with pytest.raises(TypeError, match="fore_aft_template"):
+        optimize.optimize(model, kb, order=6, hat_order=8, fore_aft_template=0.2)
+    with pytest.raises(ValueError, match="fore_aft_template must return"):
+        optimize.optimize(model, kb, order=6, hat_order=8, fore_aft_template=lambda ph: np.nan * ph, fore_aft_weight=1.0)
+    for kw, match in ((dict(total_grf_max=0.0), "total_grf_max"), (dict(total_grf_weight=np.nan), "total_grf_weight"),
+                      (dict(touchdown_weight=-2.0), "touchdown_weight"), (dict(fore_aft_weight=np.inf), "fore_aft_weight")):
+        with pytest.raises(ValueError, match=match):
+            optimize.optimize(model, kb, order=6, hat_order=8, **kw)
+
+
+def test_typical_fore_aft_grf_brakes_then_propels_with_one_crossing():
+    ph = np.linspace(0.0, 0.6, 601)
+    f = optimize.typical_fore_aft_grf(ph)
+    assert f.min() == pytest.approx(-0.2) and f.max() == pytest.approx(0.2)
+    s = np.sign(f[np.abs(f) > 1e-12])
+    assert np.count_nonzero(np.diff(s)) == 1
+    assert optimize.typical_fore_aft_grf(1.1) == pytest.approx(optimize.typical_fore_aft_grf(0.1), abs=1e-12)  # periodic

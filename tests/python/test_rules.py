@@ -235,3 +235,25 @@ def test_ctrl_c_keeps_the_finished_cells_of_a_stability_map():
     code, out, waited = _interrupt(_CTRL_C_MAP_CHILD, after=1.5)
     assert code == 3, out
     assert "interrupted after" in out and waited < 3.0
+
+
+_CTRL_C_OPTIMIZE_CHILD = textwrap.dedent("""
+    import numpy as np
+    import flexgait as fg
+    from flexgait import gait, optimize
+    model = fg.make_model()
+    kb = gait.knee_bend_reference(model)
+    print("ready", flush=True)
+    # the stability term near its bound: every iteration forms a finite-difference gradient
+    r = optimize.optimize(model, kb, warm_start=kb, order=6, hat_order=8, max_iter=100000, tol=1e-300,
+                          multiplier_bounds=[(1500.0, 10.0, None, 0.5)], stability_steps=200, find_orbit=False)
+    print(r.status, r.iterations, np.isfinite(r.coefficients).all(), flush=True)
+""")
+
+
+def test_ctrl_c_ends_an_optimisation_with_its_last_iterate():
+    code, out, waited = _interrupt(_CTRL_C_OPTIMIZE_CHILD, after=3.0)
+    assert code == 0, out
+    status, iterations, finite = out.split()[-3:]
+    assert status == "User_Interrupt" and int(iterations) >= 1 and finite == "True", out
+    assert waited < 5.0
