@@ -647,6 +647,8 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     _check_number(fore_aft_weight, "fore_aft_weight", 0.0, strict=False)
     _check_number(total_grf_weight, "total_grf_weight", 0.0, strict=False)
     _check_number(touchdown_weight, "touchdown_weight", 0.0, strict=False)
+    if touchdown_weight > 0 and grf_template is None:
+        raise ValueError("touchdown_weight needs grf_template: the term wants a foot down where the template loads it")
     if total_grf_max is not None:
         _check_number(total_grf_max, "total_grf_max", 0.0)
     if double_support is not None:

@@ -347,6 +347,8 @@ def test_stability_speed_and_grf_terms_name_bad_arguments(model):
     with pytest.raises(ValueError, match="stability_weight"):
         optimize.optimize(model, kb, order=6, hat_order=8, multiplier_bounds=optimize.STABLE_AT_1500,
                           stability_weight=-1.0)
+    with pytest.raises(ValueError, match="touchdown_weight needs grf_template"):
+        optimize.optimize(model, kb, order=6, hat_order=8, touchdown_weight=1.0)
     with pytest.raises(TypeError, match="fore_aft_template"):
         optimize.optimize(model, kb, order=6, hat_order=8, fore_aft_template=0.2)
     with pytest.raises(ValueError, match="fore_aft_template must return"):
