@@ -1158,19 +1158,25 @@ NORMATIVE_RECIPE = {"target_order": 12, "period": PAPER_PERIOD, "order": 16, "ha
                     "grf_template": typical_grf, "grf_weight": 300.0, "slip_weight": 10.0, "max_iter": 300}
 
 
-# Stages 2 and 3 of the shipped normative gait, each started from the one before: 2 adds the
+# Stages 2 to 4 of the shipped normative gait, each started from the one before: 2 adds the
 # realism terms stage 1 misses (a speed range, touchdown where the GRF template loads a foot, the
 # fore-aft GRF template, a cap on the total vertical GRF, the vertical template at twice the
-# weight, swing clearance over the middle 80 % of swing with a 1 mm margin); 3 adds stability inside the
-# optimisation, every non-unit multiplier within 0.86 at P = 1500, D = 10 (a margin under the
-# issue's 0.9 for the series' difference from the gait's own orbit, 0.02 at most in the runs of
-# docs/optimize.md).
+# weight, swing clearance over the middle 80 % of swing with a 1 mm margin); 3 adds stability
+# inside the optimisation: every non-unit multiplier within 0.86 at P = 1500, D = 10 (a margin
+# under the issue's 0.9 for the series' difference from the gait's own orbit, 0.02 at most in the
+# runs of docs/optimize.md); 4 widens it into a band around 1500 — within 0.9 at 1700 too — and
+# asks for the paper's instability at 700 (largest modulus beyond 1.02). Asked for all three at
+# once from stage 2 (an exploratory run), the steps stalled before the bound at 1700 was met.
 _REALISM_TERMS = {"speed": (1.12, 1.4), "touchdown_weight": 100.0, "fore_aft_template": typical_fore_aft_grf,
                   "fore_aft_weight": 1000.0, "total_grf_max": 1.35, "total_grf_weight": 1000.0, "grf_weight": 600.0,
                   "clearance": (0.011, 0.64, 0.96)}
 NORMATIVE_STAGES = (NORMATIVE_RECIPE,
                     dict(NORMATIVE_RECIPE, max_iter=60, **_REALISM_TERMS),
                     dict(NORMATIVE_RECIPE, max_iter=80, multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86),),
+                         stability_weight=1000.0, **_REALISM_TERMS),
+                    dict(NORMATIVE_RECIPE, max_iter=60, multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86),
+                                                                           (1700.0, PAPER_D, None, 0.9),
+                                                                           (700.0, PAPER_D, 1.02, None)),
                          stability_weight=1000.0, **_REALISM_TERMS))
 
 

@@ -366,3 +366,17 @@ def test_typical_fore_aft_grf_brakes_then_propels_with_one_crossing():
     s = np.sign(f[np.abs(f) > 1e-12])
     assert np.count_nonzero(np.diff(s)) == 1
     assert optimize.typical_fore_aft_grf(1.1) == pytest.approx(optimize.typical_fore_aft_grf(0.1), abs=1e-12)  # periodic
+
+
+def test_normative_gait_command_and_stages_name_bad_arguments(model, capsys):
+    assert optimize.main([NORMATIVE, "--stages", "0"]) == 2
+    assert "--stages must be in 1.." in capsys.readouterr().err
+    assert optimize.main(["/nonexistent/normative.csv"]) == 2
+    with pytest.raises(ValueError, match="stages must be a non-empty sequence"):
+        optimize.normative_gait(model, NORMATIVE, stages=())
+    with pytest.raises(ValueError, match="stages must be a non-empty sequence"):
+        optimize.normative_gait(model, NORMATIVE, stages=[1500.0])
+    # the shipped recipe: tracking first, stability last, the bound at 1500 within 0.9
+    assert optimize.NORMATIVE_STAGES[0] is optimize.NORMATIVE_RECIPE
+    last = optimize.NORMATIVE_STAGES[-1]["multiplier_bounds"]
+    assert any(P == optimize.STABLE_P and hi is not None and hi <= 0.9 for P, _, _, hi in last)
