@@ -53,8 +53,8 @@ _TRACKING_SAMPLES = 200
 _LOADED_FORCE = 0.02
 # Speed scale of the no-slip penalty (m/s): the friction law's smoothing speed is 0.02 m/s.
 _SLIP_SPEED = 0.01
-# Intervals of the stability term's grid over one period: its multipliers are within ~1e-4 of the
-# 2000-interval grid's on the shipped gaits (bench/bench_optimize.py --stability), at half the cost.
+# Intervals of the stability term's grid over one period: its largest multiplier is within ~1e-3 of
+# the 2000-interval grid's on the normative gait (bench/bench_optimize.py --stability), at half the cost.
 STABILITY_STEPS = 1000
 # The paper's stable gains (P on every joint, N m/rad; with PAPER_D) and the stability
 # criterion there: every non-unit multiplier within 0.9.
