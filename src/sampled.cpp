@@ -14,7 +14,6 @@ namespace flexgait {
 
 namespace {
 
-
 void require_samples(const MotionSamples& s) {
   const Eigen::Index rows = s.rows();
   if (rows < 3 || (rows - 1) % 2)

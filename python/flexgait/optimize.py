@@ -41,7 +41,7 @@ from ._core import PAPER_D, PAPER_PERIOD
 from .gait import JOINTS, FourierSeries, JointReference, constraint_orbit, default_gait, reference_cycle
 
 __all__ = ["OptimizedGait", "optimize", "target_from_samples", "departure_table", "gait_phase_name", "departure_lines", "typical_grf", "typical_fore_aft_grf", "normative_gait",
-           "NORMATIVE_RECIPE", "NORMATIVE_STAGES", "STABLE_P", "STABLE_AT_1500", "STABILITY_STEPS",
+           "NORMATIVE_RECIPE", "NORMATIVE_STAGES", "STABLE_P", "UNSTABLE_P", "STABLE_AT_1500", "STABILITY_STEPS",
            "CASADI_MISSING"]
 
 _DEG = np.pi / 180.0
@@ -60,6 +60,8 @@ STABILITY_STEPS = 1000
 # criterion there: every non-unit multiplier within 0.9.
 STABLE_P = 1500.0
 STABLE_AT_1500 = ((STABLE_P, PAPER_D, None, 0.9),)
+# The paper's unstable gain on the diagonal (N m/rad).
+UNSTABLE_P = 700.0
 # Template force (BW) above which the touchdown term wants the foot on the ground.
 _LOADED_TEMPLATE = 0.05
 # Speed by which the Gauss-Newton route's speed-range hinge is scaled (m/s).
@@ -162,20 +164,25 @@ class _Basis:
         self.layout["v"] = k
         self.n = k + 1
 
+    def columns(self, t: np.ndarray, c: int) -> np.ndarray:
+        """Coordinate c's own columns of the basis at times t: value, rate and acceleration,
+        shape (3, N, 2K + 1) (constant, cosines, sines; without x's drift)."""
+        t = np.asarray(t, float)
+        w = 2.0 * np.pi / self.period
+        k = np.arange(1, self.orders[c] + 1)
+        ph = np.outer(t, k) * w
+        cos, sin = np.cos(ph), np.sin(ph)
+        kw = k * w
+        return np.stack([np.hstack([np.ones((len(t), 1)), cos, sin]),
+                         np.hstack([np.zeros((len(t), 1)), -sin * kw, cos * kw]),
+                         np.hstack([np.zeros((len(t), 1)), -cos * kw ** 2, -sin * kw ** 2])])
+
     def matrices(self, t: np.ndarray):
         """A, A', A'' of shape (N, 9, n): q(t_i) = A[i] p (with x's drift v t)."""
         t = np.asarray(t, float)
-        w = 2.0 * np.pi / self.period
         A = np.zeros((3, len(t), 9, self.n))
-        for c, K in enumerate(self.orders):
-            s = self.layout[c]
-            k = np.arange(1, K + 1)
-            ph = np.outer(t, k) * w
-            cos, sin = np.cos(ph), np.sin(ph)
-            kw = k * w
-            A[0, :, c, s] = np.hstack([np.ones((len(t), 1)), cos, sin])
-            A[1, :, c, s] = np.hstack([np.zeros((len(t), 1)), -sin * kw, cos * kw])
-            A[2, :, c, s] = np.hstack([np.zeros((len(t), 1)), -cos * kw ** 2, -sin * kw ** 2])
+        for c in range(9):
+            A[:, :, c, self.layout[c]] = self.columns(t, c)
         A[0, :, 1, self.layout["v"]] = t
         A[1, :, 1, self.layout["v"]] = 1.0
         return A[0], A[1], A[2]
@@ -297,17 +304,8 @@ class _Stability:
         self.model, self.bounds, self.h, self.sw = model, bounds, step, np.sqrt(weight)
         self.period = basis.period
         t = np.arange(steps + 1) * (basis.period / steps)
-        w = 2.0 * np.pi / basis.period
         # per coordinate: its own columns of the basis (value, rate, acceleration) at the samples
-        self.cols = {}
-        for c, K in enumerate(basis.orders):
-            k = np.arange(1, K + 1)
-            ph = np.outer(t, k) * w
-            cos, sin, kw = np.cos(ph), np.sin(ph), k * w
-            self.cols[c] = (basis.layout[c], np.stack([np.hstack([np.ones((len(t), 1)), cos, sin]),
-                                                       np.hstack([np.zeros((len(t), 1)), -sin * kw, cos * kw]),
-                                                       np.hstack([np.zeros((len(t), 1)), -cos * kw ** 2,
-                                                                  -sin * kw ** 2])]))  # (3, N, 2K + 1)
+        self.cols = {c: (basis.layout[c], basis.columns(t, c)) for c in range(9)}
         self.t, self.iv = t, basis.layout["v"]
         coord = np.empty(basis.n, int)
         for c in range(9):
@@ -690,7 +688,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
                   stability_weight=stability_weight, stability_steps=stability_steps)
         start = default_gait() if warm_start is None else warm_start
         start_ref = start.reference if isinstance(start, OptimizedGait) else start
-        prev, log, iters, secs = start, [], 0, 0.0
+        prev, done = start, []
         t_begin = time.perf_counter()
         for k in range(1, stages + 1):
             tgt = target if k == stages else _blend(start_ref, target, k / stages, T, order)
@@ -698,12 +696,10 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
             if left <= 0:
                 break
             prev = optimize(model, tgt, warm_start=prev, find_orbit=k == stages, max_wall_time=left, **kw)
-            iters, secs = iters + prev.iterations, secs + prev.solve_time
-            log += [f"stage {k}/{stages}: " + line for line in prev.lines()]
+            done.append(prev)
             if not prev.success and k < stages:
                 break
-        prev.iterations, prev.solve_time, prev.log = iters, secs, log
-        return prev
+        return _combine_stages(done, stages) if done else prev
     basis = _Basis(T, order, hat_order)
     n = basis.n
     if 3 * M >= n:
@@ -778,22 +774,30 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         r_nl.append(np.sqrt(between_weight / M) / bw * ca.vec(U_mid[:, :3]))
     if effort > 0:
         r_nl.append(np.sqrt(effort / M) / bw * ca.vec(U[:, 3:]))
-    # GRF templates: the left foot on the template, the right foot on it half a cycle later
-    for fn, weight, F_c, nm in ((grf_template, grf_weight, Fy_all if dyn.contact else None, "grf_template"),
-                                (fore_aft_template, fore_aft_weight, Fx_all if dyn.contact else None,
-                                 "fore_aft_template")):
-        if weight > 0 and fn is not None:
-            for foot, shift in ((0, 0.0), (1, 0.5)):
-                templ = np.asarray(fn(np.mod(t_all / T - shift, 1.0)), float)
-                if templ.shape != (Mt,) or not np.all(np.isfinite(templ)):
-                    raise ValueError(f"{nm} must return one finite number (BW) per phase")
+    def template_values(fn, nm):
+        """The template at the 2M times, per foot: the left foot on it, the right half a cycle later."""
+        out = []
+        for shift in (0.0, 0.5):
+            templ = np.asarray(fn(np.mod(t_all / T - shift, 1.0)), float)
+            if templ.shape != (Mt,) or not np.all(np.isfinite(templ)):
+                raise ValueError(f"{nm} must return one finite number (BW) per phase")
+            out.append(templ)
+        return out
+
+    vertical = template_values(grf_template, "grf_template") if dyn.contact and grf_template is not None else None
+    for templ_feet, weight, F_c in ((vertical, grf_weight, Fy_all if dyn.contact else None),
+                                    (template_values(fore_aft_template, "fore_aft_template")
+                                     if fore_aft_weight > 0 and fore_aft_template is not None else None,
+                                     fore_aft_weight, Fx_all if dyn.contact else None)):
+        if weight > 0 and templ_feet is not None:
+            for foot, templ in enumerate(templ_feet):
                 r_nl.append(np.sqrt(weight / (2 * Mt)) * (F_c[:, 2 * foot] + F_c[:, 2 * foot + 1] - ca.DM(templ)))
-    if touchdown_weight > 0 and grf_template is not None:
+    if touchdown_weight > 0 and vertical is not None:
         # the template's force has no gradient while the foot is in the air (the contact law is
         # zero above the ground), so a late touchdown is pulled down by the height of the foot's
         # lowest point, in mm, wherever the template loads the foot
-        for foot, shift in ((0, 0.0), (1, 0.5)):
-            loaded = np.flatnonzero(np.asarray(grf_template(np.mod(t_all / T - shift, 1.0)), float) > _LOADED_TEMPLATE)
+        for foot, templ in enumerate(vertical):
+            loaded = np.flatnonzero(templ > _LOADED_TEMPLATE)
             if len(loaded):
                 low = ca.fmin(pos_y_all[loaded, 2 * foot], pos_y_all[loaded, 2 * foot + 1])
                 r_nl.append(np.sqrt(touchdown_weight / Mt) * ca.fmax(0, low) / 1e-3)
@@ -1176,7 +1180,7 @@ NORMATIVE_STAGES = (NORMATIVE_RECIPE,
                          stability_weight=1000.0, **_REALISM_TERMS),
                     dict(NORMATIVE_RECIPE, max_iter=60, multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86),
                                                                            (1700.0, PAPER_D, None, 0.9),
-                                                                           (700.0, PAPER_D, 1.02, None)),
+                                                                           (UNSTABLE_P, PAPER_D, 1.02, None)),
                          stability_weight=1000.0, **_REALISM_TERMS))
 
 
@@ -1196,20 +1200,26 @@ def normative_gait(model, path, stages=NORMATIVE_STAGES, **changes):
         raise ValueError("stages must be a non-empty sequence of recipes (dicts of optimize's keywords)")
     phase, angles = read_normative_csv(path)
     warm = changes.pop("warm_start", None)
-    result, log, iters, secs = None, [], 0, 0.0
-    for k, stage in enumerate(stages, 1):
+    source = (f"flexgait.optimize.normative_gait from {os.path.basename(str(path))}, {len(stages)} stage(s); "
+              + "; ".join(f"stage {j}: " + ", ".join(f"{key}={_recipe_text(v)}" for key, v in sorted(st.items()))
+                          for j, st in enumerate(stages, 1)))
+    done = []
+    for stage in stages:
         recipe = dict(stage, **changes)
         target = target_from_samples(phase, angles, recipe.pop("period"), recipe.pop("target_order"), "normative",
                                      str(path))
-        source = (f"flexgait.optimize.normative_gait from {os.path.basename(str(path))}, {len(stages)} stage(s); "
-                  + "; ".join(f"stage {j}: " + ", ".join(f"{key}={_recipe_text(v)}" for key, v in sorted(st.items()))
-                              for j, st in enumerate(stages, 1)))
-        result = optimize(model, target, name="normative", source=source,
-                          warm_start=result if result is not None else warm, **recipe)
-        iters, secs = iters + result.iterations, secs + result.solve_time
-        log += [f"stage {k}/{len(stages)}: " + line for line in result.lines()]
-    result.iterations, result.solve_time, result.log = iters, secs, log
-    return result, phase, angles
+        done.append(optimize(model, target, name="normative", source=source,
+                             warm_start=done[-1] if done else warm, **recipe))
+    return _combine_stages(done, len(stages)), phase, angles
+
+
+def _combine_stages(done: list, stages: int) -> OptimizedGait:
+    """The last of a sequence of solves, each started from the one before, with the totals:
+    iterations and solver time summed, ``log`` each stage's report."""
+    last = done[-1]
+    last.log = [f"stage {k}/{stages}: " + line for k, r in enumerate(done, 1) for line in r.lines()]
+    last.iterations, last.solve_time = sum(r.iterations for r in done), sum(r.solve_time for r in done)
+    return last
 
 
 def _recipe_text(v) -> str:
@@ -1255,7 +1265,7 @@ def main(argv=None) -> int:
     for target, value, met in realism_checks(m):
         print(f"{'met ' if met else 'MISS'}  {target}: {value}")
     cycle = reference_cycle(model, result.reference, result.orbit)
-    for P in (STABLE_P, 700.0):
+    for P in (STABLE_P, UNSTABLE_P):
         print(f"full model, P = {P:g}, D = {PAPER_D:g}: max |multiplier| (x translation excluded) "
               f"{floquet.floquet(model, cycle, P).max_multiplier:.3f}")
     if args.output:

@@ -24,14 +24,18 @@ def model():
     return fg.make_model()
 
 
-@pytest.fixture(scope="module")
-def knee_bend_solution(model):
+def _knee_bend_target(model):
+    """The knee bends and a target they do not meet: 3 deg more knee flexion in both limbs
+    (which bend in phase); the optimiser must move the HAT so that it stays unactuated."""
     kb = gait.knee_bend_reference(model)
-    # a target the knee bends do not meet: 3 deg more knee flexion in both limbs (which bend in
-    # phase); the optimiser must move the HAT so that it stays unactuated
     j = kb.joints
     knee = [gait.FourierSeries(kb.period, s.a0 + np.radians(3.0), list(s.a), list(s.b)) for s in (j[1], j[4])]
-    target = gait.JointReference(kb.period, [j[0], knee[0], j[2], j[3], knee[1], j[5]])
+    return kb, gait.JointReference(kb.period, [j[0], knee[0], j[2], j[3], knee[1], j[5]])
+
+
+@pytest.fixture(scope="module")
+def knee_bend_solution(model):
+    kb, target = _knee_bend_target(model)
     return optimize.optimize(model, target, warm_start=kb, order=6, hat_order=8)
 
 
@@ -170,7 +174,7 @@ def test_fit_gait_optimize_writes_a_consistent_gait_and_the_departure_table(tmp_
 
 
 # The realism targets the shipped normative gait misses (docs/optimize.md): its push-off hump
-# (1.31 BW) and its double support (6.6 % per step).
+# (1.29 BW) and its double support (6.4 % per step).
 _NORMATIVE_MISSES = ("vertical GRF humps", "double support")
 
 
@@ -212,10 +216,7 @@ def test_from_the_designed_gait_to_its_own_curves_converges_to_a_stationary_poin
 
 
 def test_ipopt_route_and_the_contact_terms_on_the_knee_bends(model):
-    kb = gait.knee_bend_reference(model)
-    j = kb.joints
-    knee = [gait.FourierSeries(kb.period, s.a0 + np.radians(3.0), list(s.a), list(s.b)) for s in (j[1], j[4])]
-    target = gait.JointReference(kb.period, [j[0], knee[0], j[2], j[3], knee[1], j[5]])
+    kb, target = _knee_bend_target(model)
     r = optimize.optimize(model, target, warm_start=kb, order=6, hat_order=8, method="ipopt", max_iter=200, tol=1e-6,
                           between_weight=0.0)  # IPOPT's quasi-Newton Hessian does not resolve that stiff penalty
     assert r.success and r.method == "ipopt", r.lines()
@@ -240,13 +241,6 @@ def test_new_bindings_name_bad_arguments(model):
         _core.inverse_dynamics_jacobian(model, bad, q, q)
     with pytest.raises(ValueError, match="omega"):
         _core.contact_jacobian(model, q, np.zeros((2, 8)))
-
-
-def _knee_bend_target(model):
-    kb = gait.knee_bend_reference(model)
-    j = kb.joints
-    knee = [gait.FourierSeries(kb.period, s.a0 + np.radians(3.0), list(s.a), list(s.b)) for s in (j[1], j[4])]
-    return kb, gait.JointReference(kb.period, [j[0], knee[0], j[2], j[3], knee[1], j[5]])
 
 
 def test_sampled_moduli_is_the_fast_path_along_the_cycle(model):
