@@ -339,7 +339,8 @@ def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0
     tracked by continuity, with where stability is lost or regained and where a complex pair
     collides into two real multipliers.
 
-    Crossing kinds: a complex pair through the unit circle, "neimark_sacker"; a real multiplier
+    Crossing kinds: a complex pair through the unit circle, "neimark_sacker" (one event per pair);
+    a real multiplier
     through -1, "flip"; through +1, "transcritical" or "pitchfork". x_r is the same cycle at
     every gain set (eq. 2.8), so it cannot vanish at a +1 crossing (no fold): with no left-right
     symmetry the crossing is transcritical; for a symmetric cycle (symmetry_shift) its mode is
@@ -379,6 +380,8 @@ def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0
                 detail = "leaves the unit circle" if abs(b) > 1 else "returns inside"
                 event = {"p": pc, "gains": gc, "kind": None, "detail": detail}
                 if abs(b.imag) > 1e-6 or abs(a.imag) > 1e-6:
+                    if (b if abs(b.imag) > 1e-6 else a).imag < 0:
+                        continue  # a real matrix's pair crosses together: one event, its upper member's
                     event["kind"] = "neimark_sacker"
                 elif b.real < 0:
                     event["kind"] = "flip"

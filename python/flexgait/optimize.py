@@ -548,6 +548,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
              print_level: int = 0, method: str = "gauss-newton", find_orbit: bool = True, stages: int = 1, name: str = "",
              source: str = "", fore_aft_template=None, fore_aft_weight: float = 0.0,
              total_grf_max: float | None = None, total_grf_weight: float = 0.0, touchdown_weight: float = 0.0,
+             liftoff_weight: float = 0.0, foot_grf_max: float | None = None, foot_grf_weight: float = 0.0,
              multiplier_bounds=None,
              stability_weight: float = 1e4, stability_steps: int = STABILITY_STEPS) -> OptimizedGait:
     """The nearest dynamically consistent gait to ``target`` (module docstring, docs/optimize.md).
@@ -571,6 +572,13 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     touchdown_weight: weight of the mean squared height (mm) of a foot's lowest contact point
         where ``grf_template`` loads it (> 0.05 BW): the template's force has no gradient while
         the foot is in the air, so without it a late touchdown stays late.
+    liftoff_weight: weight of the mean squared rise speed (in 0.01 m/s) of a foot's lowest point
+        beyond 1/c (c: contact_damping) where ``grf_template`` loads it: the contact law lets go
+        of a point rising faster than that and its force then has almost no gradient, so without
+        it a foot lifted early stays lifted early (the touchdown term's counterpart at toe-off).
+    foot_grf_max: a cap on each foot's vertical GRF (BW), a hinge with weight ``foot_grf_weight``
+        on the squared excess at the collocation times and midway (the template's humps are a
+        mean-square pull, which a short push-off peak pays little for).
     double_support: target share of the cycle per step with both feet loaded (smooth indicator),
         with weight ``double_support_weight`` on the squared departure.
     clearance: (height m, phase_low, phase_high): left heel and toe at least ``height`` above the
@@ -645,10 +653,15 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     _check_number(fore_aft_weight, "fore_aft_weight", 0.0, strict=False)
     _check_number(total_grf_weight, "total_grf_weight", 0.0, strict=False)
     _check_number(touchdown_weight, "touchdown_weight", 0.0, strict=False)
-    if touchdown_weight > 0 and grf_template is None:
-        raise ValueError("touchdown_weight needs grf_template: the term wants a foot down where the template loads it")
+    _check_number(liftoff_weight, "liftoff_weight", 0.0, strict=False)
+    for v, nm in ((touchdown_weight, "touchdown_weight"), (liftoff_weight, "liftoff_weight")):
+        if v > 0 and grf_template is None:
+            raise ValueError(f"{nm} needs grf_template: the term wants a foot down where the template loads it")
     if total_grf_max is not None:
         _check_number(total_grf_max, "total_grf_max", 0.0)
+    _check_number(foot_grf_weight, "foot_grf_weight", 0.0, strict=False)
+    if foot_grf_max is not None:
+        _check_number(foot_grf_max, "foot_grf_max", 0.0)
     if double_support is not None:
         _check_number(double_support, "double_support", 0.0, strict=False)
         if double_support >= 0.5:
@@ -684,6 +697,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
                   method=method, smoothness=smoothness, between_weight=between_weight, hat_tilt_weight=hat_tilt_weight, max_iter=max_iter, tol=tol, print_level=print_level, name=name,
                   source=source, fore_aft_template=fore_aft_template, fore_aft_weight=fore_aft_weight,
                   total_grf_max=total_grf_max, total_grf_weight=total_grf_weight, touchdown_weight=touchdown_weight,
+                  liftoff_weight=liftoff_weight, foot_grf_max=foot_grf_max, foot_grf_weight=foot_grf_weight,
                   multiplier_bounds=multiplier_bounds,
                   stability_weight=stability_weight, stability_steps=stability_steps)
         start = default_gait() if warm_start is None else warm_start
@@ -710,7 +724,8 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     contact = (grf_weight > 0 and grf_template is not None) or slip_weight > 0 or clearance is not None or (
         double_support is not None and double_support_weight > 0) or (
         fore_aft_weight > 0 and fore_aft_template is not None) or (total_grf_max is not None and total_grf_weight > 0) or (
-        touchdown_weight > 0 and grf_template is not None)
+        foot_grf_max is not None and foot_grf_weight > 0) or (
+        (touchdown_weight > 0 or liftoff_weight > 0) and grf_template is not None)
     # U and the contact quantities at the collocation times and midway between them: eq. (2.8)
     # holds exactly at the first, and its squared residual at the second is a penalty
     # (``between_weight``) — without it the optimiser found motions whose contact forces spike
@@ -743,6 +758,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         Fy_all, Fx_all = F_all[:, 1::2], F_all[:, 0::2]  # (2M, 4)
         pos_y, vel_x = C[1][:, 1::2], C[2][:, 0::2]
         pos_y_all = ca.reshape(ys[off + 8 * Mt: off + 16 * Mt], 8, Mt).T[:, 1::2]  # (2M, 4), m
+        vel_y_all = ca.reshape(ys[off + 16 * Mt: off + 24 * Mt], 8, Mt).T[:, 1::2]  # (2M, 4), m/s
 
     # tracking and smoothness: a quadratic form in the unknowns, 0.5 p'Hp + b'p + c, in NumPy
     # (as SX expressions they were most of the cost of every evaluation)
@@ -792,17 +808,29 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         if weight > 0 and templ_feet is not None:
             for foot, templ in enumerate(templ_feet):
                 r_nl.append(np.sqrt(weight / (2 * Mt)) * (F_c[:, 2 * foot] + F_c[:, 2 * foot + 1] - ca.DM(templ)))
-    if touchdown_weight > 0 and vertical is not None:
-        # the template's force has no gradient while the foot is in the air (the contact law is
-        # zero above the ground), so a late touchdown is pulled down by the height of the foot's
-        # lowest point, in mm, wherever the template loads the foot
+    if (touchdown_weight > 0 or liftoff_weight > 0) and vertical is not None:
+        # The template's force has no gradient while the foot is in the air (the contact law is
+        # zero above the ground), nor while its lowest point rises faster than 1/c (the law,
+        # Fy = k d^3 s(1 - c vy), lets go of it: the toe at toe-off, still mm deep). So wherever
+        # the template loads the foot, that point's height (mm: a late touchdown stays late
+        # without it) and its rise speed beyond 1/c (0.01 m/s: so does an early lift-off).
+        c = model.parameters.contact_damping
         for foot, templ in enumerate(vertical):
             loaded = np.flatnonzero(templ > _LOADED_TEMPLATE)
-            if len(loaded):
-                low = ca.fmin(pos_y_all[loaded, 2 * foot], pos_y_all[loaded, 2 * foot + 1])
-                r_nl.append(np.sqrt(touchdown_weight / Mt) * ca.fmax(0, low) / 1e-3)
+            if not len(loaded):
+                continue
+            hy, ty = pos_y_all[loaded, 2 * foot], pos_y_all[loaded, 2 * foot + 1]
+            if touchdown_weight > 0:
+                r_nl.append(np.sqrt(touchdown_weight / Mt) * ca.fmax(0, ca.fmin(hy, ty)) / 1e-3)
+            if liftoff_weight > 0 and c > 0:
+                rise = ca.if_else(hy < ty, vel_y_all[loaded, 2 * foot], vel_y_all[loaded, 2 * foot + 1])
+                r_nl.append(np.sqrt(liftoff_weight / Mt) * ca.fmax(0, rise - 1.0 / c) / _SLIP_SPEED)
     if total_grf_max is not None and total_grf_weight > 0:
         r_nl.append(np.sqrt(total_grf_weight / Mt) * ca.fmax(0, ca.sum2(Fy_all) - total_grf_max))
+    if foot_grf_max is not None and foot_grf_weight > 0:
+        for foot in range(2):
+            r_nl.append(np.sqrt(foot_grf_weight / (2 * Mt))
+                        * ca.fmax(0, Fy_all[:, 2 * foot] + Fy_all[:, 2 * foot + 1] - foot_grf_max))
     if slip_weight > 0:
         # force-weighted slip speed of each point, a least-squares residual (a loaded point
         # sliding at 0.01 m/s under 1 BW costs slip_weight)

@@ -418,7 +418,7 @@ def locus_marks(locus) -> list[dict]:
         last = merged[-1] if merged else None
         if (last is not None and last["kind"] == e["kind"] == "neimark_sacker" and last["detail"] == e["detail"]
                 and abs(float(last["p"]) - float(e["p"])) <= 1e-6 * (1.0 + abs(float(e["p"])))):
-            continue  # the conjugate of the pair just kept
+            continue  # the conjugate of the pair just kept (result files written before root_locus listed a pair once)
         merged.append(dict(e))
     mm = locus.max_multiplier()
     changes = []  # (interval index, "lost" | "regained")

@@ -303,6 +303,28 @@ def test_stability_term_gradient_is_the_moduli_derivative(model):
     assert not np.any(loose.jacobian(p, basis.n)) and loose.gradients == 0
 
 
+def test_stability_term_on_a_gait_of_another_period(model):
+    # the knee bends played at T = 0.9 s, not the paper's 1.135: the term's moduli along their
+    # series are the Floquet multipliers of that cycle (which differ from the 1.135 s cycle's),
+    # so no step of the term assumes the paper's period
+    kb = gait.knee_bend_reference(model)
+    T = 0.9
+    ref = gait.JointReference(T, [gait.FourierSeries(T, s.a0, list(s.a), list(s.b)) for s in kb.joints])
+    cyc = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
+    basis = optimize._Basis(T, 6, 16)
+    tw, qw, vw = optimize._warm_samples(model, ref, T)
+    p = basis.fit(tw, qw, vw)
+    p[basis.layout[1].start] = 0.0
+    free = np.flatnonzero(np.arange(basis.n) != basis.layout[1].start)
+    st = optimize._Stability(model, basis, [(np.full(3, 1500.0), 10.0, None, 0.9)], 1.0, 200, free)
+    assert st.period == T
+    series = st._moduli(p)[0][0, 0]
+    from flexgait import floquet
+    exact = floquet.floquet(model, cyc, 1500.0).max_multiplier
+    paper_period = floquet.floquet(model, gait.reference_cycle(model, kb, gait.constraint_orbit(model, kb)), 1500.0)
+    assert abs(series - exact) < 1e-6 and abs(series - paper_period.max_multiplier) > 1e-3
+
+
 def test_stability_inside_the_optimisation_moves_the_multiplier(model):
     # the knee bends + 3 deg knee: 0.964 at P = 1500 unconstrained; asked for <= 0.94, a few
     # Gauss-Newton steps bring the series' multiplier down, and the real one (constraint orbit,
@@ -348,9 +370,34 @@ def test_stability_speed_and_grf_terms_name_bad_arguments(model):
     with pytest.raises(ValueError, match="fore_aft_template must return"):
         optimize.optimize(model, kb, order=6, hat_order=8, fore_aft_template=lambda ph: np.nan * ph, fore_aft_weight=1.0)
     for kw, match in ((dict(total_grf_max=0.0), "total_grf_max"), (dict(total_grf_weight=np.nan), "total_grf_weight"),
-                      (dict(touchdown_weight=-2.0), "touchdown_weight"), (dict(fore_aft_weight=np.inf), "fore_aft_weight")):
+                      (dict(touchdown_weight=-2.0), "touchdown_weight"), (dict(fore_aft_weight=np.inf), "fore_aft_weight"),
+                      (dict(liftoff_weight=1.0), "liftoff_weight needs grf_template"),
+                      (dict(liftoff_weight=-1.0), "liftoff_weight"), (dict(foot_grf_max=0.0), "foot_grf_max"),
+                      (dict(foot_grf_max=1.2, foot_grf_weight=np.nan), "foot_grf_weight")):
         with pytest.raises(ValueError, match=match):
             optimize.optimize(model, kb, order=6, hat_order=8, **kw)
+
+
+def test_foot_grf_cap_is_the_mean_squared_excess_of_each_foot(model):
+    # no step taken (max_iter=0): the objective with the cap minus the one without is the mean
+    # over both feet and the 2M times of each foot's vertical GRF above the cap, squared — here
+    # recomputed from the series by the core's contact law, not by the NLP's graph
+    kb = gait.knee_bend_reference(model)
+    kw = dict(warm_start=kb, order=6, hat_order=8, max_iter=0, find_orbit=False)
+    base = optimize.optimize(model, kb, **kw)
+    cap = 0.45
+    capped = optimize.optimize(model, kb, foot_grf_max=cap, foot_grf_weight=2.0, **kw)
+    np.testing.assert_array_equal(capped.coefficients, base.coefficients)
+    basis = optimize._Basis(kb.period, 6, 8)
+    M = 2 * 8 + 1
+    tc = np.arange(M) * (kb.period / M)
+    A, Ad, _ = basis.matrices(np.concatenate([tc, tc + 0.5 * kb.period / M]))
+    p = base.coefficients
+    F = np.array([_core.contact_forces(model, A[i] @ p, Ad[i] @ p)[:, 1] for i in range(len(A))]) / model.body_weight
+    feet = np.stack([F[:, 0] + F[:, 1], F[:, 2] + F[:, 3]], axis=1)  # about 0.5 BW each
+    assert feet.min() > cap
+    expected = 2.0 * np.mean(np.maximum(0.0, feet - cap) ** 2)
+    assert capped.objective - base.objective == pytest.approx(expected, rel=1e-9)
 
 
 def test_typical_fore_aft_grf_brakes_then_propels_with_one_crossing():

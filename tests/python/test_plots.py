@@ -66,6 +66,9 @@ def test_root_locus_legend_is_plain_and_events_are_marked(locus):
         return round(float(e["p"]), 6), e["kind"], e["detail"]
 
     assert sorted({key(e) for e in locus.events}) == sorted(key(m) for m in marks)
+    # root_locus lists a complex pair's crossing once (its upper member), not once per member
+    ns = [key(e) for e in locus.events if e["kind"] == "neimark_sacker"]
+    assert ns and len(ns) == len(set(ns)) == len([m for m in marks if m["kind"] == "neimark_sacker"])
     assert {m["kind"] for m in marks} >= {"neimark_sacker", "transcritical", "collision"}
     assert {m["stability"] for m in marks} == {"lost", "regained", None}
     artists = {a.get_gid(): a for a in fig.axes[0].get_lines() if (a.get_gid() or "").startswith("locus-event-")}

@@ -1,0 +1,67 @@
+"""One more optimisation stage on a gait: the last of optimize.NORMATIVE_STAGES (its recipe,
+bounds and realism terms), started from GAIT (a name or a gait file), with keywords changed,
+then the issue's realism targets and the stability term's moduli of the result. How the
+exploratory runs of docs/optimize.md ("What is not done") were made:
+
+    PYTHONPATH=python python3 bench/optimize_stage.py normative --set liftoff_weight=300 \\
+        --set total_grf_max=1.3 --set grf_weight=1000 -o /tmp/next.json
+    PYTHONPATH=python python3 bench/optimize_stage.py /tmp/next.json --set foot_grf_max=1.2 \\
+        --set foot_grf_weight=3000 --set 'multiplier_bounds=[[1500,10,null,0.86],[700,10,1.02,null]]'
+
+--set KEY=VALUE takes a JSON value (null for None); multiplier_bounds is a list of
+[P, D, low, high].
+"""
+import argparse
+import json
+import time
+
+import flexgait as fg
+from flexgait import gait, measures, optimize
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="bench/optimize_stage.py")
+    ap.add_argument("gait", help="the warm start: a shipped gait's name or a gait file")
+    ap.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
+                    help="change one of the stage's keywords (a JSON value)")
+    ap.add_argument("--normative", default=gait.NORMATIVE_DATA)
+    ap.add_argument("-o", "--output", help="write the result's gait file here")
+    args = ap.parse_args(argv)
+    stage = dict(optimize.NORMATIVE_STAGES[-1])
+    for item in args.set:
+        key, sep, text = item.partition("=")
+        if not sep:
+            ap.error(f"--set wants KEY=VALUE, got {item!r}")
+        try:
+            value = json.loads(text)
+        except json.JSONDecodeError as e:
+            ap.error(f"--set {key}: not a JSON value ({e})")
+        if key == "multiplier_bounds":
+            value = tuple(tuple(b) for b in value)
+        stage[key] = value
+    model = fg.make_model()
+    phase, angles = gait.read_normative_csv(args.normative)
+    target = optimize.target_from_samples(phase, angles, stage.pop("period"), stage.pop("target_order"),
+                                          "normative", args.normative)
+    t0 = time.perf_counter()
+    r = optimize.optimize(model, target, name="normative", source=f"bench/optimize_stage.py {args.gait}",
+                          warm_start=gait.gait_from_argument(model, args.gait), **stage)
+    print(f"one stage from {args.gait}: {time.perf_counter() - t0:.1f} s")
+    for line in r.lines():
+        print("   " + line)
+    if r.orbit is None or not r.orbit.converged:
+        print("   no constraint-model orbit: nothing measured")
+        return 1
+    m = measures.measure_walking(model, r.reference, r.orbit, args.normative)
+    checks = measures.realism_checks(m)
+    for what, value, met in checks:
+        print(f"   {'met ' if met else 'MISS'}  {what}: {value}")
+    print(f"   {sum(met for _, _, met in checks)} of {len(checks)} realism targets met")
+    if args.output:
+        r.reference.save(args.output)
+        print(f"   wrote {args.output}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
