@@ -109,8 +109,8 @@ def report(model, ref, orbit, normative) -> None:
     for line in m.lines():
         print("   " + line)
     print("   the issue's realism targets (flexgait.measures.REALISM_TARGETS):")
-    for target, value, met in measures.realism_checks(m):
-        print(f"     {'met ' if met else 'MISS'}  {target}: {value}")
+    for line in measures.realism_lines(m):
+        print("     " + line)
     cycle = gait.reference_cycle(model, ref, orbit)
     t = np.linspace(0.0, ref.period, 2000, endpoint=False)
     print(f"   eq. (2.8) on x_r: max |U_ff HAT rows| / BW = "

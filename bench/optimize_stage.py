@@ -1,12 +1,11 @@
 """One more optimisation stage on a gait: the last of optimize.NORMATIVE_STAGES (its recipe,
 bounds and realism terms), started from GAIT (a name or a gait file), with keywords changed,
-then the issue's realism targets and the stability term's moduli of the result. How the
-exploratory runs of docs/optimize.md ("What is not done") were made:
+then the result measured (optimize.walking_report: the realism targets, the multipliers at 1500
+and 700). How the exploratory runs of docs/optimize.md ("Two more stages from the shipped gait")
+were made:
 
     PYTHONPATH=python python3 bench/optimize_stage.py normative --set liftoff_weight=300 \\
-        --set total_grf_max=1.3 --set grf_weight=1000 -o /tmp/next.json
-    PYTHONPATH=python python3 bench/optimize_stage.py /tmp/next.json --set foot_grf_max=1.2 \\
-        --set foot_grf_weight=3000 --set 'multiplier_bounds=[[1500,10,null,0.86],[700,10,1.02,null]]'
+        --set total_grf_max=1.3 --set grf_weight=1000 -o /tmp/b1.json
 
 --set KEY=VALUE takes a JSON value (null for None); multiplier_bounds is a list of
 [P, D, low, high].
@@ -16,7 +15,7 @@ import json
 import time
 
 import flexgait as fg
-from flexgait import gait, measures, optimize
+from flexgait import gait, optimize
 
 
 def main(argv=None) -> int:
@@ -52,11 +51,8 @@ def main(argv=None) -> int:
     if r.orbit is None or not r.orbit.converged:
         print("   no constraint-model orbit: nothing measured")
         return 1
-    m = measures.measure_walking(model, r.reference, r.orbit, args.normative)
-    checks = measures.realism_checks(m)
-    for what, value, met in checks:
-        print(f"   {'met ' if met else 'MISS'}  {what}: {value}")
-    print(f"   {sum(met for _, _, met in checks)} of {len(checks)} realism targets met")
+    for line in optimize.walking_report(model, r, args.normative):
+        print("   " + line)
     if args.output:
         r.reference.save(args.output)
         print(f"   wrote {args.output}")

@@ -62,6 +62,13 @@ def main(argv=None) -> int:
                     help="--optimize: weight of the typical fore-aft GRF template (flexgait.optimize.typical_fore_aft_grf)")
     ap.add_argument("--touchdown-weight", type=float, default=optimize_defaults.get("touchdown_weight", 0.0),
                     help="--optimize: weight of a foot's height (mm) where the vertical GRF template loads it")
+    ap.add_argument("--liftoff-weight", type=float, default=optimize_defaults.get("liftoff_weight", 0.0),
+                    help="--optimize: weight of a foot's rise speed (0.01 m/s) beyond the contact law's 1/c where the "
+                         "vertical GRF template loads it")
+    ap.add_argument("--foot-grf-max", type=float, default=optimize_defaults.get("foot_grf_max"),
+                    help="--optimize: cap on each foot's vertical GRF (BW), with --foot-grf-weight")
+    ap.add_argument("--foot-grf-weight", type=float, default=optimize_defaults.get("foot_grf_weight", 0.0),
+                    help="--optimize: weight of the squared excess over --foot-grf-max")
     ap.add_argument("--total-grf-max", type=float, default=optimize_defaults.get("total_grf_max"),
                     help="--optimize: cap on the total vertical GRF of both feet (BW), with --total-grf-weight")
     ap.add_argument("--total-grf-weight", type=float, default=optimize_defaults.get("total_grf_weight", 0.0),
@@ -124,7 +131,8 @@ def _optimize(args, phase, angles, period) -> int:
     for value, option in ((args.hat_tilt_weight, "--hat-tilt-weight"), (args.grf_weight, "--grf-weight"),
                           (args.effort, "--effort"), (args.slip_weight, "--slip-weight"),
                           (args.fore_aft_weight, "--fore-aft-weight"), (args.touchdown_weight, "--touchdown-weight"),
-                          (args.total_grf_weight, "--total-grf-weight")):
+                          (args.total_grf_weight, "--total-grf-weight"), (args.liftoff_weight, "--liftoff-weight"),
+                          (args.foot_grf_weight, "--foot-grf-weight")):
         if not (np.isfinite(value) and value >= 0):
             raise ValueError(f"{option} must be finite and >= 0, got {value}")
     if args.weights is not None and not all(np.isfinite(v) and v >= 0 for v in args.weights):
@@ -144,6 +152,8 @@ def _optimize(args, phase, angles, period) -> int:
                                fore_aft_template=optimize.typical_fore_aft_grf if args.fore_aft_weight > 0 else None,
                                fore_aft_weight=args.fore_aft_weight, touchdown_weight=args.touchdown_weight,
                                total_grf_max=args.total_grf_max, total_grf_weight=args.total_grf_weight,
+                               liftoff_weight=args.liftoff_weight, foot_grf_max=args.foot_grf_max,
+                               foot_grf_weight=args.foot_grf_weight,
                                double_support=None if args.double_support is None else args.double_support[0],
                                double_support_weight=0.0 if args.double_support is None else args.double_support[1],
                                multiplier_bounds=None if args.stability is None else
@@ -167,6 +177,9 @@ def _optimize(args, phase, angles, period) -> int:
     result.reference.save(args.output)
     print("departure of the consistent gait from the data:")
     for line in optimize.departure_lines(optimize.departure_table(result.reference, phase, angles)):
+        print("  " + line)
+    print("the consistent gait measured (the issue's realism targets; RMS from the shipped normative curves):")
+    for line in optimize.walking_report(model, result, gait.NORMATIVE_DATA):
         print("  " + line)
     print(f"wrote {args.output}")
     return 0

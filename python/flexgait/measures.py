@@ -13,7 +13,7 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["WalkingMeasures", "measure_walking", "REALISM_TARGETS", "realism_checks"]
+__all__ = ["WalkingMeasures", "measure_walking", "REALISM_TARGETS", "realism_checks", "realism_lines"]
 
 _DEG = np.pi / 180.0
 # of body weight: a contact point carrying less is unloaded (the compliant contact never gives
@@ -203,3 +203,10 @@ def realism_checks(m: WalkingMeasures) -> list[tuple[str, str, bool]]:
             (f"swing clearance {bounds('swing_clearance_m', 1e3, ' mm')}", f"{1e3 * m.min_swing_clearance:.1f} mm",
              inside(m.min_swing_clearance, "swing_clearance_m"))]
     return out
+
+
+def realism_lines(m: WalkingMeasures) -> list[str]:
+    """realism_checks as printed lines ("met " or "MISS", target: value), and the count met."""
+    checks = realism_checks(m)
+    return ([f"{'met ' if met else 'MISS'}  {target}: {value}" for target, value, met in checks]
+            + [f"{sum(met for _, _, met in checks)} of {len(checks)} realism targets met"])

@@ -41,7 +41,7 @@ from ._core import PAPER_D, PAPER_PERIOD
 from .gait import JOINTS, FourierSeries, JointReference, constraint_orbit, default_gait, reference_cycle
 
 __all__ = ["OptimizedGait", "optimize", "target_from_samples", "departure_table", "gait_phase_name", "departure_lines", "typical_grf", "typical_fore_aft_grf", "normative_gait",
-           "NORMATIVE_RECIPE", "NORMATIVE_STAGES", "STABLE_P", "UNSTABLE_P", "STABLE_AT_1500", "STABILITY_STEPS",
+           "walking_report", "NORMATIVE_RECIPE", "NORMATIVE_STAGES", "STABLE_P", "UNSTABLE_P", "STABLE_AT_1500", "STABILITY_STEPS",
            "CASADI_MISSING"]
 
 _DEG = np.pi / 180.0
@@ -1254,6 +1254,20 @@ def _recipe_text(v) -> str:
     return getattr(v, "__name__", None) or repr(v)
 
 
+def walking_report(model, result: OptimizedGait, normative) -> list[str]:
+    """An optimised gait with a converged orbit measured: measure_walking's lines, the realism
+    targets met and missed, and the full model's largest multiplier at P = STABLE_P and
+    UNSTABLE_P (D = 10) on its own x_r."""
+    from . import floquet
+    from .measures import measure_walking, realism_lines
+
+    m = measure_walking(model, result.reference, result.orbit, normative)
+    cycle = reference_cycle(model, result.reference, result.orbit)
+    return m.lines() + realism_lines(m) + [
+        f"full model, P = {P:g}, D = {PAPER_D:g}: max |multiplier| (x translation excluded) "
+        f"{floquet.floquet(model, cycle, P).max_multiplier:.3f}" for P in (STABLE_P, UNSTABLE_P)]
+
+
 def main(argv=None) -> int:
     """python -m flexgait.optimize NORMATIVE.csv -o GAIT.json: the shipped normative gait's recipe
     (NORMATIVE_STAGES), each stage's report, the departure table, the measures against the
@@ -1261,8 +1275,7 @@ def main(argv=None) -> int:
     import argparse
     import sys
 
-    from . import floquet, make_model
-    from .measures import measure_walking, realism_checks
+    from . import make_model
 
     ap = argparse.ArgumentParser(prog="python -m flexgait.optimize",
                                  description="Optimise the gait nearest to the normative curves (NORMATIVE_STAGES).")
@@ -1287,15 +1300,8 @@ def main(argv=None) -> int:
     if result.orbit is None or not result.orbit.converged:
         print("error: no constraint-model orbit", file=sys.stderr)
         return 1
-    m = measure_walking(model, result.reference, result.orbit, args.normative)
-    for line in m.lines():
+    for line in walking_report(model, result, args.normative):
         print(line)
-    for target, value, met in realism_checks(m):
-        print(f"{'met ' if met else 'MISS'}  {target}: {value}")
-    cycle = reference_cycle(model, result.reference, result.orbit)
-    for P in (STABLE_P, UNSTABLE_P):
-        print(f"full model, P = {P:g}, D = {PAPER_D:g}: max |multiplier| (x translation excluded) "
-              f"{floquet.floquet(model, cycle, P).max_multiplier:.3f}")
     if args.output:
         result.reference.save(args.output)
         print(f"wrote {args.output}")

@@ -168,6 +168,8 @@ def test_fit_gait_optimize_writes_a_consistent_gait_and_the_departure_table(tmp_
                           "--period", str(kb.period), "-o", str(out)]) == 0
     text = capsys.readouterr().out
     assert "departure of the consistent gait from the data" in text and "knee_right" in text
+    # the measures follow (knee bends do not walk: speed 0, so that target is missed)
+    assert "MISS  speed" in text and "realism targets met" in text and "P = 1500" in text
     ref = gait.load_gait(out)
     orbit = gait.constraint_orbit(model, ref)
     assert orbit.converged and orbit.newton_iterations == 0
@@ -197,6 +199,9 @@ def test_shipped_normative_gait_walks_meets_its_targets_and_has_the_papers_stabi
     assert len(checks) == len(measures.REALISM_TARGETS)  # one check per target
     for target, value, met in checks:
         assert met != target.startswith(_NORMATIVE_MISSES), (target, value)
+    lines = measures.realism_lines(m)
+    assert lines[-1] == f"{len(checks) - len(_NORMATIVE_MISSES)} of {len(checks)} realism targets met"
+    assert [line.startswith("MISS") for line in lines[:-1]] == [not met for _, _, met in checks]
     assert floquet.floquet(model, cycle, 1500.0).max_multiplier <= 0.9
     assert floquet.floquet(model, cycle, 700.0).max_multiplier > 1.0
 
