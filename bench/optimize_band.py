@@ -1,8 +1,10 @@
-"""The normative gait's stability band on the diagonal P = (P, P, P), D = 10, by the gain-affine
-fast path (floquet.root_locus), and the cost of one stability evaluation of a candidate gait.
+"""A gait's stability band on the diagonal P = (P, P, P), D = 10, by the gain-affine fast path
+(floquet.root_locus; its crossings of the unit circle on a finer path), and the cost of one
+stability evaluation of a candidate gait.
 
-    PYTHONPATH=python python3 bench/optimize_band.py
+    PYTHONPATH=python python3 bench/optimize_band.py [GAIT]     # default: the shipped normative gait
 """
+import sys
 import time
 
 import numpy as np
@@ -10,7 +12,7 @@ import numpy as np
 import flexgait as fg
 from flexgait import gait, floquet
 m = fg.make_model()
-ref = gait.gait_from_argument(m, "normative")
+ref = gait.gait_from_argument(m, sys.argv[1] if len(sys.argv) > 1 else "normative")
 orb = gait.constraint_orbit(m, ref); cyc = gait.reference_cycle(m, ref, orb)
 t0 = time.time()
 rl = floquet.root_locus(m, cyc, p=np.linspace(-1500.0, 1400.0, 59))
@@ -32,3 +34,5 @@ t3 = time.perf_counter()
 print(f"one evaluation at P = 1500: orbit {t1 - t0:.2f} s, reference_cycle {t2 - t1:.2f} s, grid + fast path "
       f"{t3 - t2:.2f} s; max |multiplier| (x excluded) "
       f"{np.delete(np.abs(np.asarray(one.multipliers)), one.unit_column, axis=1).max():.3f}")
+for e in floquet.root_locus(m, cyc, p=np.linspace(-1500.0, 1450.0, 591)).events:
+    print(f"P = {e['gains'][0]:.0f}: {e['kind']} ({e['detail']})")

@@ -1,11 +1,13 @@
 """One more optimisation stage on a gait: the last of optimize.NORMATIVE_STAGES (its recipe,
-bounds and realism terms), started from GAIT (a name or a gait file), with keywords changed,
-then the result measured (optimize.walking_report: the realism targets, the multipliers at 1500
-and 700). How the exploratory runs of docs/optimize.md ("Two more stages from the shipped gait")
-were made:
+bounds and realism terms), started from GAIT (a name or a gait file: its constraint-model orbit
+refitted), with keywords changed, then the result measured (optimize.walking_report: the realism
+targets, the multipliers at 1500 and 700). The extra stage of docs/optimize.md ("All twelve
+targets, and a basin too small"), from bench/optimize_realism.py's gait:
 
-    PYTHONPATH=python python3 bench/optimize_stage.py normative --set liftoff_weight=300 \\
-        --set total_grf_max=1.3 --set grf_weight=1000 -o /tmp/b1.json
+    PYTHONPATH=python python3 bench/optimize_stage.py /tmp/realism.json --set liftoff_weight=1000 \\
+        --set liftoff_share=0.7 --set total_grf_max=1.3 --set foot_grf_max=1.2 \\
+        --set foot_grf_weight=10000 --set grf_weight=1000 \\
+        --set 'multiplier_bounds=[[1500,10,null,0.8],[1600,10,null,0.95],[700,10,1.02,null]]'
 
 --set KEY=VALUE takes a JSON value (null for None); multiplier_bounds is a list of
 [P, D, low, high].
@@ -27,6 +29,7 @@ def main(argv=None) -> int:
     ap.add_argument("-o", "--output", help="write the result's gait file here")
     args = ap.parse_args(argv)
     stage = dict(optimize.NORMATIVE_STAGES[-1])
+    stage.pop("from_orbit", None)  # the warm start is a gait: its orbit refitted, as from_orbit does
     for item in args.set:
         key, sep, text = item.partition("=")
         if not sep:
@@ -48,15 +51,7 @@ def main(argv=None) -> int:
     print(f"one stage from {args.gait}: {time.perf_counter() - t0:.1f} s")
     for line in r.lines():
         print("   " + line)
-    if r.orbit is None or not r.orbit.converged:
-        print("   no constraint-model orbit: nothing measured")
-        return 1
-    for line in optimize.walking_report(model, r, args.normative):
-        print("   " + line)
-    if args.output:
-        r.reference.save(args.output)
-        print(f"   wrote {args.output}")
-    return 0
+    return optimize.report_and_save(model, r, args.normative, args.output, indent="   ")
 
 
 if __name__ == "__main__":

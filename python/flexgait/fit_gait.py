@@ -65,6 +65,8 @@ def main(argv=None) -> int:
     ap.add_argument("--liftoff-weight", type=float, default=optimize_defaults.get("liftoff_weight", 0.0),
                     help="--optimize: weight of a foot's rise speed (0.01 m/s) beyond the contact law's 1/c where the "
                          "vertical GRF template loads it")
+    ap.add_argument("--liftoff-share", type=float, default=optimize_defaults.get("liftoff_share", 1.0),
+                    help="--optimize: the lift-off term's speed limit as a share of the contact law's 1/c, in (0, 1]")
     ap.add_argument("--foot-grf-max", type=float, default=optimize_defaults.get("foot_grf_max"),
                     help="--optimize: cap on each foot's vertical GRF (BW), with --foot-grf-weight")
     ap.add_argument("--foot-grf-weight", type=float, default=optimize_defaults.get("foot_grf_weight", 0.0),
@@ -152,7 +154,8 @@ def _optimize(args, phase, angles, period) -> int:
                                fore_aft_template=optimize.typical_fore_aft_grf if args.fore_aft_weight > 0 else None,
                                fore_aft_weight=args.fore_aft_weight, touchdown_weight=args.touchdown_weight,
                                total_grf_max=args.total_grf_max, total_grf_weight=args.total_grf_weight,
-                               liftoff_weight=args.liftoff_weight, foot_grf_max=args.foot_grf_max,
+                               liftoff_weight=args.liftoff_weight, liftoff_share=args.liftoff_share,
+                               foot_grf_max=args.foot_grf_max,
                                foot_grf_weight=args.foot_grf_weight,
                                double_support=None if args.double_support is None else args.double_support[0],
                                double_support_weight=0.0 if args.double_support is None else args.double_support[1],

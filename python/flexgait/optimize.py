@@ -41,7 +41,7 @@ from ._core import PAPER_D, PAPER_PERIOD
 from .gait import JOINTS, FourierSeries, JointReference, constraint_orbit, default_gait, reference_cycle
 
 __all__ = ["OptimizedGait", "optimize", "target_from_samples", "departure_table", "gait_phase_name", "departure_lines", "typical_grf", "typical_fore_aft_grf", "normative_gait",
-           "walking_report", "NORMATIVE_RECIPE", "NORMATIVE_STAGES", "STABLE_P", "UNSTABLE_P", "STABLE_AT_1500", "STABILITY_STEPS",
+           "walking_report", "report_and_save", "NORMATIVE_RECIPE", "NORMATIVE_STAGES", "STABLE_P", "UNSTABLE_P", "STABLE_AT_1500", "STABILITY_STEPS",
            "CASADI_MISSING"]
 
 _DEG = np.pi / 180.0
@@ -548,7 +548,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
              print_level: int = 0, method: str = "gauss-newton", find_orbit: bool = True, stages: int = 1, name: str = "",
              source: str = "", fore_aft_template=None, fore_aft_weight: float = 0.0,
              total_grf_max: float | None = None, total_grf_weight: float = 0.0, touchdown_weight: float = 0.0,
-             liftoff_weight: float = 0.0, foot_grf_max: float | None = None, foot_grf_weight: float = 0.0,
+             liftoff_weight: float = 0.0, liftoff_share: float = 1.0, foot_grf_max: float | None = None, foot_grf_weight: float = 0.0,
              multiplier_bounds=None,
              stability_weight: float = 1e4, stability_steps: int = STABILITY_STEPS) -> OptimizedGait:
     """The nearest dynamically consistent gait to ``target`` (module docstring, docs/optimize.md).
@@ -573,9 +573,11 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         where ``grf_template`` loads it (> 0.05 BW): the template's force has no gradient while
         the foot is in the air, so without it a late touchdown stays late.
     liftoff_weight: weight of the mean squared rise speed (in 0.01 m/s) of a foot's lowest point
-        beyond 1/c (c: contact_damping) where ``grf_template`` loads it: the contact law lets go
-        of a point rising faster than that and its force then has almost no gradient, so without
-        it a foot lifted early stays lifted early (the touchdown term's counterpart at toe-off).
+        beyond ``liftoff_share``/c (c: contact_damping) where ``grf_template`` loads it: the
+        contact law lets go of a point rising faster than 1/c and its force then has almost no
+        gradient, so without it a foot lifted early stays lifted early (the touchdown term's
+        counterpart at toe-off). At ``liftoff_share`` s < 1 a point rising at the limit keeps
+        the share 1 - s of its static force.
     foot_grf_max: a cap on each foot's vertical GRF (BW), a hinge with weight ``foot_grf_weight``
         on the squared excess at the collocation times and midway (the template's humps are a
         mean-square pull, which a short push-off peak pays little for).
@@ -654,6 +656,9 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     _check_number(total_grf_weight, "total_grf_weight", 0.0, strict=False)
     _check_number(touchdown_weight, "touchdown_weight", 0.0, strict=False)
     _check_number(liftoff_weight, "liftoff_weight", 0.0, strict=False)
+    _check_number(liftoff_share, "liftoff_share", 0.0)
+    if liftoff_share > 1.0:
+        raise ValueError(f"liftoff_share is a share of 1/c, in (0, 1], got {liftoff_share!r}")
     for v, nm in ((touchdown_weight, "touchdown_weight"), (liftoff_weight, "liftoff_weight")):
         if v > 0 and grf_template is None:
             raise ValueError(f"{nm} needs grf_template: the term wants a foot down where the template loads it")
@@ -697,7 +702,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
                   method=method, smoothness=smoothness, between_weight=between_weight, hat_tilt_weight=hat_tilt_weight, max_iter=max_iter, tol=tol, print_level=print_level, name=name,
                   source=source, fore_aft_template=fore_aft_template, fore_aft_weight=fore_aft_weight,
                   total_grf_max=total_grf_max, total_grf_weight=total_grf_weight, touchdown_weight=touchdown_weight,
-                  liftoff_weight=liftoff_weight, foot_grf_max=foot_grf_max, foot_grf_weight=foot_grf_weight,
+                  liftoff_weight=liftoff_weight, liftoff_share=liftoff_share, foot_grf_max=foot_grf_max, foot_grf_weight=foot_grf_weight,
                   multiplier_bounds=multiplier_bounds,
                   stability_weight=stability_weight, stability_steps=stability_steps)
         start = default_gait() if warm_start is None else warm_start
@@ -824,7 +829,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
                 r_nl.append(np.sqrt(touchdown_weight / Mt) * ca.fmax(0, ca.fmin(hy, ty)) / 1e-3)
             if liftoff_weight > 0 and c > 0:
                 rise = ca.if_else(hy < ty, vel_y_all[loaded, 2 * foot], vel_y_all[loaded, 2 * foot + 1])
-                r_nl.append(np.sqrt(liftoff_weight / Mt) * ca.fmax(0, rise - 1.0 / c) / _SLIP_SPEED)
+                r_nl.append(np.sqrt(liftoff_weight / Mt) * ca.fmax(0, rise - liftoff_share / c) / _SLIP_SPEED)
     if total_grf_max is not None and total_grf_weight > 0:
         r_nl.append(np.sqrt(total_grf_weight / Mt) * ca.fmax(0, ca.sum2(Fy_all) - total_grf_max))
     if foot_grf_max is not None and foot_grf_weight > 0:
@@ -1216,7 +1221,9 @@ def normative_gait(model, path, stages=NORMATIVE_STAGES, **changes):
     """Optimise the gait nearest to the normative curves of ``path`` (the layout of
     flexgait.gait.NORMATIVE_DATA, gait.read_normative_csv) from the default gait (or
     ``warm_start``), in ``stages`` (each a recipe of optimize's keywords plus ``period`` and
-    ``target_order``; each started from the one before; default NORMATIVE_STAGES, the shipped
+    ``target_order``, and ``from_orbit``: True to start from the stage before's gait — its
+    constraint-model orbit refitted — rather than its series; each started from the one before;
+    default NORMATIVE_STAGES, the shipped
     gait's; ``(NORMATIVE_RECIPE,)`` is its first stage alone). ``changes`` override or add
     optimize's keywords in every stage. Returns (OptimizedGait of the last stage — iterations
     and solve time summed, ``log`` each stage's report —, phase, angles) — the samples for
@@ -1236,8 +1243,10 @@ def normative_gait(model, path, stages=NORMATIVE_STAGES, **changes):
         recipe = dict(stage, **changes)
         target = target_from_samples(phase, angles, recipe.pop("period"), recipe.pop("target_order"), "normative",
                                      str(path))
-        done.append(optimize(model, target, name="normative", source=source,
-                             warm_start=done[-1] if done else warm, **recipe))
+        # the stage before: its series, or its gait (constraint-model orbit and x_r) refitted
+        from_orbit = recipe.pop("from_orbit", False)
+        start = (done[-1].reference if from_orbit else done[-1]) if done else warm
+        done.append(optimize(model, target, name="normative", source=source, warm_start=start, **recipe))
     return _combine_stages(done, len(stages)), phase, angles
 
 
@@ -1256,16 +1265,38 @@ def _recipe_text(v) -> str:
 
 def walking_report(model, result: OptimizedGait, normative) -> list[str]:
     """An optimised gait with a converged orbit measured: measure_walking's lines, the realism
-    targets met and missed, and the full model's largest multiplier at P = STABLE_P and
-    UNSTABLE_P (D = 10) on its own x_r."""
+    targets met and missed, the full model's largest multiplier at P = STABLE_P and UNSTABLE_P
+    (D = 10) on its own x_r, and whether it returns to x_r from the paper's start at STABLE_P
+    (gait.check_reference, 10 cycles: a multiplier within 0.9 does not guarantee it,
+    docs/optimize.md)."""
     from . import floquet
+    from .gait import check_reference
     from .measures import measure_walking, realism_lines
 
     m = measure_walking(model, result.reference, result.orbit, normative)
     cycle = reference_cycle(model, result.reference, result.orbit)
+    back = check_reference(model, cycle, result.orbit, gains=(STABLE_P,), methods=("cvode",))
     return m.lines() + realism_lines(m) + [
         f"full model, P = {P:g}, D = {PAPER_D:g}: max |multiplier| (x translation excluded) "
-        f"{floquet.floquet(model, cycle, P).max_multiplier:.3f}" for P in (STABLE_P, UNSTABLE_P)]
+        f"{floquet.floquet(model, cycle, P).max_multiplier:.3f}" for P in (STABLE_P, UNSTABLE_P)] + [
+        f"from the paper's start (theta + 0.001 rad), P = {STABLE_P:g}: {back.perturbed[(STABLE_P, 'cvode')]}"]
+
+
+def report_and_save(model, result: OptimizedGait, normative, output=None, indent: str = "") -> int:
+    """Prints walking_report (each line after ``indent``) and writes the gait file to ``output``
+    if given: 0; without a converged constraint-model orbit an error on stderr, nothing
+    written: 1. What python -m flexgait.optimize and the optimisation benches end with."""
+    import sys
+
+    if result.orbit is None or not result.orbit.converged:
+        print("error: no constraint-model orbit: nothing measured or written", file=sys.stderr)
+        return 1
+    for line in walking_report(model, result, normative):
+        print(indent + line)
+    if output:
+        result.reference.save(output)
+        print(f"{indent}wrote {output}")
+    return 0
 
 
 def main(argv=None) -> int:
@@ -1297,15 +1328,7 @@ def main(argv=None) -> int:
     print(f"{time.perf_counter() - t0:.1f} s in all")
     for line in result.log + departure_lines(departure_table(result.reference, phase, angles)):
         print(line)
-    if result.orbit is None or not result.orbit.converged:
-        print("error: no constraint-model orbit", file=sys.stderr)
-        return 1
-    for line in walking_report(model, result, args.normative):
-        print(line)
-    if args.output:
-        result.reference.save(args.output)
-        print(f"wrote {args.output}")
-    return 0
+    return report_and_save(model, result, args.normative, args.output)
 
 
 if __name__ == "__main__":

@@ -170,6 +170,7 @@ def test_fit_gait_optimize_writes_a_consistent_gait_and_the_departure_table(tmp_
     assert "departure of the consistent gait from the data" in text and "knee_right" in text
     # the measures follow (knee bends do not walk: speed 0, so that target is missed)
     assert "MISS  speed" in text and "realism targets met" in text and "P = 1500" in text
+    assert "from the paper's start (theta + 0.001 rad), P = 1500: " in text  # the knee bends fall: not walking
     ref = gait.load_gait(out)
     orbit = gait.constraint_orbit(model, ref)
     assert orbit.converged and orbit.newton_iterations == 0
@@ -204,6 +205,17 @@ def test_shipped_normative_gait_walks_meets_its_targets_and_has_the_papers_stabi
     assert [line.startswith("MISS") for line in lines[:-1]] == [not met for _, _, met in checks]
     assert floquet.floquet(model, cycle, 1500.0).max_multiplier <= 0.9
     assert floquet.floquet(model, cycle, 700.0).max_multiplier > 1.0
+    # and it returns from the paper's start (theta + 0.001 rad) at P = 1500: a multiplier within
+    # 0.9 is not enough — a 12-of-12 candidate at 0.89 did not (docs/optimize.md)
+    x1 = cycle.state(np.array(0.0)).copy()
+    x1[0] += 0.001
+    cycles = 10
+    t = np.linspace(0.0, cycles * ref.period, cycles * 100 + 1)
+    r = fg.simulate(model, x1, (0.0, cycles * ref.period), gait.TrackingLaw(model, cycle, 1500.0, 10.0), "cvode",
+                    rtol=1e-10, atol=1e-12, t_eval=t)
+    d = np.abs(r.x - cycle.state(r.t))
+    d[:, 1] = 0.0  # x settles anywhere
+    assert r.status == "success" and d[-100:].max() < 1e-2 * d[:100].max()
 
 
 def test_fit_gait_optimize_defaults_are_the_normative_recipe():
@@ -377,7 +389,8 @@ def test_stability_speed_and_grf_terms_name_bad_arguments(model):
     for kw, match in ((dict(total_grf_max=0.0), "total_grf_max"), (dict(total_grf_weight=np.nan), "total_grf_weight"),
                       (dict(touchdown_weight=-2.0), "touchdown_weight"), (dict(fore_aft_weight=np.inf), "fore_aft_weight"),
                       (dict(liftoff_weight=1.0), "liftoff_weight needs grf_template"),
-                      (dict(liftoff_weight=-1.0), "liftoff_weight"), (dict(foot_grf_max=0.0), "foot_grf_max"),
+                      (dict(liftoff_weight=-1.0), "liftoff_weight"), (dict(liftoff_share=0.0), "liftoff_share"),
+                      (dict(liftoff_share=1.5), r"liftoff_share is a share of 1/c, in \(0, 1\]"), (dict(foot_grf_max=0.0), "foot_grf_max"),
                       (dict(foot_grf_max=1.2, foot_grf_weight=np.nan), "foot_grf_weight")):
         with pytest.raises(ValueError, match=match):
             optimize.optimize(model, kb, order=6, hat_order=8, **kw)
@@ -412,6 +425,41 @@ def test_typical_fore_aft_grf_brakes_then_propels_with_one_crossing():
     s = np.sign(f[np.abs(f) > 1e-12])
     assert np.count_nonzero(np.diff(s)) == 1
     assert optimize.typical_fore_aft_grf(1.1) == pytest.approx(optimize.typical_fore_aft_grf(0.1), abs=1e-12)  # periodic
+
+
+def test_normative_gait_stages_start_from_the_series_or_from_the_orbit(model, monkeypatch):
+    # the plumbing of the stages: each gets the one before as its warm start — the OptimizedGait
+    # (its series) or, with from_orbit, its gait (JointReference, refitted from its orbit) — and
+    # from_orbit is not one of optimize's keywords
+    seen = []
+
+    class Done:
+        def __init__(self, k):
+            self.reference, self.iterations, self.solve_time, self.log = f"gait {k}", 1, 0.5, []
+
+        def lines(self):
+            return [f"stage result {len(seen)}"]
+
+    def fake(model, target, warm_start=None, **kw):
+        assert "from_orbit" not in kw and "period" not in kw
+        seen.append(warm_start)
+        return Done(len(seen))
+
+    monkeypatch.setattr(optimize, "optimize", fake)
+    base = dict(period=fg.PAPER_PERIOD, target_order=6)
+    r, _, _ = optimize.normative_gait(model, NORMATIVE, stages=[base, base, dict(base, from_orbit=True)],
+                                      warm_start="start")
+    assert seen[0] == "start" and isinstance(seen[1], Done) and seen[2] == "gait 2"
+    assert r.iterations == 3 and r.solve_time == 1.5 and len(r.log) == 3
+
+
+def test_report_and_save_writes_nothing_without_an_orbit(model, tmp_path, capsys):
+    class NoOrbit:
+        orbit = None
+
+    out = tmp_path / "g.json"
+    assert optimize.report_and_save(model, NoOrbit(), NORMATIVE, str(out)) == 1
+    assert "no constraint-model orbit" in capsys.readouterr().err and not out.exists()
 
 
 def test_normative_gait_command_and_stages_name_bad_arguments(model, capsys):

@@ -1,0 +1,74 @@
+"""A recipe that meets all twelve realism targets of issue 15 and the linear criterion at
+P = 1500 (every multiplier within 0.9) — and why it is not the shipped gait: from the paper's
+start (theta + 0.001 rad) at P = 1500 its full model does not return to x_r (docs/optimize.md,
+"All twelve targets, and a basin too small").
+
+    PYTHONPATH=python python3 bench/optimize_realism.py [-o GAIT.json] [--cycles 30]
+
+Five stages from the default gait (optimize.normative_gait): the shipped recipe's first stage,
+then its realism terms with the lift-off term, caps on the total (1.3 BW) and per-foot (1.2 BW)
+vertical GRF and the vertical template at weight 1000; stability (<= 0.86 at 1500, >= 1.02 at
+700); the lift-off limit at 0.7/c with the per-foot cap at weight 10000, from the stage
+before's orbit; the bound at 1500 tightened to 0.82. About 5 minutes on the 2-core machine.
+"""
+import argparse
+import time
+
+import numpy as np
+
+import flexgait as fg
+from flexgait import gait, optimize
+
+_TERMS = dict(optimize._REALISM_TERMS, liftoff_weight=1000.0, total_grf_max=1.3, foot_grf_max=1.2,
+              foot_grf_weight=3000.0, grf_weight=1000.0)
+_INSTABILITY = (optimize.UNSTABLE_P, optimize.PAPER_D, 1.02, None)
+_SLOW_LIFT = dict(_TERMS, liftoff_share=0.7, foot_grf_weight=10000.0)
+_BASE = optimize.NORMATIVE_RECIPE
+REALISM_STAGES = (
+    _BASE,
+    dict(_BASE, max_iter=60, **_TERMS),
+    dict(_BASE, max_iter=80, stability_weight=1000.0, **_TERMS,
+         multiplier_bounds=((optimize.STABLE_P, optimize.PAPER_D, None, 0.86), _INSTABILITY)),
+    dict(_BASE, max_iter=60, stability_weight=1000.0, from_orbit=True, **_SLOW_LIFT,
+         multiplier_bounds=((optimize.STABLE_P, optimize.PAPER_D, None, 0.86), _INSTABILITY)),
+    dict(_BASE, max_iter=60, stability_weight=1000.0, from_orbit=True, **_SLOW_LIFT,
+         multiplier_bounds=((optimize.STABLE_P, optimize.PAPER_D, None, 0.82), _INSTABILITY)),
+)
+
+
+def from_papers_start(model, reference, P: float, cycles: int) -> np.ndarray:
+    """max |x - x_r| (x excluded) per cycle from theta + 0.001 rad under PD at P, D = 10."""
+    cycle = gait.reference_cycle(model, reference, gait.constraint_orbit(model, reference))
+    x1 = cycle.state(np.array(0.0)).copy()
+    x1[0] += 0.001
+    t = np.linspace(0.0, cycles * reference.period, cycles * 100 + 1)
+    r = fg.simulate(model, x1, (0.0, cycles * reference.period), gait.TrackingLaw(model, cycle, P, optimize.PAPER_D),
+                    "cvode", rtol=1e-10, atol=1e-12, t_eval=t)
+    d = np.abs(r.x - cycle.state(r.t))
+    d[:, 1] = 0.0
+    n = len(r.t) // 100
+    return np.array([d[k * 100:(k + 1) * 100 + 1].max() for k in range(n)])
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(prog="bench/optimize_realism.py")
+    ap.add_argument("-o", "--output", help="write the gait file here")
+    ap.add_argument("--cycles", type=int, default=30, help="cycles from the paper's start")
+    args = ap.parse_args(argv)
+    model = fg.make_model()
+    t0 = time.perf_counter()
+    r, _, _ = optimize.normative_gait(model, gait.NORMATIVE_DATA, REALISM_STAGES)
+    print(f"{len(REALISM_STAGES)} stages: {time.perf_counter() - t0:.1f} s")
+    for line in r.log:
+        print("   " + line)
+    if optimize.report_and_save(model, r, gait.NORMATIVE_DATA, args.output, indent="   "):
+        return 1
+    for name, ref in (("this recipe's gait", r.reference), ("the shipped normative gait", gait.load_gait(gait.NORMATIVE_GAIT))):
+        d = from_papers_start(model, ref, optimize.STABLE_P, args.cycles)
+        print(f"   {name}, P = {optimize.STABLE_P:g} from the paper's start: max |x - x_r| per cycle (x excluded) "
+              + " ".join(f"{v:.2g}" for v in d))
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
