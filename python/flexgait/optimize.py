@@ -818,7 +818,8 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         # zero above the ground), nor while its lowest point rises faster than 1/c (the law,
         # Fy = k d^3 s(1 - c vy), lets go of it: the toe at toe-off, still mm deep). So wherever
         # the template loads the foot, that point's height (mm: a late touchdown stays late
-        # without it) and its rise speed beyond 1/c (0.01 m/s: so does an early lift-off).
+        # without it) and its rise speed beyond liftoff_share / c (0.01 m/s: so does an early
+        # lift-off).
         c = model.parameters.contact_damping
         for foot, templ in enumerate(vertical):
             loaded = np.flatnonzero(templ > _LOADED_TEMPLATE)
