@@ -3,7 +3,7 @@ P = 1500 (every multiplier within 0.9) — and why it is not the shipped gait: f
 start (theta + 0.001 rad) at P = 1500 its full model does not return to x_r (docs/optimize.md,
 "All twelve targets, and a basin too small").
 
-    PYTHONPATH=python python3 bench/optimize_realism.py [-o GAIT.json] [--cycles 30]
+    PYTHONPATH=python python3 bench/optimize_realism.py [-o GAIT.json] [--cycles 30] [--liftoff-share 0.7]
 
 Five stages from the default gait (optimize.normative_gait): the shipped recipe's first stage,
 then its realism terms with the lift-off term, caps on the total (1.3 BW) and per-foot (1.2 BW)
@@ -22,18 +22,22 @@ from flexgait import gait, optimize
 _TERMS = dict(optimize._REALISM_TERMS, liftoff_weight=1000.0, total_grf_max=1.3, foot_grf_max=1.2,
               foot_grf_weight=3000.0, grf_weight=1000.0)
 _INSTABILITY = (optimize.UNSTABLE_P, optimize.PAPER_D, 1.02, None)
-_SLOW_LIFT = dict(_TERMS, liftoff_share=0.7, foot_grf_weight=10000.0)
 _BASE = optimize.NORMATIVE_RECIPE
-REALISM_STAGES = (
-    _BASE,
-    dict(_BASE, max_iter=60, **_TERMS),
-    dict(_BASE, max_iter=80, stability_weight=1000.0, **_TERMS,
-         multiplier_bounds=((optimize.STABLE_P, optimize.PAPER_D, None, 0.86), _INSTABILITY)),
-    dict(_BASE, max_iter=60, stability_weight=1000.0, from_orbit=True, **_SLOW_LIFT,
-         multiplier_bounds=((optimize.STABLE_P, optimize.PAPER_D, None, 0.86), _INSTABILITY)),
-    dict(_BASE, max_iter=60, stability_weight=1000.0, from_orbit=True, **_SLOW_LIFT,
-         multiplier_bounds=((optimize.STABLE_P, optimize.PAPER_D, None, 0.82), _INSTABILITY)),
-)
+
+
+def realism_stages(liftoff_share: float = 0.7) -> tuple:
+    """The five stages; ``liftoff_share``: the lift-off limit of stages 4 and 5 (/ c)."""
+    slow_lift = dict(_TERMS, liftoff_share=liftoff_share, foot_grf_weight=10000.0)
+    return (
+        _BASE,
+        dict(_BASE, max_iter=60, **_TERMS),
+        dict(_BASE, max_iter=80, stability_weight=1000.0, **_TERMS,
+             multiplier_bounds=((optimize.STABLE_P, optimize.PAPER_D, None, 0.86), _INSTABILITY)),
+        dict(_BASE, max_iter=60, stability_weight=1000.0, from_orbit=True, **slow_lift,
+             multiplier_bounds=((optimize.STABLE_P, optimize.PAPER_D, None, 0.86), _INSTABILITY)),
+        dict(_BASE, max_iter=60, stability_weight=1000.0, from_orbit=True, **slow_lift,
+             multiplier_bounds=((optimize.STABLE_P, optimize.PAPER_D, None, 0.82), _INSTABILITY)),
+    )
 
 
 def from_papers_start(model, reference, P: float, cycles: int) -> np.ndarray:
@@ -54,11 +58,13 @@ def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="bench/optimize_realism.py")
     ap.add_argument("-o", "--output", help="write the gait file here")
     ap.add_argument("--cycles", type=int, default=30, help="cycles from the paper's start")
+    ap.add_argument("--liftoff-share", type=float, default=0.7, help="the lift-off limit of stages 4 and 5 (/ c)")
     args = ap.parse_args(argv)
     model = fg.make_model()
     t0 = time.perf_counter()
-    r, _, _ = optimize.normative_gait(model, gait.NORMATIVE_DATA, REALISM_STAGES)
-    print(f"{len(REALISM_STAGES)} stages: {time.perf_counter() - t0:.1f} s")
+    stages = realism_stages(args.liftoff_share)
+    r, _, _ = optimize.normative_gait(model, gait.NORMATIVE_DATA, stages)
+    print(f"{len(stages)} stages: {time.perf_counter() - t0:.1f} s")
     for line in r.log:
         print("   " + line)
     if optimize.report_and_save(model, r, gait.NORMATIVE_DATA, args.output, indent="   "):
