@@ -1,3 +1,5 @@
+import signal
+
 import numpy as np
 import pytest
 
@@ -35,3 +37,10 @@ def contact_state(model, rng, extra=0.003):
     x[3:9] += 0.02 * rng.uniform(-1, 1, 6)
     x[9:] = 0.05 * rng.uniform(-1, 1, 9)
     return x
+
+
+def default_sigint():
+    """preexec_fn of a child that a test interrupts with SIGINT: a shell without job control
+    starts background jobs with SIGINT ignored, which the child would inherit (Python then
+    installs no KeyboardInterrupt handler), so the signal would not reach it."""
+    signal.signal(signal.SIGINT, signal.SIG_DFL)

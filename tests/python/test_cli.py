@@ -16,6 +16,8 @@ import flexgait as fg
 from flexgait import floquet, gait, results, sweeps
 from flexgait.cli import study
 
+from conftest import default_sigint
+
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 CMD = [sys.executable, "-m", "flexgait.cli"]
 
@@ -175,7 +177,7 @@ def test_sweep_executors_and_worker_counts_agree(tmp_path):
 def _start_and_wait_for_cells(folder, points, n_cells):
     proc = subprocess.Popen(CMD + ["stability-map", "--set", f"stability_map.points={points}", "--set",
                                    "floquet.steps=400", "--out", str(folder), "--quiet", "--workers", "2"],
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=default_sigint)
     cells = folder / "stability_map.cells"
     t0 = time.time()
     while time.time() - t0 < 120:

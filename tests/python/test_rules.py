@@ -16,6 +16,8 @@ import pytest
 import flexgait as fg
 from flexgait import floquet, gait
 
+from conftest import default_sigint
+
 
 @pytest.fixture(scope="module")
 def default_cycle(model):
@@ -186,7 +188,7 @@ def _interrupt(code: str, *args: str, after: float) -> tuple[int, str, float]:
     """Runs ``code`` in a child Python, sends it SIGINT ``after`` seconds after it prints
     "ready", returns (exit code, its output, seconds from the signal to its exit)."""
     child = subprocess.Popen([sys.executable, "-c", code, *args], stdout=subprocess.PIPE, text=True, cwd="/tmp",
-                             env=dict(os.environ))
+                             env=dict(os.environ), preexec_fn=default_sigint)
     try:
         assert child.stdout.readline().strip() == "ready"
         time.sleep(after)
