@@ -28,9 +28,19 @@ from ._cli import ArgumentParser, check_writable_file
 from .optimize import NORMATIVE_RECIPE
 
 
+def _optimize_default(key: str):
+    """An --optimize default: the shipped normative gait's first-stage recipe (docs/optimize.md),
+    else optimize.optimize's own default for that keyword."""
+    import inspect
+
+    from .optimize import optimize
+
+    if key in NORMATIVE_RECIPE:
+        return NORMATIVE_RECIPE[key]
+    return inspect.signature(optimize).parameters[key].default
+
+
 def main(argv=None) -> int:
-    # the --optimize defaults are the recipe of the shipped normative gait (docs/optimize.md)
-    optimize_defaults = NORMATIVE_RECIPE
     ap = ArgumentParser(prog="python -m flexgait.fit_gait", description="Fit a flexgait gait file from samples.")
     ap.add_argument("samples")
     ap.add_argument("-o", "--output", required=True)
@@ -42,7 +52,7 @@ def main(argv=None) -> int:
     ap.add_argument("--name", default="")
     ap.add_argument("--optimize", action="store_true",
                     help="find the nearest dynamically consistent gait to the data (flexgait.optimize)")
-    ap.add_argument("--hat-order", type=int, default=optimize_defaults["hat_order"], help="--optimize: Fourier order of the HAT motion")
+    ap.add_argument("--hat-order", type=int, default=_optimize_default("hat_order"), help="--optimize: Fourier order of the HAT motion")
     ap.add_argument("--collocation", type=int, default=None,
                     help="--optimize: collocation times M (default 2 * hat order + 1)")
     ap.add_argument("--warm-start", default=None,
@@ -52,35 +62,35 @@ def main(argv=None) -> int:
     ap.add_argument("--effort", type=float, default=0.0, help="--optimize: weight of the effort term")
     ap.add_argument("--weights", type=float, nargs=3, default=None, metavar=("ANKLE", "KNEE", "HIP"),
                     help="--optimize: tracking weights of ankle, knee and hip (both limbs; default 1 1 1)")
-    ap.add_argument("--hat-tilt-weight", type=float, default=optimize_defaults["hat_tilt_weight"],
+    ap.add_argument("--hat-tilt-weight", type=float, default=_optimize_default("hat_tilt_weight"),
                     help="--optimize: weight of the HAT's mean squared tilt (deg^2)")
-    ap.add_argument("--grf-weight", type=float, default=optimize_defaults["grf_weight"],
+    ap.add_argument("--grf-weight", type=float, default=_optimize_default("grf_weight"),
                     help="--optimize: weight of the typical vertical GRF template (flexgait.optimize.typical_grf)")
-    ap.add_argument("--slip-weight", type=float, default=optimize_defaults["slip_weight"],
+    ap.add_argument("--slip-weight", type=float, default=_optimize_default("slip_weight"),
                     help="--optimize: weight of the no-slip term")
-    ap.add_argument("--fore-aft-weight", type=float, default=optimize_defaults.get("fore_aft_weight", 0.0),
+    ap.add_argument("--fore-aft-weight", type=float, default=_optimize_default("fore_aft_weight"),
                     help="--optimize: weight of the typical fore-aft GRF template (flexgait.optimize.typical_fore_aft_grf)")
-    ap.add_argument("--touchdown-weight", type=float, default=optimize_defaults.get("touchdown_weight", 0.0),
+    ap.add_argument("--touchdown-weight", type=float, default=_optimize_default("touchdown_weight"),
                     help="--optimize: weight of a foot's height (mm) where the vertical GRF template loads it")
-    ap.add_argument("--liftoff-weight", type=float, default=optimize_defaults.get("liftoff_weight", 0.0),
+    ap.add_argument("--liftoff-weight", type=float, default=_optimize_default("liftoff_weight"),
                     help="--optimize: weight of a foot's rise speed (0.01 m/s) beyond the contact law's 1/c where the "
                          "vertical GRF template loads it")
-    ap.add_argument("--liftoff-share", type=float, default=optimize_defaults.get("liftoff_share", 1.0),
+    ap.add_argument("--liftoff-share", type=float, default=_optimize_default("liftoff_share"),
                     help="--optimize: the lift-off term's speed limit as a share of the contact law's 1/c, in (0, 1]")
-    ap.add_argument("--foot-grf-max", type=float, default=optimize_defaults.get("foot_grf_max"),
+    ap.add_argument("--foot-grf-max", type=float, default=_optimize_default("foot_grf_max"),
                     help="--optimize: cap on each foot's vertical GRF (BW), with --foot-grf-weight")
-    ap.add_argument("--foot-grf-weight", type=float, default=optimize_defaults.get("foot_grf_weight", 0.0),
+    ap.add_argument("--foot-grf-weight", type=float, default=_optimize_default("foot_grf_weight"),
                     help="--optimize: weight of the squared excess over --foot-grf-max")
-    ap.add_argument("--total-grf-max", type=float, default=optimize_defaults.get("total_grf_max"),
+    ap.add_argument("--total-grf-max", type=float, default=_optimize_default("total_grf_max"),
                     help="--optimize: cap on the total vertical GRF of both feet (BW), with --total-grf-weight")
-    ap.add_argument("--total-grf-weight", type=float, default=optimize_defaults.get("total_grf_weight", 0.0),
+    ap.add_argument("--total-grf-weight", type=float, default=_optimize_default("total_grf_weight"),
                     help="--optimize: weight of the squared excess over --total-grf-max")
     ap.add_argument("--double-support", type=float, nargs=2, default=None, metavar=("SHARE", "WEIGHT"),
                     help="--optimize: target double-support share per step and its weight")
     ap.add_argument("--stability", type=float, default=None, metavar="HIGH",
                     help="--optimize: every non-unit multiplier of the full model at P = 1500, D = 10 (optimize.STABLE_AT_1500) within HIGH "
                          "(the issue's 0.9), a penalty inside the optimisation (docs/optimize.md)")
-    ap.add_argument("--max-iter", type=int, default=optimize_defaults["max_iter"], help="--optimize: solver iterations at most")
+    ap.add_argument("--max-iter", type=int, default=_optimize_default("max_iter"), help="--optimize: solver iterations at most")
     ap.add_argument("--max-time", type=float, default=600.0, help="--optimize: IPOPT's wall-time limit (s)")
     args = ap.parse_args(argv)
     if args.order is None:
