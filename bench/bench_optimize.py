@@ -22,7 +22,7 @@ import time
 import numpy as np
 
 import flexgait as fg
-from flexgait import floquet, gait, measures, optimize
+from flexgait import _core, floquet, gait, measures, optimize
 
 NORMATIVE = gait.NORMATIVE_DATA  # shipped with the package
 
@@ -88,19 +88,36 @@ def stability_cost(model, name: str, repeat: int = 5) -> None:
     print("stability term on the series (joints order 16, HAT order 60, 562 unknowns), 2 threads:")
     for steps in (500, 1000, 2000):
         st = optimize._Stability(model, basis, [(np.full(3, 1500.0), 10.0, None, 0.0)], 1.0, steps, free)
-        ev, gr = [], []
+        ev = []
         for _ in range(repeat):
             t1 = time.perf_counter()
-            m = st._moduli(p)
+            m = _core.multiplier_moduli(st._monodromies(p))
             ev.append(time.perf_counter() - t1)
-        for _ in range(max(1, repeat // 2)):
-            st._values = (None, None)
-            t1 = time.perf_counter()
-            st.jacobian(p, basis.n)
-            gr.append(time.perf_counter() - t1)
+        gr = _gradient_times(st, p, basis.n, max(1, repeat // 2))
         print(f"   {steps:5d} steps: max |multiplier| {m[0, 0, 0]:.4f} (x_r {exact:.4f}); one evaluation "
               f"{1e3 * np.median(ev):.1f} ms, one gradient {np.median(gr):.2f} s (medians of {repeat} and "
               f"{max(1, repeat // 2)})")
+    # the growth term beside it (growth_bounds, same gain set: the same fast paths, plus the
+    # matrix powers and norms), at the default grid
+    bound = [(np.full(3, 1500.0), 10.0, None, 0.0)]
+    growth = [(np.full(3, 1500.0), 10.0, optimize.GROWTH_CYCLES, 0.0)]
+    for name, st in (("multipliers alone", optimize._Stability(model, basis, bound, 1.0, optimize.STABILITY_STEPS, free)),
+                     (f"with growth over {optimize.GROWTH_CYCLES} cycles",
+                      optimize._Stability(model, basis, bound, 1.0, optimize.STABILITY_STEPS, free, growth=growth))):
+        gr = _gradient_times(st, p, basis.n, max(1, repeat // 2))
+        print(f"   {optimize.STABILITY_STEPS} steps, {name}: one gradient {np.median(gr):.2f} s "
+              f"(median of {max(1, repeat // 2)}); largest growth {max(g for _, g in st.report(p)[1]) if st.growth else float('nan'):.3g}")
+
+
+def _gradient_times(st, p, n: int, repeat: int) -> list:
+    """Wall times (s) of ``repeat`` finite-difference gradients of a stability term at p."""
+    out = []
+    for _ in range(repeat):
+        st._values = (None, None)
+        t1 = time.perf_counter()
+        st.jacobian(p, n)
+        out.append(time.perf_counter() - t1)
+    return out
 
 
 def report(model, ref, orbit, normative) -> None:

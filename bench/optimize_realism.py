@@ -14,8 +14,6 @@ before's orbit; the bound at 1500 tightened to 0.82. About 5 minutes on the 2-co
 import argparse
 import time
 
-import numpy as np
-
 import flexgait as fg
 from flexgait import gait, optimize
 
@@ -40,20 +38,6 @@ def realism_stages(liftoff_share: float = 0.7) -> tuple:
     )
 
 
-def from_papers_start(model, reference, P: float, cycles: int) -> np.ndarray:
-    """max |x - x_r| (x excluded) per cycle from theta + 0.001 rad under PD at P, D = 10."""
-    cycle = gait.reference_cycle(model, reference, gait.constraint_orbit(model, reference))
-    x1 = cycle.state(np.array(0.0)).copy()
-    x1[0] += 0.001
-    t = np.linspace(0.0, cycles * reference.period, cycles * 100 + 1)
-    r = fg.simulate(model, x1, (0.0, cycles * reference.period), gait.TrackingLaw(model, cycle, P, optimize.PAPER_D),
-                    "cvode", rtol=1e-10, atol=1e-12, t_eval=t)
-    d = np.abs(r.x - cycle.state(r.t))
-    d[:, 1] = 0.0
-    n = len(r.t) // 100
-    return np.array([d[k * 100:(k + 1) * 100 + 1].max() for k in range(n)])
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="bench/optimize_realism.py")
     ap.add_argument("-o", "--output", help="write the gait file here")
@@ -70,7 +54,9 @@ def main(argv=None) -> int:
     if optimize.report_and_save(model, r, gait.NORMATIVE_DATA, args.output, indent="   "):
         return 1
     for name, ref in (("this recipe's gait", r.reference), ("the shipped normative gait", gait.load_gait(gait.NORMATIVE_GAIT))):
-        d = from_papers_start(model, ref, optimize.STABLE_P, args.cycles)
+        cycle = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
+        d = gait.return_from_papers_start(model, cycle, optimize.STABLE_P, optimize.PAPER_D, args.cycles,
+                                          rtol=1e-10, atol=1e-12).distances
         print(f"   {name}, P = {optimize.STABLE_P:g} from the paper's start: max |x - x_r| per cycle (x excluded) "
               + " ".join(f"{v:.2g}" for v in d))
     return 0

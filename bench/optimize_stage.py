@@ -9,8 +9,16 @@ targets, and a basin too small"), from bench/optimize_realism.py's gait:
         --set foot_grf_weight=10000 --set grf_weight=1000 \\
         --set 'multiplier_bounds=[[1500,10,null,0.8],[1600,10,null,0.95],[700,10,1.02,null]]'
 
+The growth stage of docs/optimize.md ("Transient growth and the basin"), from the same gait:
+
+    PYTHONPATH=python python3 bench/optimize_stage.py /tmp/realism.json --set liftoff_weight=1000 \\
+        --set liftoff_share=0.7 --set total_grf_max=1.3 --set foot_grf_max=1.2 \\
+        --set foot_grf_weight=10000 --set grf_weight=1000 \\
+        --set 'multiplier_bounds=[[1500,10,null,0.86],[700,10,1.02,null]]' \\
+        --set 'growth_bounds=[[1500,10,10,60]]' -o /tmp/growth.json
+
 --set KEY=VALUE takes a JSON value (null for None); multiplier_bounds is a list of
-[P, D, low, high].
+[P, D, low, high], growth_bounds of [P, D, cycles, high].
 """
 import argparse
 import json
@@ -38,7 +46,7 @@ def main(argv=None) -> int:
             value = json.loads(text)
         except json.JSONDecodeError as e:
             ap.error(f"--set {key}: not a JSON value ({e})")
-        if key == "multiplier_bounds":
+        if key in ("multiplier_bounds", "growth_bounds"):
             value = tuple(tuple(b) for b in value)
         stage[key] = value
     model = fg.make_model()

@@ -87,11 +87,11 @@ Moduli17 multiplier_moduli(const Mat18& Phi) {
   return m;
 }
 
-Eigen::MatrixXd sampled_moduli(const Model& model, double period, const MotionSamples& samples,
-                               const std::vector<GainSet>& gains,
-                               const std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>>& directions,
-                               const std::vector<int>& coordinate, double step, int threads,
-                               const std::function<bool()>& interrupt, bool* interrupted) {
+std::vector<Mat18> sampled_monodromies(const Model& model, double period, const MotionSamples& samples,
+                                       const std::vector<GainSet>& gains,
+                                       const std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>>& directions,
+                                       const std::vector<int>& coordinate, double step, int threads,
+                                       const std::function<bool()>& interrupt, bool* interrupted) {
   detail::require_positive(period, "period");
   require_samples(samples);
   if (gains.empty()) throw std::invalid_argument("gains must not be empty");
@@ -113,20 +113,36 @@ Eigen::MatrixXd sampled_moduli(const Model& model, double period, const MotionSa
       throw std::invalid_argument("directions[" + std::to_string(j) + "] is not finite");
   }
   if (!directions.empty()) detail::require_positive(step, "step");
-  const Eigen::Index ng = static_cast<Eigen::Index>(gains.size());
-  Eigen::MatrixXd out = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(directions.size()) + 1, ng * (kNx - 1),
-                                                  std::numeric_limits<double>::quiet_NaN());
+  const std::size_t ng = gains.size();
+  std::vector<Mat18> out((directions.size() + 1) * ng, Mat18::Constant(std::numeric_limits<double>::quiet_NaN()));
   const bool stopped = detail::parallel_cells(directions.size() + 1, threads, interrupt, [&](std::size_t r) {
     VariationalGrid g;
     if (r == 0)
       fill_grid(model, period, samples, nullptr, 0, 0.0, g);
     else
       fill_grid(model, period, samples, &directions[r - 1], coordinate[r - 1], step, g);
-    for (Eigen::Index i = 0; i < ng; ++i)
-      out.block<1, kNx - 1>(static_cast<Eigen::Index>(r), i * (kNx - 1)) =
-          multiplier_moduli(monodromy_affine(g, gains[i].P, gains[i].D)).transpose();
+    for (std::size_t i = 0; i < ng; ++i) out[r * ng + i] = monodromy_affine(g, gains[i].P, gains[i].D);
   });
   if (interrupted) *interrupted = stopped;
+  return out;
+}
+
+Eigen::MatrixXd sampled_moduli(const Model& model, double period, const MotionSamples& samples,
+                               const std::vector<GainSet>& gains,
+                               const std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>>& directions,
+                               const std::vector<int>& coordinate, double step, int threads,
+                               const std::function<bool()>& interrupt, bool* interrupted) {
+  bool stopped = false;
+  const std::vector<Mat18> phi =
+      sampled_monodromies(model, period, samples, gains, directions, coordinate, step, threads, interrupt, &stopped);
+  if (interrupted) *interrupted = stopped;
+  const Eigen::Index ng = static_cast<Eigen::Index>(gains.size());
+  Eigen::MatrixXd out = Eigen::MatrixXd::Constant(static_cast<Eigen::Index>(directions.size()) + 1, ng * (kNx - 1),
+                                                  std::numeric_limits<double>::quiet_NaN());
+  for (Eigen::Index r = 0; r < out.rows(); ++r)
+    for (Eigen::Index i = 0; i < ng; ++i)
+      if (phi[static_cast<std::size_t>(r * ng + i)].allFinite())  // not computed when interrupted
+        out.block<1, kNx - 1>(r, i * (kNx - 1)) = multiplier_moduli(phi[static_cast<std::size_t>(r * ng + i)]).transpose();
   return out;
 }
 

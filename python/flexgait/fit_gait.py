@@ -90,6 +90,10 @@ def main(argv=None) -> int:
     ap.add_argument("--stability", type=float, default=None, metavar="HIGH",
                     help="--optimize: every non-unit multiplier of the full model at P = 1500, D = 10 (optimize.STABLE_AT_1500) within HIGH "
                          "(the issue's 0.9), a penalty inside the optimisation (docs/optimize.md)")
+    ap.add_argument("--growth", type=float, default=None, metavar="HIGH",
+                    help="--optimize: the full model's largest amplification of a perturbation after n = 1.."
+                         "optimize.GROWTH_CYCLES cycles at P = 1500, D = 10 within HIGH (growth_bounds; states in SI "
+                         "units), a penalty inside the optimisation (docs/optimize.md)")
     ap.add_argument("--max-iter", type=int, default=_optimize_default("max_iter"), help="--optimize: solver iterations at most")
     ap.add_argument("--max-time", type=float, default=600.0, help="--optimize: IPOPT's wall-time limit (s)")
     args = ap.parse_args(argv)
@@ -171,6 +175,8 @@ def _optimize(args, phase, angles, period) -> int:
                                double_support_weight=0.0 if args.double_support is None else args.double_support[1],
                                multiplier_bounds=None if args.stability is None else
                                [(optimize.STABLE_P, optimize.PAPER_D, None, args.stability)],
+                               growth_bounds=None if args.growth is None else
+                               [(optimize.STABLE_P, optimize.PAPER_D, optimize.GROWTH_CYCLES, args.growth)],
                                name=args.name or args.samples,
                                source=f"flexgait.fit_gait --optimize (joints order {args.order}, HAT order "
                                       f"{args.hat_order}) from {args.samples}")

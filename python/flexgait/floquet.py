@@ -488,8 +488,10 @@ def coefficient_traces(model, cycle, P, D=PAPER_D, perturbation=None, cycles: in
     from . import simulate
 
     cycles = _count(cycles, "cycles", 1)
+    from .gait import PAPERS_START_TILT
+
     dx = np.zeros(18)
-    dx[0] = 0.001
+    dx[0] = PAPERS_START_TILT
     if perturbation is not None:
         dx = _vector(perturbation, "perturbation", 18)
     fl = floquet(model, cycle, P, D)

@@ -25,7 +25,8 @@ __all__ = [
     "gait_csv_period",
     "read_normative_csv", "load_gait", "default_gait", "impact_landing_gait", "gait_from_argument", "DEFAULT_GAIT",
     "IMPACT_LANDING_GAIT", "NORMATIVE_GAIT", "NAMED_GAITS", "constraint_orbit",
-    "reference_cycle", "GaitChecks", "check_reference",
+    "reference_cycle", "GaitChecks", "check_reference", "PAPERS_START_TILT", "RETURN_SHARE", "papers_start", "ReturnRun",
+    "return_from_papers_start",
 ]
 
 
@@ -272,6 +273,85 @@ def reference_cycle(model, reference: JointReference, orbit: PeriodicOrbit | Non
     return _core.reference_cycle(model, reference, orbit, samples, options)
 
 
+# The paper's §4 initial condition: x_r(0) with the HAT pitched this much more (theta, state 0).
+PAPERS_START_TILT = 0.001  # rad
+# A run "returns to x_r" when its last cycle's distance is below this share of its first's.
+RETURN_SHARE = 0.5
+
+
+def papers_start(cycle: ReferenceCycle, phi0: float = 0.0, tilt: float = PAPERS_START_TILT) -> np.ndarray:
+    """Where the paper's runs start (§4): x_r(0; phi0) with theta + tilt (rad; the paper's
+    PAPERS_START_TILT unless given), shape (18,)."""
+    if not isinstance(cycle, ReferenceCycle):
+        raise TypeError(f"cycle must be a ReferenceCycle, got {type(cycle).__name__}")
+    if isinstance(tilt, bool) or not isinstance(tilt, (int, float, np.number)) or not np.isfinite(tilt):
+        raise ValueError(f"tilt must be a finite number (rad), got {tilt!r}")
+    x0 = np.array(cycle.state(0.0, phi0), dtype=float)
+    x0[0] += tilt
+    return x0
+
+
+@dataclass
+class ReturnRun:
+    """A run from the paper's start under U_ff + PD (``return_from_papers_start``).
+
+    ``distances``: per cycle the largest |x - x_r| over the 17 states other than x (the
+    translation settles anywhere; rad, m, rad/s, m/s mixed as in the state), one entry per
+    cycle completed (fewer after a fall)."""
+
+    result: object  # the SimulationResult
+    period: float  # T of the cycle, s
+    distances: np.ndarray
+
+    @property
+    def fell(self) -> bool:
+        return self.result.status == "fall"
+
+    @property
+    def returns(self) -> bool:
+        """Walked every cycle and the last cycle's distance is below RETURN_SHARE of the first's."""
+        d = self.distances
+        return (self.result.status == "success" and len(d) >= 2
+                and bool(d[-1] < RETURN_SHARE * d[0]))
+
+    def summary(self) -> str:
+        r = self.result
+        if self.fell:
+            return f"falls at t = {r.t_final:.3f} s (cycle {r.fall_cycle})"
+        if r.status != "success":
+            return f"{r.status}: {r.message}"
+        d = self.distances
+        verdict = ("one cycle, no verdict" if len(d) < 2 else "returns to x_r" if self.returns else
+                   "does not return")
+        return (f"{r.status}, {verdict}: max |x - x_r| (x excluded) {d[0]:.2e} in the first cycle, "
+                f"{d[-1]:.2e} in the last; {r.wall_time:.2f} s wall")
+
+
+def return_from_papers_start(model, cycle: ReferenceCycle, P, D: float = _core.PAPER_D, cycles: int = 10,
+                             method: str = "cvode", samples_per_cycle: int = 100, tilt: float = PAPERS_START_TILT,
+                             **simulate_options) -> ReturnRun:
+    """The paper's experiment on a reference cycle: from ``papers_start`` (theta + ``tilt``
+    rad) under U_ff + PD (P, D; N m/rad, N m s/rad) for ``cycles`` cycles with ``method``
+    (keywords to simulate), and its distance from x_r per cycle on ``samples_per_cycle``
+    samples a cycle."""
+    from . import simulate
+
+    if not isinstance(cycle, ReferenceCycle):
+        raise TypeError(f"cycle must be a ReferenceCycle, got {type(cycle).__name__}")
+    for name, v, low in (("cycles", cycles, 1), ("samples_per_cycle", samples_per_cycle, 2)):
+        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
+            raise ValueError(f"{name} must be an int >= {low}, got {v!r}")
+    T = cycle.period
+    t_eval = np.linspace(0.0, cycles * T, cycles * samples_per_cycle + 1)
+    r = simulate(model, papers_start(cycle, 0.0, tilt), (0.0, cycles * T), TrackingLaw(model, cycle, P, D), method,
+                 t_eval=t_eval, **simulate_options)
+    d = np.abs(r.x - cycle.state(r.t)) if len(r.t) else np.zeros((0, 18))
+    d[:, 1] = 0.0  # x may settle shifted: the unit multiplier
+    done = (len(r.t) - 1) // samples_per_cycle
+    return ReturnRun(r, T, np.array([d[k * samples_per_cycle:(k + 1) * samples_per_cycle + 1].max()
+                                     for k in range(done)]))
+
+
 @dataclass
 class GaitChecks:
     """The checks of the reference machinery (eq. 2.8 and the bridge to the full model)."""
@@ -281,7 +361,7 @@ class GaitChecks:
     max_hat_feedforward_rel: float  # max |U_ff[0:3]| / body weight over the cycle (eq. 2.8)
     max_residual_rel: float  # max ||f(x_r, t) - dx_r/dt|| / max ||dx_r/dt||
     on_cycle_deviation: dict = field(default_factory=dict)  # P -> max |x - x_r| over 10 cycles, CVODE
-    perturbed: dict = field(default_factory=dict)  # (P, method) -> summary of the theta + 0.001 rad run
+    perturbed: dict = field(default_factory=dict)  # (P, method) -> ReturnRun.summary() from the paper's start
 
     def lines(self) -> list[str]:
         o, c = self.orbit, self.cycle
@@ -296,7 +376,7 @@ class GaitChecks:
         for P, dev in self.on_cycle_deviation.items():
             out.append(f"started on x_r, P = {P:g}, D = 10, 10 cycles (CVODE rtol 1e-10): max |x - x_r| = {dev:.3e}")
         for (P, method), s in self.perturbed.items():
-            out.append(f"theta + 0.001 rad, P = {P:g}, {method}: {s}")
+            out.append(f"theta + {PAPERS_START_TILT:g} rad, P = {P:g}, {method}: {s}")
         return out
 
 
@@ -336,19 +416,7 @@ def check_reference(model, cycle: ReferenceCycle, orbit: PeriodicOrbit, gains=(1
         r = simulate(model, x0, (0.0, cycles * T), law, "cvode", rtol=1e-10, atol=1e-12, t_eval=t_eval)
         n = len(r.t)
         checks.on_cycle_deviation[P] = float(np.abs(r.x - cycle.state(r.t)).max()) if n else float("nan")
-        x1 = x0.copy()
-        x1[0] += 0.001  # the paper's §4 initial condition
         for method in methods:
-            r = simulate(model, x1, (0.0, cycles * T), law, method, t_eval=t_eval)
-            d = np.abs(r.x - cycle.state(r.t))
-            d[:, 1] = 0.0  # x may settle shifted: the unit multiplier
-            per = int(round(T / (t_eval[1] - t_eval[0])))
-            if r.status == "fall":
-                s = f"falls at t = {r.t_final:.3f} s (cycle {r.fall_cycle})"
-            else:
-                first, last = d[:per].max(), d[-per:].max()
-                verdict = "returns to x_r" if last < 0.5 * first else "does not return"
-                s = (f"{r.status}, {verdict}: max |x - x_r| (x excluded) {first:.2e} in the first cycle, "
-                     f"{last:.2e} in the last; {r.wall_time:.2f} s wall")
-            checks.perturbed[(P, method)] = s
+            checks.perturbed[(P, method)] = return_from_papers_start(model, cycle, P, _core.PAPER_D, cycles,
+                                                                     method).summary()
     return checks

@@ -21,6 +21,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _core
+from .gait import papers_start
 from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, IntermittentLaw, TrackingLaw
 
 _trapezoid = getattr(np, "trapezoid", None) or getattr(np, "trapz")  # renamed in NumPy 2
@@ -213,7 +214,7 @@ def run(model, cycle, law, cycles: int = 100, method: str = "cvode", perturbatio
     T = cycle.period
     x0 = cycle.state(0.0, phi0)
     if perturbation is None:
-        x0[0] += 0.001
+        x0 = papers_start(cycle, phi0)
     else:
         try:
             dx = np.asarray(perturbation, dtype=float)

@@ -41,7 +41,7 @@ from ._core import PAPER_D, PAPER_PERIOD
 from .gait import JOINTS, FourierSeries, JointReference, constraint_orbit, default_gait, reference_cycle
 
 __all__ = ["OptimizedGait", "optimize", "target_from_samples", "departure_table", "gait_phase_name", "departure_lines", "typical_grf", "typical_fore_aft_grf", "normative_gait",
-           "walking_report", "report_and_save", "NORMATIVE_RECIPE", "NORMATIVE_STAGES", "STABLE_P", "UNSTABLE_P", "STABLE_AT_1500", "STABILITY_STEPS",
+           "walking_report", "report_and_save", "NORMATIVE_RECIPE", "NORMATIVE_STAGES", "STABLE_P", "UNSTABLE_P", "GROWTH_CYCLES", "STABLE_AT_1500", "STABILITY_STEPS",
            "CASADI_MISSING"]
 
 _DEG = np.pi / 180.0
@@ -62,6 +62,10 @@ STABLE_P = 1500.0
 STABLE_AT_1500 = ((STABLE_P, PAPER_D, None, 0.9),)
 # The paper's unstable gain on the diagonal (N m/rad).
 UNSTABLE_P = 700.0
+# Cycles over which fit_gait --growth bounds the amplification of a perturbation (growth_bounds):
+# the realism recipe's linear response from the paper's start peaked at the sixth
+# (docs/optimize.md, "Transient growth and the basin").
+GROWTH_CYCLES = 10
 # Template force (BW) above which the touchdown term wants the foot on the ground.
 _LOADED_TEMPLATE = 0.05
 # Speed by which the Gauss-Newton route's speed-range hinge is scaled (m/s).
@@ -128,6 +132,8 @@ class OptimizedGait:
     # the stability term (``multiplier_bounds``): per bound the series' largest multiplier modulus at the
     # end, the evaluations (values) and finite-difference gradients it took, and their time (s)
     stability: list = field(default_factory=list)
+    # the growth term (``growth_bounds``): per bound the series' largest ||S^n||_2 over its cycles at the end
+    growth: list = field(default_factory=list)
     stability_evaluations: int = 0
     stability_gradients: int = 0
     stability_time: float = 0.0
@@ -140,11 +146,16 @@ class OptimizedGait:
                f"objective {self.objective:.4g}, KKT residual {self.kkt_residual:.1e}",
                f"eq. (2.8) on the series: max |U_HAT| / BW {self.max_hat_residual:.2e} at the collocation times, "
                f"{self.max_hat_residual_fine:.2e} between them; speed {self.speed:.3f} m/s"]
-        if self.stability:
-            bounds = ", ".join(f"P = {_gain_text(P)}: {m:.3f} ({_bound_text(lo, hi)})" for (P, D, lo, hi), m in self.stability)
-            out.append(f"stability term on the series (fast path, D = {self.stability[0][0][1]:g}): max |multiplier| "
-                       f"{bounds}; {self.stability_evaluations} evaluations, {self.stability_gradients} gradients, "
-                       f"{self.stability_time:.1f} s")
+        if self.stability or self.growth:
+            terms = []
+            if self.stability:
+                terms.append("max |multiplier| " + ", ".join(
+                    f"P = {_gain_text(P)}, D = {D:g}: {m:.3f} ({_bound_text(lo, hi)})" for (P, D, lo, hi), m in self.stability))
+            if self.growth:
+                terms.append("max growth ||S^n||_2 " + ", ".join(
+                    f"P = {_gain_text(P)}, D = {D:g}, n <= {n}: {g:.3g} (<= {hi:g})" for (P, D, n, hi), g in self.growth))
+            out.append(f"stability terms on the series (fast path): {'; '.join(terms)}; {self.stability_evaluations} "
+                       f"evaluations, {self.stability_gradients} gradients, {self.stability_time:.1f} s")
         if o is not None:
             out.append(f"constraint-model orbit: {o.message} ({self.orbit_time:.1f} s)")
         return out
@@ -238,31 +249,50 @@ def _bound_text(lo, hi) -> str:
     return " and ".join(t for t in ((f">= {lo:g}" if lo is not None else ""), (f"<= {hi:g}" if hi is not None else "")) if t)
 
 
-def _check_multiplier_bounds(bounds) -> list:
-    """``multiplier_bounds`` as a list of (P (3,), D, low | None, high | None)."""
-    out = []
+def _bound_entries(bounds, keyword: str, fields: str) -> list:
+    """The entries of a gain-set bound keyword (``multiplier_bounds``, ``growth_bounds``) as
+    (i, P (3,), D, third, fourth), P and D checked; ``fields`` names the tuple, e.g. "P, D, low, high"."""
     try:
         items = list(bounds)
     except TypeError:
-        raise TypeError(f"multiplier_bounds must be a sequence of (P, D, low, high), got {bounds!r}") from None
+        raise TypeError(f"{keyword} must be a sequence of ({fields}), got {bounds!r}") from None
+    if not items:
+        raise ValueError(f"{keyword} must not be empty (None: no such term)")
+    out = []
     for i, b in enumerate(items):
         if np.isscalar(b) or len(b) != 4:
-            raise ValueError(f"multiplier_bounds[{i}] must be (P, D, low, high), got {b!r}")
-        P, D, lo, hi = b
+            raise ValueError(f"{keyword}[{i}] must be ({fields}), got {b!r}")
+        P, D, third, fourth = b
         P = np.full(3, P, float) if np.isscalar(P) else np.asarray(P, float)
         if P.shape != (3,) or not np.all(np.isfinite(P)) or np.any(P < 0):
-            raise ValueError(f"multiplier_bounds[{i}]: P must be a number or (ankle, knee, hip), finite and >= 0 "
+            raise ValueError(f"{keyword}[{i}]: P must be a number or (ankle, knee, hip), finite and >= 0 "
                              f"(N m/rad), got {b[0]!r}")
-        D = _check_number(D, f"multiplier_bounds[{i}] D", 0.0, strict=False)
+        out.append((i, P, _check_number(D, f"{keyword}[{i}] D", 0.0, strict=False), third, fourth))
+    return out
+
+
+def _check_multiplier_bounds(bounds) -> list:
+    """``multiplier_bounds`` as a list of (P (3,), D, low | None, high | None)."""
+    out = []
+    for i, P, D, lo, hi in _bound_entries(bounds, "multiplier_bounds", "P, D, low, high"):
         lo = None if lo is None else _check_number(lo, f"multiplier_bounds[{i}] low", 0.0)
         hi = None if hi is None else _check_number(hi, f"multiplier_bounds[{i}] high", 0.0)
         if lo is None and hi is None:
-            raise ValueError(f"multiplier_bounds[{i}]: give low, high or both, got {b!r}")
+            raise ValueError(f"multiplier_bounds[{i}]: give low, high or both, got {(lo, hi)!r}")
         if lo is not None and hi is not None and lo > hi:
             raise ValueError(f"multiplier_bounds[{i}]: low {lo:g} > high {hi:g}")
         out.append((P, D, lo, hi))
-    if not out:
-        raise ValueError("multiplier_bounds must not be empty (None: no stability term)")
+    return out
+
+
+def _check_growth_bounds(bounds) -> list:
+    """``growth_bounds`` as a list of (P (3,), D, cycles, high)."""
+    out = []
+    for i, P, D, n, hi in _bound_entries(bounds, "growth_bounds", "P, D, cycles, high"):
+        n = _check_int(n, f"growth_bounds[{i}] cycles", 1)
+        if n > 100:
+            raise ValueError(f"growth_bounds[{i}] cycles must be <= 100, got {n}")
+        out.append((P, D, n, _check_number(hi, f"growth_bounds[{i}] high", 0.0)))
     return out
 
 
@@ -287,21 +317,23 @@ class _SpeedRange:
 
 
 class _Stability:
-    """The full model's multipliers along the candidate's own motion as smoothed hinge
+    """The full model's Floquet quantities along the candidate's own motion as smoothed hinge
     residuals sqrt(w) s(c(p)), s(c) = (c + sqrt(c^2 + eps^2)) / 2, of the constraints c <= 0:
-    |mu_k| - high for every non-unit multiplier of a bound's gain set, low - max |mu| for a
-    lower bound. The candidate's x_r is its series (joints and HAT) sampled at ``steps`` + 1
-    times, fed forward its own inverse dynamics (``_core.sampled_moduli``: the gain-affine fast
-    path on that grid), so no orbit search is needed per evaluation. The Jacobian is by forward
-    differences in every free coefficient, in parallel over the cores, formed only while a
-    constraint is within 10 eps of its bound. Smoothed: with max(0, c) the iterates zigzagged
-    across the kink. A penalty, not a constraint: as an SQP inequality the step that satisfied
-    its linearisation left the range where the moduli are near linear, and the line search
-    failed."""
+    for a multiplier bound |mu_k| - high for every non-unit multiplier of its gain set and
+    low - max |mu| for a lower bound; for a growth bound ||S^n||_2 - high for n = 1..cycles,
+    S the monodromy without the x translation's row and column (the largest amplification of a
+    perturbation after n cycles, states in SI units). The candidate's x_r is its series (joints
+    and HAT) sampled at ``steps`` + 1 times, fed forward its own inverse dynamics
+    (``_core.sampled_monodromies``: the gain-affine fast path on that grid), so no orbit search
+    is needed per evaluation. The Jacobian is by forward differences in every free coefficient,
+    in parallel over the cores, formed only while a constraint is within 10 eps of its bound.
+    Smoothed: with max(0, c) the iterates zigzagged across the kink. A penalty, not a
+    constraint: as an SQP inequality the step that satisfied its linearisation left the range
+    where the moduli are near linear, and the line search failed."""
 
     def __init__(self, model, basis: _Basis, bounds: list, weight: float, steps: int, free: np.ndarray,
-                 step: float = 1e-6):
-        self.model, self.bounds, self.h, self.sw = model, bounds, step, np.sqrt(weight)
+                 step: float = 1e-6, growth: list = ()):
+        self.model, self.bounds, self.growth, self.h, self.sw = model, bounds, list(growth), step, np.sqrt(weight)
         self.period = basis.period
         t = np.arange(steps + 1) * (basis.period / steps)
         # per coordinate: its own columns of the basis (value, rate, acceleration) at the samples
@@ -321,8 +353,14 @@ class _Stability:
                 sl, B = self.cols[coord[j]]
                 dirs[a] = B[:, :, j - sl.start].T
         self.directions = dirs
-        self.gains = [(np.asarray(P), np.full(3, D)) for P, D, _, _ in bounds]
-        self.rows = sum(17 if hi is not None else 0 for _, _, _, hi in bounds) + sum(lo is not None for _, _, lo, _ in bounds)
+        # one fast path per distinct gain set, shared by its multiplier and growth bounds
+        keys = [(tuple(np.asarray(P, float)), float(D)) for P, D, _, _ in self.bounds + self.growth]
+        distinct = list(dict.fromkeys(keys))
+        self.gains = [(np.asarray(P), np.full(3, D)) for P, D in distinct]
+        of = [distinct.index(k) for k in keys]
+        self._mi, self._gi = of[:len(self.bounds)], of[len(self.bounds):]
+        self.rows = (sum(17 if hi is not None else 0 for _, _, _, hi in bounds) + sum(lo is not None for _, _, lo, _ in bounds)
+                     + sum(n for _, _, n, _ in self.growth))
         self.evaluations = self.gradients = 0
         self.time = 0.0
         self._values = (None, None)
@@ -336,28 +374,45 @@ class _Stability:
         s[:, 10] += p[self.iv]
         return s
 
-    def _constraints(self, moduli: np.ndarray) -> np.ndarray:
-        """moduli (..., n_gains, 17) -> c (..., rows)."""
+    def _measures(self, phi: np.ndarray):
+        """monodromies (..., n_gains, 18, 18) -> the multiplier bounds' moduli (..., n_bounds, 17)
+        and the growth bounds' ||S^n||_2 (..., n_growth, max cycles)."""
+        moduli = _core.multiplier_moduli(phi[..., self._mi, :, :]) if self._mi else None
+        if not self.growth:
+            return moduli, None
+        S = np.delete(np.delete(phi[..., self._gi, :, :], 1, axis=-2), 1, axis=-1)  # x is state 1
+        n_max = max(n for _, _, n, _ in self.growth)
+        growth, A = np.empty(S.shape[:-2] + (n_max,)), S
+        for n in range(n_max):
+            growth[..., n] = np.linalg.norm(A, 2, axis=(-2, -1))
+            A = S @ A
+        return moduli, growth
+
+    def _constraints(self, phi: np.ndarray) -> np.ndarray:
+        """monodromies (..., n_gains, 18, 18) -> c (..., rows)."""
+        moduli, growth = self._measures(phi)
         parts = []
         for i, (_, _, lo, hi) in enumerate(self.bounds):
             if hi is not None:
                 parts.append(moduli[..., i, :] - hi)
             if lo is not None:
                 parts.append(lo - moduli[..., i, :1])
+        for i, (_, _, n, hi) in enumerate(self.growth):
+            parts.append(growth[..., i, :n] - hi)
         return np.concatenate(parts, axis=-1)
 
-    def _moduli(self, p: np.ndarray, directions=None) -> np.ndarray:
+    def _monodromies(self, p: np.ndarray, directions=None) -> np.ndarray:
         t0 = time.perf_counter()
         d = np.empty((0, len(self.t), 3)) if directions is None else directions
-        out = _core.sampled_moduli(self.model, self.period, self.samples(p), self.gains, d,
-                                   [] if directions is None else list(map(int, self.coord)), self.h)
+        out = _core.sampled_monodromies(self.model, self.period, self.samples(p), self.gains, d,
+                                        [] if directions is None else list(map(int, self.coord)), self.h)
         self.time += time.perf_counter() - t0
         return out
 
     def _c(self, p: np.ndarray) -> np.ndarray:
         if self._values[0] is None or not np.array_equal(self._values[0], p):
             self.evaluations += 1
-            self._values = (p.copy(), self._constraints(self._moduli(p)[0]))
+            self._values = (p.copy(), self._constraints(self._monodromies(p)[0]))
         return self._values[1]
 
     def values(self, p: np.ndarray) -> np.ndarray:
@@ -373,14 +428,16 @@ class _Stability:
         if not np.any(near):
             return J  # every hinge far below its bound: no differences needed
         self.gradients += 1
-        cc = self._constraints(self._moduli(p, self.directions))
+        cc = self._constraints(self._monodromies(p, self.directions))
         ds = 0.5 * (1.0 + c / np.sqrt(c * c + e * e))
         J[:, self.free] = np.where(near[:, None], ds[:, None] * ((cc[1:] - cc[:1]) / self.h).T, 0.0)
         return self.sw * J
 
-    def report(self, p: np.ndarray) -> list:
-        m = self._moduli(p)[0]
-        return [((P, D, lo, hi), float(m[i, 0])) for i, (P, D, lo, hi) in enumerate(self.bounds)]
+    def report(self, p: np.ndarray) -> tuple[list, list]:
+        """Per multiplier bound its largest modulus, per growth bound its largest ||S^n||_2."""
+        moduli, growth = self._measures(self._monodromies(p)[0])
+        return ([((P, D, lo, hi), float(moduli[i, 0])) for i, (P, D, lo, hi) in enumerate(self.bounds)],
+                [((P, D, n, hi), float(growth[i, :n].max())) for i, (P, D, n, hi) in enumerate(self.growth)])
 
 
 def _callback(name: str, n: int, rows: int, value, jacobian):
@@ -549,7 +606,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
              source: str = "", fore_aft_template=None, fore_aft_weight: float = 0.0,
              total_grf_max: float | None = None, total_grf_weight: float = 0.0, touchdown_weight: float = 0.0,
              liftoff_weight: float = 0.0, liftoff_share: float = 1.0, foot_grf_max: float | None = None, foot_grf_weight: float = 0.0,
-             multiplier_bounds=None,
+             multiplier_bounds=None, growth_bounds=None,
              stability_weight: float = 1e4, stability_steps: int = STABILITY_STEPS) -> OptimizedGait:
     """The nearest dynamically consistent gait to ``target`` (module docstring, docs/optimize.md).
 
@@ -605,6 +662,13 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         forward differences in every free coefficient, formed only near a bound.
         ``STABLE_AT_1500`` is the issue's criterion (<= 0.9 at P = 1500, D = 10). Gauss-Newton
         only.
+    growth_bounds: transient growth inside the optimisation — a sequence of (P, D, cycles, high):
+        at those gains the largest amplification of a perturbation after n = 1..cycles cycles,
+        ||S^n||_2 (S: the same fast path's monodromy without the x translation's row and column,
+        states in SI units), must be <= high; hinges as for ``multiplier_bounds`` (same weight,
+        steps and gradient). Why: multipliers within 0.9 allow a non-normal monodromy whose
+        perturbations grow for several cycles before they decay, out of the basin from the
+        paper's start (docs/optimize.md). Gauss-Newton only.
     method: "gauss-newton" (default): constrained Gauss-Newton with Levenberg-Marquardt damping,
         exact KKT step per iteration, for every term (all are least squares; a speed range and
         the clearance are hinges on their excess, a fixed speed a fixed unknown); "ipopt": IPOPT
@@ -692,6 +756,14 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         _core._require_grid_steps(stability_steps)
         if method != "gauss-newton":
             raise ValueError("multiplier_bounds needs method='gauss-newton' (its gradient is by finite differences)")
+    if growth_bounds is not None:
+        growth_bounds = _check_growth_bounds(growth_bounds)
+        if multiplier_bounds is None:
+            _check_number(stability_weight, "stability_weight", 0.0)
+            stability_steps = _check_int(stability_steps, "stability_steps", 2)
+            _core._require_grid_steps(stability_steps)
+        if method != "gauss-newton":
+            raise ValueError("growth_bounds needs method='gauss-newton' (its gradient is by finite differences)")
     _check_number(clearance_weight, "clearance_weight", 0.0)
     stages = _check_int(stages, "stages", 1)
     if stages > 1:
@@ -703,7 +775,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
                   source=source, fore_aft_template=fore_aft_template, fore_aft_weight=fore_aft_weight,
                   total_grf_max=total_grf_max, total_grf_weight=total_grf_weight, touchdown_weight=touchdown_weight,
                   liftoff_weight=liftoff_weight, liftoff_share=liftoff_share, foot_grf_max=foot_grf_max, foot_grf_weight=foot_grf_weight,
-                  multiplier_bounds=multiplier_bounds,
+                  multiplier_bounds=multiplier_bounds, growth_bounds=growth_bounds,
                   stability_weight=stability_weight, stability_steps=stability_steps)
         start = default_gait() if warm_start is None else warm_start
         start_ref = start.reference if isinstance(start, OptimizedGait) else start
@@ -911,9 +983,9 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         p0[basis.layout["v"]] = np.clip(p0[basis.layout["v"]], lo, hi)
     lbg, ubg = np.concatenate([np.ravel(a) for a in lbg]), np.concatenate([np.ravel(a) for a in ubg])
     stab = None
-    if multiplier_bounds is not None:
-        stab = _Stability(model, basis, multiplier_bounds, stability_weight, stability_steps,
-                          np.flatnonzero(lbx != ubx))
+    if multiplier_bounds is not None or growth_bounds is not None:
+        stab = _Stability(model, basis, multiplier_bounds or [], stability_weight, stability_steps,
+                          np.flatnonzero(lbx != ubx), growth=growth_bounds or [])
         extras.append(stab)
     if method == "gauss-newton":
         r_terms = ca.Function("flexgait_residual_terms", [ys], [r_nl, ca.jacobian(r_nl, ys)])
@@ -928,7 +1000,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     result = _finish(model, basis, dyn, popt, stats, solve_time, f_opt, T, order, hat_order, M, n, n_g, name, source,
                      find_orbit)
     if stab is not None:
-        result.stability = stab.report(popt)
+        result.stability, result.growth = stab.report(popt)
         result.stability_evaluations, result.stability_gradients = stab.evaluations, stab.gradients
         result.stability_time = stab.time
     return result
@@ -1268,19 +1340,19 @@ def walking_report(model, result: OptimizedGait, normative) -> list[str]:
     """An optimised gait with a converged orbit measured: measure_walking's lines, the realism
     targets met and missed, the full model's largest multiplier at P = STABLE_P and UNSTABLE_P
     (D = 10) on its own x_r, and whether it returns to x_r from the paper's start at STABLE_P
-    (gait.check_reference, 10 cycles: a multiplier within 0.9 does not guarantee it,
+    (gait.return_from_papers_start, 10 cycles: a multiplier within 0.9 does not guarantee it,
     docs/optimize.md)."""
     from . import floquet
-    from .gait import check_reference
+    from .gait import PAPERS_START_TILT, return_from_papers_start
     from .measures import measure_walking, realism_lines
 
     m = measure_walking(model, result.reference, result.orbit, normative)
     cycle = reference_cycle(model, result.reference, result.orbit)
-    back = check_reference(model, cycle, result.orbit, gains=(STABLE_P,), methods=("cvode",))
+    back = return_from_papers_start(model, cycle, STABLE_P)
     return m.lines() + realism_lines(m) + [
         f"full model, P = {P:g}, D = {PAPER_D:g}: max |multiplier| (x translation excluded) "
         f"{floquet.floquet(model, cycle, P).max_multiplier:.3f}" for P in (STABLE_P, UNSTABLE_P)] + [
-        f"from the paper's start (theta + 0.001 rad), P = {STABLE_P:g}: {back.perturbed[(STABLE_P, 'cvode')]}"]
+        f"from the paper's start (theta + {PAPERS_START_TILT:g} rad), P = {STABLE_P:g}: {back.summary()}"]
 
 
 def report_and_save(model, result: OptimizedGait, normative, output=None, indent: str = "") -> int:

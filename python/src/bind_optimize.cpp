@@ -93,8 +93,8 @@ void bind_optimize(py::module_& mod) {
   }, py::arg("model"), py::arg("q"), py::arg("omega"),
      "Contact forces (N, 4, 2), positions and velocities of the contact points (N, 4, 2), each with its exact "
      "Jacobian in (q, omega), shape (N, 4, 2, 18), by forward-mode AD.");
-  mod.def("sampled_moduli", [](const Model& m, double period, const Array& samples, const py::object& gains,
-                               const Array& directions, const std::vector<int>& coordinate, double step, int threads) {
+  mod.def("sampled_monodromies", [](const Model& m, double period, const Array& samples, const py::object& gains,
+                                    const Array& directions, const std::vector<int>& coordinate, double step, int threads) {
     if (!(samples.ndim() == 2 && samples.shape(1) == 3 * kNq))
       throw py::value_error("samples must have shape (steps + 1, 27) (q, omega, qdd per row), got " + shape_of(samples));
     const py::ssize_t rows = samples.shape(0);
@@ -115,24 +115,44 @@ void bind_optimize(py::module_& mod) {
       for (py::ssize_t k = 0; k < rows; ++k)
         for (int c = 0; c < 3; ++c) dirs[j](k, c) = d[k * 3 + c];
     }
-    Eigen::MatrixXd out;
+    std::vector<Mat18> out;
     bool interrupted = false;
     {
       py::gil_scoped_release release;
-      out = sampled_moduli(m, period, s, gs, dirs, coordinate, step, threads, python_interrupt(), &interrupted);
+      out = sampled_monodromies(m, period, s, gs, dirs, coordinate, step, threads, python_interrupt(), &interrupted);
     }
     if (interrupted) throw py::error_already_set();
-    Array a = new_array({out.rows(), static_cast<py::ssize_t>(gs.size()), kNx - 1});
-    for (Eigen::Index r = 0; r < out.rows(); ++r)
-      for (Eigen::Index c = 0; c < out.cols(); ++c) a.mutable_data()[r * out.cols() + c] = out(r, c);
+    Array a = new_array({static_cast<py::ssize_t>(dirs.size()) + 1, static_cast<py::ssize_t>(gs.size()), kNx, kNx});
+    double* o = a.mutable_data();
+    for (const Mat18& phi : out)
+      for (int i = 0; i < kNx; ++i)
+        for (int j = 0; j < kNx; ++j) *o++ = phi(i, j);
     return a;
   }, py::arg("model"), py::arg("period"), py::arg("samples"), py::arg("gains"), py::arg("directions"),
      py::arg("coordinate"), py::arg("step") = 1e-6, py::arg("threads") = 0,
-     "Multiplier moduli (the x translation's excluded, decreasing), shape (1 + n, len(gains), 17), of the motion "
-     "sampled at t = k period / steps (samples: (steps + 1, 27), q, omega, qdd) under its own inverse dynamics as "
-     "feed-forward plus PD gains (P, D) by the gain-affine fast path, and of the motion with coordinate[j] moved by "
-     "step * directions[j] (columns: q, omega, qdd) for each j: finite-difference columns (flexgait.optimize's "
-     "stability term).");
+     "Monodromies, shape (1 + n, len(gains), 18, 18), of the motion sampled at t = k period / steps (samples: "
+     "(steps + 1, 27), q, omega, qdd) under its own inverse dynamics as feed-forward plus PD gains (P, D) by the "
+     "gain-affine fast path, and of the motion with coordinate[j] moved by step * directions[j] (columns: q, "
+     "omega, qdd) for each j: finite-difference columns (flexgait.optimize's stability terms).");
+  mod.def("multiplier_moduli", [](const Array& monodromies) {
+    if (!(monodromies.ndim() >= 2 && monodromies.shape(monodromies.ndim() - 1) == kNx &&
+          monodromies.shape(monodromies.ndim() - 2) == kNx))
+      throw py::value_error("monodromies must have shape (..., 18, 18), got " + shape_of(monodromies));
+    std::vector<py::ssize_t> shape(monodromies.shape(), monodromies.shape() + monodromies.ndim() - 1);
+    shape.back() = kNx - 1;
+    const py::ssize_t n = monodromies.size() / (kNx * kNx);
+    Array a = new_array(shape);
+    const double* in = monodromies.data();
+    double* o = a.mutable_data();
+    for (py::ssize_t k = 0; k < n; ++k) {
+      const Mat18 phi = Eigen::Map<const Eigen::Matrix<double, kNx, kNx, Eigen::RowMajor>>(in + k * kNx * kNx);
+      const Moduli17 mod17 = multiplier_moduli(phi);
+      std::copy(mod17.data(), mod17.data() + kNx - 1, o + k * (kNx - 1));
+    }
+    return a;
+  }, py::arg("monodromies"),
+     "Moduli of the 17 multipliers other than the x translation's, decreasing, of each monodromy (..., 18, 18) -> "
+     "(..., 17) (RuntimeError when a matrix's x column is not e_x or is not finite).");
 }
 
 }  // namespace flexgait_py

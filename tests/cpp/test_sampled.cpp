@@ -49,7 +49,8 @@ TEST_CASE("the fast path along samples of x_r is the cycle's own", "[floquet][sa
   }
 }
 
-TEST_CASE("sampled_moduli: row 0 the motion's, row 1 + j the motion moved along direction j", "[floquet][sampled]") {
+TEST_CASE("sampled_monodromies and sampled_moduli: the motion's first, then the motion moved along each direction",
+          "[floquet][sampled]") {
   const test::DefaultGait& c = test::default_gait();
   const int steps = 200;
   const MotionSamples s = xr_samples(c, steps);
@@ -67,6 +68,8 @@ TEST_CASE("sampled_moduli: row 0 the motion's, row 1 + j the motion moved along 
   const Eigen::MatrixXd out = sampled_moduli(c.model, c.cycle.period, s, gains, dirs, coord, h, 2);
   REQUIRE(out.rows() == 3);
   REQUIRE(out.cols() == 34);
+  const std::vector<Mat18> phi = sampled_monodromies(c.model, c.cycle.period, s, gains, dirs, coord, h, 2);
+  REQUIRE(phi.size() == 6);
   for (int j = 0; j < 3; ++j) {
     MotionSamples moved = s;
     if (j > 0)
@@ -74,7 +77,9 @@ TEST_CASE("sampled_moduli: row 0 the motion's, row 1 + j the motion moved along 
         for (int m = 0; m < 3; ++m) moved(k, 9 * m + coord[j - 1]) += h * dirs[j - 1](k, m);
     const VariationalGrid g = variational_grid_from_samples(c.model, c.cycle.period, moved);
     for (int i = 0; i < 2; ++i) {
-      const Moduli17 m = multiplier_moduli(monodromy_affine(g, gains[i].P, gains[i].D));
+      const Mat18 a = monodromy_affine(g, gains[i].P, gains[i].D);
+      CHECK((phi[static_cast<std::size_t>(2 * j + i)] - a).cwiseAbs().maxCoeff() == 0.0);
+      const Moduli17 m = multiplier_moduli(a);
       CHECK((out.block<1, 17>(j, 17 * i).transpose() - m).cwiseAbs().maxCoeff() == 0.0);
     }
   }

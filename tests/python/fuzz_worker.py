@@ -85,6 +85,7 @@ class Fixture:
         self.locus = floquet.root_locus(self.model, self.cyc, p=[0.0, 100.0], grid=self.grid)
         self.result = fg.simulate(self.model, self.stand, (0.0, 0.002), self.pd, dt=1e-3)
         self.checks = gait.GaitChecks(self.orbit, self.cyc, 0.0, 0.0)
+        self.back = gait.ReturnRun(self.result, self.cyc.period, np.array([1e-3, 1e-4]))
         self.series = self.ref.joints[0]
         self.params = fg.Parameters()
         self.files = {}
@@ -371,6 +372,13 @@ def gait_entries():
         "flexgait.gait.check_reference": Entry(fn(gait.check_reference), {
             "model": M, "cycle": CYC, "orbit": Arg("obj", lambda f: f.orbit), "gains": Arg("seq", (1500.0,)),
             "cycles": Arg("int", 1), "methods": Arg("seq", ("cvode",))}, examples=2, legit_runtime=True),
+        "flexgait.gait.papers_start": Entry(fn(gait.papers_start), {"cycle": CYC, "phi0": Arg("num", 0.25),
+                                                                    "tilt": Arg("num", 0.002)}),
+        "flexgait.gait.ReturnRun": Exempt("a plain record of return_from_papers_start's run"),
+        "flexgait.gait.ReturnRun.summary": Entry(method(lambda f: f.back, "summary"), {}),
+        "flexgait.gait.return_from_papers_start": Entry(fn(gait.return_from_papers_start), {
+            "model": M, "cycle": CYC, "P": GAINS, "D": DGAINS, "cycles": Arg("int", 1), "method": Arg("str", "euler"),
+            "samples_per_cycle": Arg("int", 10), "tilt": Arg("num", 1e-4)}, examples=2, legit_runtime=True),
     }
 
 

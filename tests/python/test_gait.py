@@ -132,6 +132,36 @@ def test_knee_bend_orbit_and_reference_checks(model, knee_bend):
     assert any("eq. (2.8)" in line for line in checks.lines())
 
 
+def test_return_from_papers_start(model, knee_bend):
+    # the paper's experiment in one place: per-cycle distances from x_r of the run from theta +
+    # 0.001 rad, against the same run simulated and measured here; a fall is named as one
+    ref, orbit, cycle = knee_bend
+    x0 = gait.papers_start(cycle)
+    assert x0[0] - cycle.state(0.0)[0] == gait.PAPERS_START_TILT and np.array_equal(x0[1:], cycle.state(0.0)[1:])
+    assert np.allclose(gait.papers_start(cycle, 0.3)[1:], cycle.state(0.0, 0.3)[1:])
+    back = gait.return_from_papers_start(model, cycle, 1500.0, 10.0, 3, samples_per_cycle=50)
+    T = cycle.period
+    r = fg.simulate(model, x0, (0.0, 3 * T), gait.TrackingLaw(model, cycle, 1500.0, 10.0), "cvode",
+                    t_eval=np.linspace(0.0, 3 * T, 151))
+    d = np.delete(np.abs(r.x - cycle.state(r.t)), 1, axis=1).max(axis=1)
+    expected = [d[k * 50:(k + 1) * 50 + 1].max() for k in range(3)]
+    assert np.allclose(back.distances, expected, rtol=1e-9, atol=1e-15)
+    assert back.returns and not back.fell and "returns to x_r" in back.summary()
+    falls = gait.return_from_papers_start(model, cycle, 100.0, 10.0, 5, method="euler")
+    assert falls.fell and not falls.returns and falls.summary().startswith("falls at t = ")
+    assert len(falls.distances) == int(falls.result.t_final // T)
+    with pytest.raises(ValueError, match="cycles must be an int >= 1"):
+        gait.return_from_papers_start(model, cycle, 1500.0, cycles=0)
+    with pytest.raises(ValueError, match="samples_per_cycle"):
+        gait.return_from_papers_start(model, cycle, 1500.0, samples_per_cycle=1.5)
+    with pytest.raises(TypeError, match="ReferenceCycle"):
+        gait.papers_start(ref)
+    assert gait.papers_start(cycle, tilt=-0.01)[0] == pytest.approx(cycle.state(0.0)[0] - 0.01, abs=1e-15)
+    for bad in (np.nan, np.inf, "0.1", True):
+        with pytest.raises(ValueError, match="tilt must be a finite number"):
+            gait.papers_start(cycle, tilt=bad)
+
+
 def test_constraint_model_topples_on_the_normative_curves(model):
     # Textbook curves are not consistent with this body (docs/default_gait.md).
     phase, angles = gait.read_normative_csv(NORMATIVE)

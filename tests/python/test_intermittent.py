@@ -52,8 +52,7 @@ def test_a_short_smc_run_reproduces_its_stored_result(model, cycle):
     # stored numbers move when x_r does: CVODE's Newton coefficient 0.1 -> 0.003 (the orbit
     # search) moved x_r by ~1e-10 and these by up to 3e-10, and they were stored again.
     law = _paper(model, cycle, "SMC-phase")
-    x0 = cycle.state(0.0)
-    x0[0] += 0.001
+    x0 = gait.papers_start(cycle)
     r = fg.simulate(model, x0, (0, cycle.period), law, "euler", sample_dt=0)
     assert r.success and r.n_switches == 18  # 2 windows x 8 pieces: 9 boundaries each
     stored = [-2.1968153193577968e-04, 1.1227114824122819e+00, 1.3841894930061194e-01, 5.8955179059551081e-03,

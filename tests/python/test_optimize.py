@@ -4,6 +4,7 @@ Small problems only (CI time): the knee-bend reference at low order, where the H
 smooth; the full solve from the normative curves is bench/bench_optimize.py.
 """
 
+import functools
 import json
 import os
 
@@ -207,15 +208,33 @@ def test_shipped_normative_gait_walks_meets_its_targets_and_has_the_papers_stabi
     assert floquet.floquet(model, cycle, 700.0).max_multiplier > 1.0
     # and it returns from the paper's start (theta + 0.001 rad) at P = 1500: a multiplier within
     # 0.9 is not enough — a 12-of-12 candidate at 0.89 did not (docs/optimize.md)
-    x1 = cycle.state(np.array(0.0)).copy()
-    x1[0] += 0.001
-    cycles = 10
-    t = np.linspace(0.0, cycles * ref.period, cycles * 100 + 1)
-    r = fg.simulate(model, x1, (0.0, cycles * ref.period), gait.TrackingLaw(model, cycle, 1500.0, 10.0), "cvode",
-                    rtol=1e-10, atol=1e-12, t_eval=t)
-    d = np.abs(r.x - cycle.state(r.t))
-    d[:, 1] = 0.0  # x settles anywhere
-    assert r.status == "success" and d[-100:].max() < 1e-2 * d[:100].max()
+    back = gait.return_from_papers_start(model, cycle, 1500.0, 10.0, 10, rtol=1e-10, atol=1e-12)
+    d = back.distances
+    assert back.returns and len(d) == 10 and d[-1] < 1e-2 * d[0], back.summary()
+
+
+def test_fit_gait_optimize_passes_the_stability_and_growth_bounds(tmp_path, monkeypatch):
+    # --stability and --growth reach optimize as one bound each at (STABLE_P, PAPER_D)
+    seen = {}
+
+    class Stop(Exception):
+        pass
+
+    @functools.wraps(optimize.optimize)  # fit_gait reads some of its flags' defaults from the signature
+    def stub(model, target, **kw):
+        seen.update(kw)
+        raise Stop
+
+    monkeypatch.setattr(optimize, "optimize", stub)
+    with pytest.raises(Stop):
+        fit_gait.main([str(NORMATIVE), "--normative", "--optimize", "--stability", "0.85", "--growth", "40",
+                       "-o", str(tmp_path / "g.json")])
+    assert seen["multiplier_bounds"] == [(optimize.STABLE_P, optimize.PAPER_D, None, 0.85)]
+    assert seen["growth_bounds"] == [(optimize.STABLE_P, optimize.PAPER_D, optimize.GROWTH_CYCLES, 40.0)]
+    seen.clear()
+    with pytest.raises(Stop):
+        fit_gait.main([str(NORMATIVE), "--normative", "--optimize", "-o", str(tmp_path / "g.json")])
+    assert seen["growth_bounds"] is None and seen["multiplier_bounds"] is None
 
 
 def test_fit_gait_optimize_defaults_are_the_normative_recipe():
@@ -260,38 +279,48 @@ def test_new_bindings_name_bad_arguments(model):
         _core.contact_jacobian(model, q, np.zeros((2, 8)))
 
 
-def test_sampled_moduli_is_the_fast_path_along_the_cycle(model):
-    # x_r of the default gait sampled with qdd from the full model under U_ff: its moduli are the
-    # fast path's on the cycle's own grid (the HAT rows of U differ by round-off only)
+def test_sampled_monodromies_are_the_fast_path_along_the_cycle(model):
+    # x_r of the default gait sampled with qdd from the full model under U_ff: its monodromies are
+    # the fast path's on the cycle's own grid (the HAT rows of U differ by round-off only), and
+    # multiplier_moduli gives their non-unit moduli, decreasing
     ref = gait.default_gait()
     cyc = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
     steps = 400
     t = np.arange(steps + 1) * (cyc.period / steps)
     q, qd, qdd = cyc.evaluate(t)
     samples = np.hstack([q, qd, qdd])
-    out = _core.sampled_moduli(model, cyc.period, samples, [(1500.0, 10.0), (700.0, 10.0)], np.zeros((0, steps + 1, 3)), [])
-    assert out.shape == (1, 2, 17)
+    none = np.zeros((0, steps + 1, 3))
+    out = _core.sampled_monodromies(model, cyc.period, samples, [(1500.0, 10.0), (700.0, 10.0)], none, [])
+    assert out.shape == (1, 2, 18, 18)
+    moduli = _core.multiplier_moduli(out)
+    assert moduli.shape == (1, 2, 17)
     for i, P in enumerate((1500.0, 700.0)):
-        a = _core.analyze_monodromy(_core.monodromy_affine(_core.variational_grid(model, cyc, 0.0, steps), P, 10.0))
-        assert abs(out[0, i, 0] - a.max_multiplier) < 1e-6 * a.max_multiplier
-        assert np.all(np.diff(out[0, i]) <= 0)  # decreasing
+        phi = _core.monodromy_affine(_core.variational_grid(model, cyc, 0.0, steps), P, 10.0)
+        assert np.abs(out[0, i] - phi).max() <= 1e-8 * np.abs(phi).max()
+        a = _core.analyze_monodromy(phi)
+        assert abs(moduli[0, i, 0] - a.max_multiplier) < 1e-6 * a.max_multiplier
+        assert np.all(np.diff(moduli[0, i]) <= 0)  # decreasing
     # bad input names what is wrong
     with pytest.raises(ValueError, match=r"samples must have shape \(steps \+ 1, 27\)"):
-        _core.sampled_moduli(model, cyc.period, samples[:, :18], [(1500.0, 10.0)], np.zeros((0, steps + 1, 3)), [])
+        _core.sampled_monodromies(model, cyc.period, samples[:, :18], [(1500.0, 10.0)], none, [])
     with pytest.raises(ValueError, match="steps even"):
-        _core.sampled_moduli(model, cyc.period, samples[:-1], [(1500.0, 10.0)], np.zeros((0, steps, 3)), [])
+        _core.sampled_monodromies(model, cyc.period, samples[:-1], [(1500.0, 10.0)], np.zeros((0, steps, 3)), [])
     with pytest.raises(ValueError, match=r"directions must have shape \(n, 401, 3\)"):
-        _core.sampled_moduli(model, cyc.period, samples, [(1500.0, 10.0)], np.zeros((1, 5, 3)), [0])
+        _core.sampled_monodromies(model, cyc.period, samples, [(1500.0, 10.0)], np.zeros((1, 5, 3)), [0])
     bad = samples.copy()
     bad[7, 3] = np.inf
     with pytest.raises(ValueError, match=r"samples\[7, 3\] \(q ankle_left\) is not finite"):
-        _core.sampled_moduli(model, cyc.period, bad, [(1500.0, 10.0)], np.zeros((0, steps + 1, 3)), [])
+        _core.sampled_monodromies(model, cyc.period, bad, [(1500.0, 10.0)], none, [])
     with pytest.raises(ValueError, match="period"):
-        _core.sampled_moduli(model, float("nan"), samples, [(1500.0, 10.0)], np.zeros((0, steps + 1, 3)), [])
+        _core.sampled_monodromies(model, float("nan"), samples, [(1500.0, 10.0)], none, [])
     with pytest.raises(ValueError, match="P"):
-        _core.sampled_moduli(model, cyc.period, samples, [(-1.0, 10.0)], np.zeros((0, steps + 1, 3)), [])
+        _core.sampled_monodromies(model, cyc.period, samples, [(-1.0, 10.0)], none, [])
     with pytest.raises(ValueError, match="pair"):
-        _core.sampled_moduli(model, cyc.period, samples, [(1500.0,)], np.zeros((0, steps + 1, 3)), [])
+        _core.sampled_monodromies(model, cyc.period, samples, [(1500.0,)], none, [])
+    with pytest.raises(ValueError, match=r"monodromies must have shape \(\.\.\., 18, 18\), got \(2, 18, 17\)"):
+        _core.multiplier_moduli(np.zeros((2, 18, 17)))
+    with pytest.raises(RuntimeError, match="x column is not e_x"):
+        _core.multiplier_moduli(np.full((18, 18), np.nan))
 
 
 def test_stability_term_gradient_is_the_moduli_derivative(model):
@@ -312,7 +341,7 @@ def test_stability_term_gradient_is_the_moduli_derivative(model):
         h = 1e-7
         e = np.zeros(basis.n)
         e[j] = h
-        dc = (st._constraints(st._moduli(p + e)[0]) - st._constraints(st._moduli(p - e)[0])) / (2 * h)
+        dc = (st._constraints(st._monodromies(p + e)[0]) - st._constraints(st._monodromies(p - e)[0])) / (2 * h)
         ds = 0.5 * (1 + c[0] / np.hypot(c[0], optimize._STABILITY_SMOOTHING))
         assert J[0, j] == pytest.approx(ds * dc[0], rel=1e-3, abs=1e-6)
     # far below its bound (10 eps) no differences are taken
@@ -335,11 +364,50 @@ def test_stability_term_on_a_gait_of_another_period(model):
     free = np.flatnonzero(np.arange(basis.n) != basis.layout[1].start)
     st = optimize._Stability(model, basis, [(np.full(3, 1500.0), 10.0, None, 0.9)], 1.0, 200, free)
     assert st.period == T
-    series = st._moduli(p)[0][0, 0]
+    series = _core.multiplier_moduli(st._monodromies(p)[0])[0, 0]
     from flexgait import floquet
     exact = floquet.floquet(model, cyc, 1500.0).max_multiplier
     paper_period = floquet.floquet(model, gait.reference_cycle(model, kb, gait.constraint_orbit(model, kb)), 1500.0)
     assert abs(series - exact) < 1e-6 and abs(series - paper_period.max_multiplier) > 1e-3
+
+
+def test_growth_term_is_the_norm_of_the_monodromys_powers(model):
+    # the growth rows are ||S^n||_2 - high, S a monodromy without x's row and column: given the
+    # knee bends' Floquet monodromy (CVODES route), powered and normed independently here; along
+    # their series a row's Jacobian is its central difference
+    kb = gait.knee_bend_reference(model)
+    cyc = gait.reference_cycle(model, kb, gait.constraint_orbit(model, kb))
+    basis = optimize._Basis(kb.period, 6, 16)
+    tw, qw, vw = optimize._warm_samples(model, kb, kb.period)
+    p = basis.fit(tw, qw, vw)
+    p[basis.layout[1].start] = 0.0
+    free = np.flatnonzero(np.arange(basis.n) != basis.layout[1].start)
+    st = optimize._Stability(model, basis, [], 1.0, 200, free, growth=[(np.full(3, 1500.0), 10.0, 4, 1.0)])
+    assert st.rows == 4
+    from flexgait import floquet
+    M = np.asarray(floquet.floquet(model, cyc, 1500.0).monodromy)
+    S = np.delete(np.delete(M, 1, 0), 1, 1)
+    expected = np.array([np.linalg.svd(np.linalg.matrix_power(S, n), compute_uv=False)[0] for n in range(1, 5)])
+    assert st._constraints(M[None, :, :]) == pytest.approx(expected - 1.0, rel=1e-12)
+    c = st._c(p)
+    assert np.all(c > 0)  # every row active: the gradient is formed
+    J = st.jacobian(p, basis.n)
+    j, h = basis.layout[4].start + 1, 1e-7
+    e = np.zeros(basis.n)
+    e[j] = h
+    dc = (st._constraints(st._monodromies(p + e)[0]) - st._constraints(st._monodromies(p - e)[0])) / (2 * h)
+    ds = 0.5 * (1 + c / np.hypot(c, optimize._STABILITY_SMOOTHING))
+    assert np.any(np.abs(dc) > 1e-3)
+    assert J[:, j] == pytest.approx(ds * dc, rel=1e-3, abs=1e-6)
+    (bound, worst), = st.report(p)[1]
+    assert bound[2] == 4 and worst == pytest.approx(c.max() + 1.0, rel=1e-12)
+    # with a multiplier bound beside it, its rows come first, then the growth rows
+    both = optimize._Stability(model, basis, [(np.full(3, 1500.0), 10.0, None, 0.9)], 1.0, 200, free,
+                               growth=[(np.full(3, 1500.0), 10.0, 4, 1.0)])
+    cb = both._c(p)
+    assert both.rows == 21 and len(both.gains) == 1  # one fast path for the shared gain set
+    assert cb[17:] == pytest.approx(c, rel=1e-12, abs=1e-12)
+    assert cb[:17] == pytest.approx(_core.multiplier_moduli(st._monodromies(p)[0])[0] - 0.9, rel=1e-12)
 
 
 def test_stability_inside_the_optimisation_moves_the_multiplier(model):
@@ -373,6 +441,20 @@ def test_stability_speed_and_grf_terms_name_bad_arguments(model):
             optimize.optimize(model, kb, order=6, hat_order=8, multiplier_bounds=bounds)
     with pytest.raises(TypeError, match="multiplier_bounds"):
         optimize.optimize(model, kb, order=6, hat_order=8, multiplier_bounds=0.9)
+    for bounds, match in (([(1500.0, 10.0, 0, 50.0)], r"growth_bounds\[0\] cycles must be an int >= 1"),
+                          ([(1500.0, 10.0, 2.5, 50.0)], "cycles"), ([(1500.0, 10.0, 101, 50.0)], "<= 100"),
+                          ([(1500.0, 10.0, True, 50.0)], "cycles"),
+                          ([(1500.0, 10.0, 5, float("nan"))], r"growth_bounds\[0\] high"),
+                          ([(1500.0, 10.0, 5, -1.0)], "high"), ([(np.inf, 10.0, 5, 50.0)], "P must be"),
+                          ([(1500.0, 10.0, 5)], r"must be \(P, D, cycles, high\)"), ([], "must not be empty")):
+        with pytest.raises(ValueError, match=match):
+            optimize.optimize(model, kb, order=6, hat_order=8, growth_bounds=bounds)
+    with pytest.raises(TypeError, match="growth_bounds"):
+        optimize.optimize(model, kb, order=6, hat_order=8, growth_bounds=50.0)
+    with pytest.raises(ValueError, match="growth_bounds needs method='gauss-newton'"):
+        optimize.optimize(model, kb, order=6, hat_order=8, method="ipopt", growth_bounds=[(1500.0, 10.0, 5, 50.0)])
+    with pytest.raises(ValueError, match="stability_weight"):
+        optimize.optimize(model, kb, order=6, hat_order=8, growth_bounds=[(1500.0, 10.0, 5, 50.0)], stability_weight=np.nan)
     with pytest.raises(ValueError, match="gauss-newton"):
         optimize.optimize(model, kb, order=6, hat_order=8, method="ipopt", multiplier_bounds=optimize.STABLE_AT_1500)
     with pytest.raises(ValueError, match="steps"):

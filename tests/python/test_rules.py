@@ -38,8 +38,7 @@ def test_cycle_indices_use_the_laws_period(model):
     cycle = gait.reference_cycle(model, ref)
     law = gait.TrackingLaw(model, cycle, 100.0, 10.0)
     assert law.period == 0.8
-    x0 = cycle.state(0.0)
-    x0[0] += 0.001
+    x0 = gait.papers_start(cycle)
     r = fg.simulate(model, x0, (0, 5), law, "cvode")
     assert r.status == "fall" and 2.4 < r.t_final < 3.2
     assert r.fall_cycle == int(np.floor(r.t_final / 0.8)) == 3  # the paper's T would say 2

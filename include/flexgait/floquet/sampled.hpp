@@ -35,6 +35,16 @@ struct GainSet {
   Vec9 P, D;
 };
 
+// Monodromies of the sampled motion (result entries 0 .. n_gains - 1) and of the motion perturbed
+// along each direction (entries (1 + j) n_gains ..), one per gain set, directions as below; NaN
+// where not computed (interrupted). What the moduli below are taken of, and what the transient
+// growth term of flexgait.optimize powers.
+std::vector<Mat18> sampled_monodromies(const Model& model, double period, const MotionSamples& samples,
+                                       const std::vector<GainSet>& gains,
+                                       const std::vector<Eigen::Matrix<double, Eigen::Dynamic, 3>>& directions,
+                                       const std::vector<int>& coordinate, double step, int threads = 0,
+                                       const std::function<bool()>& interrupt = {}, bool* interrupted = nullptr);
+
 // Moduli of the sampled motion (result row 0) and of the motion perturbed along each direction
 // (row 1 + j), for each gain set: row r holds n_gains blocks of 17. Direction j changes
 // coordinate coordinate[j] (0..8) of q, omega and qdd at every sample by step times
