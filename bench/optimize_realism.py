@@ -56,7 +56,7 @@ def main(argv=None) -> int:
     for name, ref in (("this recipe's gait", r.reference), ("the shipped normative gait", gait.load_gait(gait.NORMATIVE_GAIT))):
         cycle = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
         d = gait.return_from_papers_start(model, cycle, optimize.STABLE_P, optimize.PAPER_D, args.cycles,
-                                          rtol=1e-10, atol=1e-12).distances
+                                          linear=False, rtol=1e-10, atol=1e-12).distances
         print(f"   {name}, P = {optimize.STABLE_P:g} from the paper's start: max |x - x_r| per cycle (x excluded) "
               + " ".join(f"{v:.2g}" for v in d))
     return 0

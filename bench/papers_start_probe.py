@@ -42,7 +42,7 @@ def main(argv=None) -> int:
               f"||S^n||_2, n = 1..{args.cycles}: " + " ".join(f"{g:.3g}" for g in growth))
         for tilt in TILTS:
             back = gait.return_from_papers_start(model, cycle, args.P, optimize.PAPER_D, args.cycles, tilt=tilt,
-                                                 rtol=1e-10, atol=1e-12)
+                                                 linear=False, rtol=1e-10, atol=1e-12)
             tail = f" (falls at t = {back.result.t_final:.2f} s)" if back.fell else ""
             print(f"   tilt {tilt:.0e} rad: max |x - x_r| / tilt per cycle "
                   + " ".join(f"{d / tilt:.3g}" for d in back.distances) + tail)

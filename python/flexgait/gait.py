@@ -25,7 +25,7 @@ __all__ = [
     "gait_csv_period",
     "read_normative_csv", "load_gait", "default_gait", "impact_landing_gait", "gait_from_argument", "DEFAULT_GAIT",
     "IMPACT_LANDING_GAIT", "NORMATIVE_GAIT", "NAMED_GAITS", "constraint_orbit",
-    "reference_cycle", "GaitChecks", "check_reference", "PAPERS_START_TILT", "RETURN_SHARE", "papers_start", "ReturnRun",
+    "reference_cycle", "GaitChecks", "check_reference", "PAPERS_START_TILT", "RETURN_SHARE", "RETURN_LINEAR_SLACK", "papers_start", "ReturnRun",
     "return_from_papers_start",
 ]
 
@@ -275,8 +275,14 @@ def reference_cycle(model, reference: JointReference, orbit: PeriodicOrbit | Non
 
 # The paper's §4 initial condition: x_r(0) with the HAT pitched this much more (theta, state 0).
 PAPERS_START_TILT = 0.001  # rad
-# A run "returns to x_r" when its last cycle's distance is below this share of its first's.
+# A run "returns to x_r" when its last cycle's distance is below RETURN_SHARE of its first's and
+# within RETURN_LINEAR_SLACK times the linearised run's (the same start scaled by
+# _LINEAR_SCALE, its distances divided by it): a run that only halves its distance while its
+# linearisation has decayed far more is still out in the nonlinear regime, not back
+# (docs/gait.md).
 RETURN_SHARE = 0.5
+RETURN_LINEAR_SLACK = 2.0
+_LINEAR_SCALE = 1e-3
 
 
 def papers_start(cycle: ReferenceCycle, phi0: float = 0.0, tilt: float = PAPERS_START_TILT) -> np.ndarray:
@@ -297,11 +303,16 @@ class ReturnRun:
 
     ``distances``: per cycle the largest |x - x_r| over the 17 states other than x (the
     translation settles anywhere; rad, m, rad/s, m/s mixed as in the state), one entry per
-    cycle completed (fewer after a fall)."""
+    cycle completed (fewer after a fall); ``linear``: per cycle the linearised run's distance
+    from the same method's run started on x_r (the start's offset scaled down, the distances
+    scaled back up) and ``from_on_cycle`` this run's from that run, None if not run (the
+    integrator's own departure from x_r, Euler's at 1e-5 s, cancels in both)."""
 
     result: object  # the SimulationResult
     period: float  # T of the cycle, s
     distances: np.ndarray
+    linear: np.ndarray | None = None
+    from_on_cycle: np.ndarray | None = None
 
     @property
     def fell(self) -> bool:
@@ -309,10 +320,14 @@ class ReturnRun:
 
     @property
     def returns(self) -> bool:
-        """Walked every cycle and the last cycle's distance is below RETURN_SHARE of the first's."""
-        d = self.distances
-        return (self.result.status == "success" and len(d) >= 2
-                and bool(d[-1] < RETURN_SHARE * d[0]))
+        """Walked every cycle, the last cycle's distance below RETURN_SHARE of the first's and,
+        when the linearised run was made, within RETURN_LINEAR_SLACK times its last."""
+        d, lin, on = self.distances, self.linear, self.from_on_cycle
+        if not (self.result.status == "success" and len(d) >= 2 and d[-1] < RETURN_SHARE * d[0]):
+            return False
+        if lin is None or on is None:
+            return True
+        return len(lin) == len(on) == len(d) and bool(on[-1] <= RETURN_LINEAR_SLACK * lin[-1])
 
     def summary(self) -> str:
         r = self.result
@@ -323,17 +338,21 @@ class ReturnRun:
         d = self.distances
         verdict = ("one cycle, no verdict" if len(d) < 2 else "returns to x_r" if self.returns else
                    "does not return")
+        lin = ("" if self.linear is None or not len(self.linear) else
+               f" (from the run started on x_r {self.from_on_cycle[-1]:.2e}, linearised {self.linear[-1]:.2e})")
         return (f"{r.status}, {verdict}: max |x - x_r| (x excluded) {d[0]:.2e} in the first cycle, "
-                f"{d[-1]:.2e} in the last; {r.wall_time:.2f} s wall")
+                f"{d[-1]:.2e} in the last{lin}; {r.wall_time:.2f} s wall")
 
 
 def return_from_papers_start(model, cycle: ReferenceCycle, P, D: float = _core.PAPER_D, cycles: int = 10,
                              method: str = "cvode", samples_per_cycle: int = 100, tilt: float = PAPERS_START_TILT,
-                             **simulate_options) -> ReturnRun:
+                             linear: bool = True, **simulate_options) -> ReturnRun:
     """The paper's experiment on a reference cycle: from ``papers_start`` (theta + ``tilt``
     rad) under U_ff + PD (P, D; N m/rad, N m s/rad) for ``cycles`` cycles with ``method``
     (keywords to simulate), and its distance from x_r per cycle on ``samples_per_cycle``
-    samples a cycle."""
+    samples a cycle; with ``linear``, the same run from a tilt 1000 times smaller too, its
+    distances from the same method's run started on x_r scaled back up (the linearisation's
+    answer, which ``ReturnRun.returns`` compares)."""
     from . import simulate
 
     if not isinstance(cycle, ReferenceCycle):
@@ -341,15 +360,34 @@ def return_from_papers_start(model, cycle: ReferenceCycle, P, D: float = _core.P
     for name, v, low in (("cycles", cycles, 1), ("samples_per_cycle", samples_per_cycle, 2)):
         if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
             raise ValueError(f"{name} must be an int >= {low}, got {v!r}")
+    if not isinstance(linear, (bool, np.bool_)):
+        raise ValueError(f"linear must be True or False, got {linear!r}")
     T = cycle.period
     t_eval = np.linspace(0.0, cycles * T, cycles * samples_per_cycle + 1)
-    r = simulate(model, papers_start(cycle, 0.0, tilt), (0.0, cycles * T), TrackingLaw(model, cycle, P, D), method,
-                 t_eval=t_eval, **simulate_options)
-    d = np.abs(r.x - cycle.state(r.t)) if len(r.t) else np.zeros((0, 18))
-    d[:, 1] = 0.0  # x may settle shifted: the unit multiplier
-    done = (len(r.t) - 1) // samples_per_cycle
-    return ReturnRun(r, T, np.array([d[k * samples_per_cycle:(k + 1) * samples_per_cycle + 1].max()
-                                     for k in range(done)]))
+    law = TrackingLaw(model, cycle, P, D)
+
+    def run(offset):
+        return simulate(model, papers_start(cycle, 0.0, offset), (0.0, cycles * T), law, method, t_eval=t_eval,
+                        **simulate_options)
+
+    def per_cycle(r, x_ref):
+        d = np.abs(r.x - x_ref) if len(r.t) else np.zeros((0, 18))
+        d[:, 1] = 0.0  # x may settle shifted: the unit multiplier
+        done = (len(r.t) - 1) // samples_per_cycle
+        return np.array([d[k * samples_per_cycle:(k + 1) * samples_per_cycle + 1].max() for k in range(done)])
+
+    r = run(tilt)
+    lin = from_on = None
+    if linear and tilt != 0:
+        # from the same method's run started on x_r, not from x_r itself: the integrator's own
+        # departure (Euler's, a tolerance's) would be scaled up with the distances
+        on, near = run(0.0), run(tilt * _LINEAR_SCALE)
+        if len(on.t) == len(near.t) == len(t_eval):
+            lin = per_cycle(near, on.x) / _LINEAR_SCALE
+            from_on = per_cycle(r, on.x[:len(r.t)])
+        else:  # the run on x_r or the linearised one fell: no linear answer to compare with
+            lin = from_on = np.zeros(0)
+    return ReturnRun(r, T, per_cycle(r, cycle.state(r.t)), lin, from_on)
 
 
 @dataclass

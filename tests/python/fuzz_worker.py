@@ -378,7 +378,8 @@ def gait_entries():
         "flexgait.gait.ReturnRun.summary": Entry(method(lambda f: f.back, "summary"), {}),
         "flexgait.gait.return_from_papers_start": Entry(fn(gait.return_from_papers_start), {
             "model": M, "cycle": CYC, "P": GAINS, "D": DGAINS, "cycles": Arg("int", 1), "method": Arg("str", "euler"),
-            "samples_per_cycle": Arg("int", 10), "tilt": Arg("num", 1e-4)}, examples=2, legit_runtime=True),
+            "samples_per_cycle": Arg("int", 10), "tilt": Arg("num", 1e-4), "linear": Arg("bool", True)},
+            examples=2, legit_runtime=True),
     }
 
 

@@ -3,6 +3,7 @@ constraint-model orbit, x_r and its checks, figures."""
 
 import json
 import pathlib
+import types
 
 import numpy as np
 import pytest
@@ -147,6 +148,28 @@ def test_return_from_papers_start(model, knee_bend):
     expected = [d[k * 50:(k + 1) * 50 + 1].max() for k in range(3)]
     assert np.allclose(back.distances, expected, rtol=1e-9, atol=1e-15)
     assert back.returns and not back.fell and "returns to x_r" in back.summary()
+    # the linearised run: the same start 1000 times closer, its distances from the run started on
+    # x_r scaled back up; and this run's from that one
+    small = fg.simulate(model, gait.papers_start(cycle, tilt=gait.PAPERS_START_TILT * 1e-3), (0.0, 3 * T),
+                        gait.TrackingLaw(model, cycle, 1500.0, 10.0), "cvode", t_eval=np.linspace(0.0, 3 * T, 151))
+    on = fg.simulate(model, cycle.state(0.0), (0.0, 3 * T), gait.TrackingLaw(model, cycle, 1500.0, 10.0), "cvode",
+                     t_eval=np.linspace(0.0, 3 * T, 151))
+    d = np.delete(np.abs(small.x - on.x), 1, axis=1).max(axis=1) / 1e-3
+    assert np.allclose(back.linear, [d[k * 50:(k + 1) * 50 + 1].max() for k in range(3)], rtol=1e-9, atol=1e-12)
+    d = np.delete(np.abs(r.x - on.x), 1, axis=1).max(axis=1)
+    assert np.allclose(back.from_on_cycle, [d[k * 50:(k + 1) * 50 + 1].max() for k in range(3)], rtol=1e-9, atol=1e-15)
+    assert gait.return_from_papers_start(model, cycle, 1500.0, 10.0, 3, samples_per_cycle=50, linear=False).linear is None
+    # the verdict: halving is not returning while the linearisation has decayed far more
+    ok = types.SimpleNamespace(status="success", wall_time=0.0)
+    d = np.array([0.5, 0.3, 0.22])
+    assert not gait.ReturnRun(ok, T, d, np.array([0.4, 0.05, 0.0033]), d).returns
+    assert gait.ReturnRun(ok, T, d, np.array([0.4, 0.2, 0.15]), d).returns
+    # measured from the integrator's own run on x_r, a run 0.22 from x_r can be back on that
+    assert gait.ReturnRun(ok, T, d, np.array([0.4, 0.05, 0.0033]), np.array([0.5, 0.01, 0.005])).returns
+    assert gait.ReturnRun(ok, T, d).returns  # no linearised run: the share alone
+    assert not gait.ReturnRun(ok, T, np.array([0.5, 0.3, 0.3]), np.array([0.4, 0.2, 0.15]), d).returns
+    assert not gait.ReturnRun(ok, T, d, np.zeros(0), np.zeros(0)).returns  # the linearised run fell
+    assert "one cycle, no verdict" in gait.ReturnRun(ok, T, np.array([0.5])).summary()
     falls = gait.return_from_papers_start(model, cycle, 100.0, 10.0, 5, method="euler")
     assert falls.fell and not falls.returns and falls.summary().startswith("falls at t = ")
     assert len(falls.distances) == int(falls.result.t_final // T)
@@ -154,6 +177,8 @@ def test_return_from_papers_start(model, knee_bend):
         gait.return_from_papers_start(model, cycle, 1500.0, cycles=0)
     with pytest.raises(ValueError, match="samples_per_cycle"):
         gait.return_from_papers_start(model, cycle, 1500.0, samples_per_cycle=1.5)
+    with pytest.raises(ValueError, match="linear must be True or False"):
+        gait.return_from_papers_start(model, cycle, 1500.0, linear=np.nan)
     with pytest.raises(TypeError, match="ReferenceCycle"):
         gait.papers_start(ref)
     assert gait.papers_start(cycle, tilt=-0.01)[0] == pytest.approx(cycle.state(0.0)[0] - 0.01, abs=1e-15)
