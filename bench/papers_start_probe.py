@@ -1,9 +1,9 @@
 """How a gait answers the paper's start, linearly and not: at P = 1500, D = 10 (or --P), for
 GAIT (a shipped name or a gait file) print
 
-- the largest multiplier modulus and the transient growth ||S^n||_2, n = 1..CYCLES (S: the
-  Floquet monodromy without the x translation's row and column; states in SI units): what
-  optimize's growth_bounds bound;
+- the largest multiplier modulus and the transient growth ||S^n||_2, n = 1..CYCLES
+  (floquet.transient_growth: S the Floquet monodromy without the x translation's row and
+  column; states in SI units): what optimize's growth_bounds bound;
 - the run from theta + tilt per cycle, max |x - x_r| (x excluded) divided by the tilt, for tilts
   from 1e-7 rad (the linear response: the columns agree while the run is linear) up to the
   paper's 1e-3 rad: where the columns part is where the basin ends.
@@ -13,8 +13,6 @@ GAIT (a shipped name or a gait file) print
 docs/optimize.md, "Transient growth and the basin", quotes its output.
 """
 import argparse
-
-import numpy as np
 
 import flexgait as fg
 from flexgait import floquet, gait, optimize
@@ -33,11 +31,7 @@ def main(argv=None) -> int:
         ref = gait.gait_from_argument(model, name)
         cycle = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
         fl = floquet.floquet(model, cycle, args.P)
-        S = np.delete(np.delete(np.asarray(fl.monodromy), 1, 0), 1, 1)
-        growth, A = [], S
-        for _ in range(args.cycles):
-            growth.append(np.linalg.norm(A, 2))
-            A = S @ A
+        growth = floquet.transient_growth(fl, args.cycles)
         print(f"{name}: P = {args.P:g}, D = {optimize.PAPER_D:g}: max |multiplier| {fl.max_multiplier:.3f}; "
               f"||S^n||_2, n = 1..{args.cycles}: " + " ".join(f"{g:.3g}" for g in growth))
         for tilt in TILTS:

@@ -14,7 +14,7 @@ from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, MonodromyOptions, Variationa
 __all__ = ["floquet", "monodromy", "analyze_monodromy", "impedance_split", "FloquetAnalysis",
            "VariationalGrid", "variational_grid", "monodromy_affine", "StabilityMap", "stability_map", "RootLocus",
            "root_locus", "LEG_SWAP", "leg_swap_matrix", "symmetry_shift", "classify_unit_crossing", "CycleGrowth",
-           "growth_along_cycle", "eigenvector_phase_scan", "coefficient_traces"]
+           "growth_along_cycle", "eigenvector_phase_scan", "coefficient_traces", "transient_growth"]
 
 
 def monodromy(model, law, x0, t0: float, period: float, method: str = "variational",
@@ -504,3 +504,26 @@ def coefficient_traces(model, cycle, P, D=PAPER_D, perturbation=None, cycles: in
     c = np.array([fl.coefficients(e) for e in err])
     strobe = np.arange(0, len(r.t), 100)
     return r.t, c, strobe, fl
+
+
+def transient_growth(monodromy, cycles: int = 10) -> np.ndarray:
+    """The largest amplification of a perturbation after n = 1..cycles cycles, ||S^n||_2, S the
+    monodromy without the x translation's row and column (states in SI units as they are):
+    shape (cycles,), or (..., cycles) for a stack of monodromies (..., 18, 18). Multipliers
+    within the unit circle bound its decay, not its rise: a non-normal S can amplify a
+    perturbation many times over several cycles first (docs/optimize.md, "Transient growth and
+    the basin"; optimize's growth_bounds bound it)."""
+    try:
+        a = np.asarray(getattr(monodromy, "monodromy", monodromy), dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError("monodromy must be an array (..., 18, 18) of numbers or a FloquetAnalysis") from None
+    if a.ndim < 2 or a.shape[-2:] != (18, 18):
+        raise ValueError(f"monodromy must have shape (..., 18, 18), got {a.shape}")
+    _finite(a, "monodromy")
+    cycles = _count(cycles, "cycles", 1, 1000)
+    S = np.delete(np.delete(a, 1, axis=-2), 1, axis=-1)  # x is state 1
+    out, A = np.empty(S.shape[:-2] + (cycles,)), S
+    for n in range(cycles):
+        out[..., n] = np.linalg.norm(A, 2, axis=(-2, -1))
+        A = S @ A
+    return out

@@ -380,13 +380,9 @@ class _Stability:
         moduli = _core.multiplier_moduli(phi[..., self._mi, :, :]) if self._mi else None
         if not self.growth:
             return moduli, None
-        S = np.delete(np.delete(phi[..., self._gi, :, :], 1, axis=-2), 1, axis=-1)  # x is state 1
-        n_max = max(n for _, _, n, _ in self.growth)
-        growth, A = np.empty(S.shape[:-2] + (n_max,)), S
-        for n in range(n_max):
-            growth[..., n] = np.linalg.norm(A, 2, axis=(-2, -1))
-            A = S @ A
-        return moduli, growth
+        from .floquet import transient_growth
+
+        return moduli, transient_growth(phi[..., self._gi, :, :], max(n for _, _, n, _ in self.growth))
 
     def _constraints(self, phi: np.ndarray) -> np.ndarray:
         """monodromies (..., n_gains, 18, 18) -> c (..., rows)."""
@@ -664,8 +660,8 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         only.
     growth_bounds: transient growth inside the optimisation — a sequence of (P, D, cycles, high):
         at those gains the largest amplification of a perturbation after n = 1..cycles cycles,
-        ||S^n||_2 (S: the same fast path's monodromy without the x translation's row and column,
-        states in SI units), must be <= high; hinges as for ``multiplier_bounds`` (same weight,
+        ||S^n||_2 (``floquet.transient_growth`` of the same fast path's monodromy: S without the
+        x translation's row and column, states in SI units), must be <= high; hinges as for ``multiplier_bounds`` (same weight,
         steps and gradient). Why: multipliers within 0.9 allow a non-normal monodromy whose
         perturbations grow for several cycles before they decay, out of the basin from the
         paper's start (docs/optimize.md). Gauss-Newton only.

@@ -439,6 +439,8 @@ def floquet_entries():
         "flexgait.floquet.coefficient_traces": Entry(fn(floquet.coefficient_traces), {
             "model": M, "cycle": CYC, "P": GAINS, "D": DGAINS, "perturbation": Arg("arr", np.r_[0.001, np.zeros(17)], (18,)),
             "cycles": Arg("int", 1), "method": Arg("str", "rk4")}, examples=2, legit_runtime=True),
+        "flexgait.floquet.transient_growth": Entry(fn(floquet.transient_growth), {
+            "monodromy": Arg("arr", lambda f: f.phi, (18, 18)), "cycles": Arg("int", 3)}),
     }
 
 

@@ -197,3 +197,31 @@ def test_default_gait_loses_stability_by_a_symmetric_transcritical_crossing(mode
     G = S @ half
     assert np.abs(G @ G - full).max() < 1e-5 * np.abs(full).max()
     assert np.abs(half[:, X] - np.eye(18)[X]).max() < 1e-9  # a shift in x stays a shift
+
+
+def test_transient_growth_of_a_jordan_block():
+    # S = a Jordan block (lambda, 1; 0, lambda) in two states, the rest 0.1: ||S^n||_2 is the
+    # largest singular value of (l^n, n l^(n-1); 0, l^n), (sqrt(c^2 + 4 a^2) + c) / 2 — it rises
+    # for several cycles though the multipliers are all 0.9; x's row and column do not count
+    lam, M = 0.9, np.diag(np.full(18, 0.1))
+    M[1, 1] = 1.0
+    M[1, 5] = 250.0  # the x row: where x goes is not a perturbation that grows
+    M[3, 3] = M[4, 4] = lam
+    M[3, 4] = 1.0
+    g = floquet.transient_growth(M, 12)
+    n = np.arange(1, 13)
+    a, c = lam ** n, n * lam ** (n - 1)
+    assert g == pytest.approx((np.sqrt(c * c + 4 * a * a) + c) / 2, rel=1e-12)
+    assert g.argmax() > 4 and g.max() > 3.0
+    # a stack, and a FloquetAnalysis
+    assert floquet.transient_growth(np.stack([M, M]), 12) == pytest.approx(np.stack([g, g]), rel=1e-15)
+    fa = floquet.analyze_monodromy(M)
+    assert floquet.transient_growth(fa, 3) == pytest.approx(g[:3], rel=1e-15)
+    for bad, err, match in ((np.zeros((17, 18)), ValueError, r"shape \(\.\.\., 18, 18\)"),
+                            (np.full((18, 18), np.nan), ValueError, "finite"),
+                            ("M", TypeError, "array")):
+        with pytest.raises(err, match=match):
+            floquet.transient_growth(bad)
+    for cycles in (0, 1001, 2.5, True):
+        with pytest.raises((TypeError, ValueError), match="cycles"):
+            floquet.transient_growth(M, cycles)
