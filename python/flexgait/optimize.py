@@ -16,7 +16,8 @@ Formulation (direct collocation on a spectral basis):
 - objective: weighted mean squared departure of the joints from the target curves (deg^2),
   plus optional effort, GRF-template (vertical, fore-aft), total-GRF cap, touchdown,
   double-support, no-slip and smoothness terms, speed range and swing clearance, and the full
-  model's multipliers at given gains (stability inside the optimisation, ``multiplier_bounds``);
+  model's multipliers and transient growth at given gains (stability inside the optimisation,
+  ``multiplier_bounds``, ``growth_bounds``);
 - derivatives exact: the inverse dynamics and contact quantities with their Jacobians come
   from the C++ core by forward-mode AD (``_core.inverse_dynamics_jacobian``,
   ``_core.contact_jacobian``), chained through the linear Fourier map (the multipliers' by
@@ -747,19 +748,15 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         raise ValueError(f"method must be 'gauss-newton' or 'ipopt', got {method!r}")
     if multiplier_bounds is not None:
         multiplier_bounds = _check_multiplier_bounds(multiplier_bounds)
+    if growth_bounds is not None:
+        growth_bounds = _check_growth_bounds(growth_bounds)
+    for keyword, bounds in (("multiplier_bounds", multiplier_bounds), ("growth_bounds", growth_bounds)):
+        if bounds is not None and method != "gauss-newton":
+            raise ValueError(f"{keyword} needs method='gauss-newton' (its gradient is by finite differences)")
+    if multiplier_bounds is not None or growth_bounds is not None:  # the stability terms' shared settings
         _check_number(stability_weight, "stability_weight", 0.0)
         stability_steps = _check_int(stability_steps, "stability_steps", 2)
         _core._require_grid_steps(stability_steps)
-        if method != "gauss-newton":
-            raise ValueError("multiplier_bounds needs method='gauss-newton' (its gradient is by finite differences)")
-    if growth_bounds is not None:
-        growth_bounds = _check_growth_bounds(growth_bounds)
-        if multiplier_bounds is None:
-            _check_number(stability_weight, "stability_weight", 0.0)
-            stability_steps = _check_int(stability_steps, "stability_steps", 2)
-            _core._require_grid_steps(stability_steps)
-        if method != "gauss-newton":
-            raise ValueError("growth_bounds needs method='gauss-newton' (its gradient is by finite differences)")
     _check_number(clearance_weight, "clearance_weight", 0.0)
     stages = _check_int(stages, "stages", 1)
     if stages > 1:
