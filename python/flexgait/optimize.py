@@ -63,8 +63,9 @@ STABLE_P = 1500.0
 STABLE_AT_1500 = ((STABLE_P, PAPER_D, None, 0.9),)
 # The paper's unstable gain on the diagonal (N m/rad).
 UNSTABLE_P = 700.0
-# Cycles over which fit_gait --growth bounds the amplification of a perturbation (growth_bounds):
-# the realism recipe's linear response from the paper's start peaked at the sixth
+# Cycles over which fit_gait --growth bounds the amplification of a perturbation (growth_bounds)
+# and walking_report measures it: the realism recipe's linear response from the paper's start
+# peaked at the sixth
 # (docs/optimize.md, "Transient growth and the basin").
 GROWTH_CYCLES = 10
 # Template force (BW) above which the touchdown term wants the foot on the ground.
@@ -1332,7 +1333,8 @@ def _recipe_text(v) -> str:
 def walking_report(model, result: OptimizedGait, normative) -> list[str]:
     """An optimised gait with a converged orbit measured: measure_walking's lines, the realism
     targets met and missed, the full model's largest multiplier at P = STABLE_P and UNSTABLE_P
-    (D = 10) on its own x_r, and whether it returns to x_r from the paper's start at STABLE_P
+    (D = 10) on its own x_r, its transient growth at STABLE_P over GROWTH_CYCLES cycles, and
+    whether it returns to x_r from the paper's start at STABLE_P
     (gait.return_from_papers_start, 10 cycles: a multiplier within 0.9 does not guarantee it,
     docs/optimize.md)."""
     from . import floquet
@@ -1342,9 +1344,13 @@ def walking_report(model, result: OptimizedGait, normative) -> list[str]:
     m = measure_walking(model, result.reference, result.orbit, normative)
     cycle = reference_cycle(model, result.reference, result.orbit)
     back = return_from_papers_start(model, cycle, STABLE_P)
+    fl = {P: floquet.floquet(model, cycle, P) for P in (STABLE_P, UNSTABLE_P)}
+    growth = floquet.transient_growth(fl[STABLE_P], GROWTH_CYCLES)
     return m.lines() + realism_lines(m) + [
         f"full model, P = {P:g}, D = {PAPER_D:g}: max |multiplier| (x translation excluded) "
-        f"{floquet.floquet(model, cycle, P).max_multiplier:.3f}" for P in (STABLE_P, UNSTABLE_P)] + [
+        f"{f.max_multiplier:.3f}" for P, f in fl.items()] + [
+        f"full model, P = {STABLE_P:g}, D = {PAPER_D:g}: largest growth ||S^n||_2 over n = 1..{GROWTH_CYCLES} "
+        f"{growth.max():.3g} (cycle {int(growth.argmax()) + 1}; floquet.transient_growth)",
         f"from the paper's start (theta + {PAPERS_START_TILT:g} rad), P = {STABLE_P:g}: {back.summary()}"]
 
 

@@ -172,6 +172,7 @@ def test_fit_gait_optimize_writes_a_consistent_gait_and_the_departure_table(tmp_
     # the measures follow (knee bends do not walk: speed 0, so that target is missed)
     assert "MISS  speed" in text and "realism targets met" in text and "P = 1500" in text
     assert "from the paper's start (theta + 0.001 rad), P = 1500: " in text  # the knee bends fall: not walking
+    assert f"largest growth ||S^n||_2 over n = 1..{optimize.GROWTH_CYCLES} " in text
     ref = gait.load_gait(out)
     orbit = gait.constraint_orbit(model, ref)
     assert orbit.converged and orbit.newton_iterations == 0
