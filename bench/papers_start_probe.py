@@ -5,8 +5,8 @@ GAIT (a shipped name or a gait file) print
   (floquet.transient_growth: S the Floquet monodromy without the x translation's row and
   column; states in SI units): what optimize's growth_bounds bound;
 - the run from theta + tilt per cycle, max |x - x_r| (x excluded) divided by the tilt, for tilts
-  from 1e-7 rad (the linear response: the columns agree while the run is linear) up to the
-  paper's 1e-3 rad: where the columns part is where the basin ends.
+  from 1e-7 rad (the linear response: the rows agree while the run is linear) up to the
+  paper's 1e-3 rad: where the rows part is where the linear regime ends.
 
     PYTHONPATH=python python3 bench/papers_start_probe.py GAIT [GAIT ...] [--cycles 10] [--P 1500]
 

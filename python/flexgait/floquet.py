@@ -486,10 +486,9 @@ def coefficient_traces(model, cycle, P, D=PAPER_D, perturbation=None, cycles: in
     (figure 6): simulates from x_r(0) + perturbation (default: theta + 0.001 rad, the paper's
     §4), returns (t, c (len(t), 18), stroboscopic indices every T, the Floquet object)."""
     from . import simulate
-
-    cycles = _count(cycles, "cycles", 1)
     from .gait import PAPERS_START_TILT
 
+    cycles = _count(cycles, "cycles", 1)
     dx = np.zeros(18)
     dx[0] = PAPERS_START_TILT
     if perturbation is not None:

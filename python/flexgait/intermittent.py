@@ -21,8 +21,8 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _core
-from .gait import papers_start
 from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, IntermittentLaw, TrackingLaw
+from .gait import papers_start
 
 _trapezoid = getattr(np, "trapezoid", None) or getattr(np, "trapz")  # renamed in NumPy 2
 
@@ -212,7 +212,6 @@ def run(model, cycle, law, cycles: int = 100, method: str = "cvode", perturbatio
     _check_law(law)
     phi0 = _phi0_of(law)
     T = cycle.period
-    x0 = cycle.state(0.0, phi0)
     if perturbation is None:
         x0 = papers_start(cycle, phi0)
     else:
@@ -222,7 +221,7 @@ def run(model, cycle, law, cycles: int = 100, method: str = "cvode", perturbatio
             raise TypeError(f"perturbation must be an (18,) array of numbers, got {type(perturbation).__name__}") from None
         if dx.shape != (18,) or not np.all(np.isfinite(dx)):
             raise ValueError(f"perturbation must be a finite (18,) array, got shape {dx.shape}")
-        x0 = x0 + dx
+        x0 = cycle.state(0.0, phi0) + dx
     t_eval = np.linspace(0.0, cycles * T, cycles * samples_per_cycle + 1)
     r = simulate(model, x0, (0.0, cycles * T), law, method, t_eval=t_eval, **simulate_options)
     if r.status not in ("success", "fall"):
