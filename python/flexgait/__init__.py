@@ -47,6 +47,18 @@ def _fspath(path, name: str = "path") -> str:
     return os.fsdecode(path) if isinstance(path, bytes) else path
 
 
+def _count(v, name: str, low: int = 1, high: int | None = None) -> int:
+    """An integer argument (a count, a number of samples or workers) in [low, high], as int: the
+    one check of the package's Python layer. TypeError for a non-integer (bool, float, str),
+    ValueError out of range, each naming ``name``."""
+    if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
+        raise TypeError(f"{name} must be an integer, got {type(v).__name__}")
+    if v < low or (high is not None and v > high):
+        bounds = f">= {low}" if high is None else f"in [{low}, {high}]"
+        raise ValueError(f"{name} must be an integer {bounds}, got {v}")
+    return int(v)
+
+
 def load_parameters(path: str | os.PathLike) -> Parameters:
     """Read body and contact parameters from a JSON or TOML file of ``{name: number}``.
 

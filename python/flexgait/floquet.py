@@ -8,13 +8,14 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _core, _options
+from . import _core, _count, _options
 from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, MonodromyOptions, VariationalGrid, impedance_split, monodromy_affine, variational_grid
 
 __all__ = ["floquet", "monodromy", "analyze_monodromy", "impedance_split", "FloquetAnalysis",
            "VariationalGrid", "variational_grid", "monodromy_affine", "StabilityMap", "stability_map", "RootLocus",
            "root_locus", "LEG_SWAP", "leg_swap_matrix", "symmetry_shift", "classify_unit_crossing", "CycleGrowth",
-           "growth_along_cycle", "eigenvector_phase_scan", "coefficient_traces", "transient_growth"]
+           "growth_along_cycle", "eigenvector_phase_scan", "coefficient_traces", "transient_growth",
+           "TRANSIENT_GROWTH_MAX_CYCLES"]
 
 
 def monodromy(model, law, x0, t0: float, period: float, method: str = "variational",
@@ -168,16 +169,6 @@ def _vector(v, name: str, size: int | None = None) -> np.ndarray:
     return a
 
 
-def _count(v, name: str, low: int, high: int | None = None) -> int:
-    """An int in [low, high]; TypeError/ValueError naming ``name``."""
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)):
-        raise TypeError(f"{name} must be an int, got {type(v).__name__}")
-    if v < low or (high is not None and v > high):
-        bounds = f">= {low}" if high is None else f"in [{low}, {high}]"
-        raise ValueError(f"{name} must be {bounds}, got {v}")
-    return int(v)
-
-
 @dataclass
 class StabilityMap:
     """Maximum Floquet multiplier (unit one excluded) over a (Pa, Pk, Ph) grid (figure 3)."""
@@ -288,8 +279,7 @@ def symmetry_shift(cycle, phi0: float = 0.0, samples: int = 64, tol: float = 1e-
     if not (hasattr(cycle, "period") and hasattr(cycle, "state")):
         raise TypeError(f"cycle must be a ReferenceCycle (with period and state), got {type(cycle).__name__}")
     _number(phi0, "phi0")
-    if not (isinstance(samples, (int, np.integer)) and not isinstance(samples, bool) and 1 <= samples <= 100000):
-        raise ValueError(f"samples must be an integer in [1, 100000], got {samples!r}")
+    samples = _count(samples, "samples", 1, 100000)
     if not (_number(tol, "tol") > 0):
         raise ValueError(f"tol must be > 0, got {tol!r}")
     T = cycle.period
@@ -505,6 +495,12 @@ def coefficient_traces(model, cycle, P, D=PAPER_D, perturbation=None, cycles: in
     return r.t, c, strobe, fl
 
 
+# Most cycles transient_growth (and optimize's growth_bounds) takes: a perturbation's transient
+# rise ends within a few cycles where the multipliers are within the unit circle; the cap keeps a
+# typo (cycles=10**6) from a long loop of 17 x 17 products.
+TRANSIENT_GROWTH_MAX_CYCLES = 1000
+
+
 def transient_growth(monodromy, cycles: int = 10) -> np.ndarray:
     """The largest amplification of a perturbation after n = 1..cycles cycles, ||S^n||_2, S the
     monodromy without the x translation's row and column (states in SI units as they are):
@@ -519,7 +515,7 @@ def transient_growth(monodromy, cycles: int = 10) -> np.ndarray:
     if a.ndim < 2 or a.shape[-2:] != (18, 18):
         raise ValueError(f"monodromy must have shape (..., 18, 18), got {a.shape}")
     _finite(a, "monodromy")
-    cycles = _count(cycles, "cycles", 1, 1000)
+    cycles = _count(cycles, "cycles", 1, TRANSIENT_GROWTH_MAX_CYCLES)
     S = np.delete(np.delete(a, 1, axis=-2), 1, axis=-1)  # x is state 1
     out, A = np.empty(S.shape[:-2] + (cycles,)), S
     for n in range(cycles):

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _core, _fspath, _options
+from . import _core, _count, _fspath, _options
 from ._core import (PAPER_PERIOD, REFERENCE_SAMPLES, ConstraintModelLaw, FourierSeries, JointReference, OrbitOptions,
                     PeriodicOrbit, ReferenceCycle, TrackingLaw, fit_fourier, knee_bend_reference)
 
@@ -357,9 +357,7 @@ def return_from_papers_start(model, cycle: ReferenceCycle, P, D: float = _core.P
 
     if not isinstance(cycle, ReferenceCycle):
         raise TypeError(f"cycle must be a ReferenceCycle, got {type(cycle).__name__}")
-    for name, v, low in (("cycles", cycles, 1), ("samples_per_cycle", samples_per_cycle, 2)):
-        if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
-            raise ValueError(f"{name} must be an int >= {low}, got {v!r}")
+    cycles, samples_per_cycle = _count(cycles, "cycles"), _count(samples_per_cycle, "samples_per_cycle", 2)
     if not isinstance(linear, (bool, np.bool_)):
         raise ValueError(f"linear must be True or False, got {linear!r}")
     T = cycle.period
@@ -427,8 +425,7 @@ def check_reference(model, cycle: ReferenceCycle, orbit: PeriodicOrbit, gains=(1
         raise TypeError(f"cycle must be a ReferenceCycle, got {type(cycle).__name__}")
     if not isinstance(orbit, PeriodicOrbit):
         raise TypeError(f"orbit must be a PeriodicOrbit, got {type(orbit).__name__}")
-    if isinstance(cycles, bool) or not isinstance(cycles, (int, np.integer)) or cycles < 1:
-        raise ValueError(f"cycles must be an int >= 1, got {cycles!r}")
+    cycles = _count(cycles, "cycles")
     if isinstance(gains, (str, bytes)) or not np.iterable(gains) or len(gains) == 0 or not all(
             isinstance(P, (int, float, np.number)) and not isinstance(P, bool) for P in gains):
         raise ValueError(f"gains must be a non-empty sequence of P values (N m/rad), got {gains!r}")

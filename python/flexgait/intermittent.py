@@ -20,7 +20,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _core
+from . import _core, _count
 from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, IntermittentLaw, TrackingLaw
 from .gait import papers_start
 
@@ -161,8 +161,7 @@ def linear_window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controlle
     phi_on, w = _window_axes(cycle, phi_on, w)
     if controller not in ("SMC", "LCC"):
         raise ValueError(f"controller must be 'SMC' or 'LCC', got {controller!r}")
-    if not (isinstance(workers, (int, np.integer)) and not isinstance(workers, bool) and workers >= 1):
-        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    workers = _count(workers, "workers")
     base = TrackingLaw(model, cycle, P, D, phi0)
     grid = grid if grid is not None else _core.variational_grid(model, cycle, phi0, VARIATIONAL_GRID_STEPS)
     target = "stable_manifold" if controller == "SMC" else "limit_cycle"
@@ -205,9 +204,7 @@ def run(model, cycle, law, cycles: int = 100, method: str = "cvode", perturbatio
     sampled ``samples_per_cycle`` times a cycle, and measures it (IntermittentRun)."""
     from . import simulate
 
-    for name, v, low in (("cycles", cycles, 1), ("samples_per_cycle", samples_per_cycle, 2)):
-        if not (isinstance(v, (int, np.integer)) and not isinstance(v, bool) and v >= low):
-            raise ValueError(f"{name} must be an integer >= {low}, got {v!r}")
+    cycles, samples_per_cycle = _count(cycles, "cycles"), _count(samples_per_cycle, "samples_per_cycle", 2)
     _check_cycle(cycle)
     _check_law(law)
     phi0 = _phi0_of(law)
@@ -284,9 +281,7 @@ def scan_p_analogue(model, cycle, P=None, within: int = P_ANALOGUE_WITHIN, cycle
     P = np.arange(350.0, 149.0, -P_ANALOGUE_STEP) if P is None else np.sort(_grid(P, "P"))[::-1]
     if not np.all(P >= 0):
         raise ValueError(f"P must be >= 0, got {P}")
-    for name, v in (("within", within), ("cycles", cycles), ("workers", workers)):
-        if not (isinstance(v, (int, np.integer)) and not isinstance(v, bool) and v >= 1):
-            raise ValueError(f"{name} must be an integer >= 1, got {v!r}")
+    within, cycles, workers = _count(within, "within"), _count(cycles, "cycles"), _count(workers, "workers")
     if cycles < within:
         raise ValueError(f"cycles ({cycles}) must be >= within ({within})")
     grid = _core.variational_grid(model, cycle, 0.0, VARIATIONAL_GRID_STEPS)
@@ -338,8 +333,7 @@ def window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=("SM
     for name in controllers:
         if name not in ("SMC", "LCC"):
             raise ValueError(f"controller must be 'SMC' or 'LCC', got {name!r}")
-    if not (isinstance(workers, (int, np.integer)) and not isinstance(workers, bool) and workers >= 1):
-        raise ValueError(f"workers must be an integer >= 1, got {workers!r}")
+    workers = _count(workers, "workers")
     grid = _core.variational_grid(model, cycle, 0.0, VARIATIONAL_GRID_STEPS) if predict else None
     out = WindowMap(phi_on, w, settings={"P": P, "D": D, "P_plus": P_plus, "D_plus": D_plus, "cycles": cycles,
                                          "basis": basis, "method": method})

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from . import _core
+from . import _core, _count
 
 __all__ = ["double_support_intervals", "stick_figure", "joint_angles", "ground_reaction", "hat_motion",
            "save_reference_figures", "stability_map_sections", "root_locus_plot", "locus_marks", "eigenvector_phase_plot",
@@ -282,8 +282,7 @@ def compare_gaits(model, cycles: dict, normative=None, samples: int = 400,
         raise ValueError("cycles must name at least one reference cycle")
     if len(cycles) > len(_GAIT_COLORS):
         raise ValueError(f"at most {len(_GAIT_COLORS)} gaits fit one figure, got {len(cycles)}")
-    if isinstance(samples, bool) or not isinstance(samples, (int, np.integer)) or samples < 2:
-        raise ValueError(f"samples must be an integer >= 2, got {samples!r}")
+    samples = _count(samples, "samples", 2)
     phase_n, mean = _normative(normative or NORMATIVE_DATA, "mean")
     _, sd = _normative(normative or NORMATIVE_DATA, "sd")
     n = len(cycles)

@@ -26,6 +26,8 @@ from types import SimpleNamespace
 
 import numpy as np
 
+from . import _count
+
 __all__ = ["Executor", "CellStore", "run_cells", "SweepInterrupted", "SweepFailed", "context", "with_context",
            "install_context", "stability_map_cell",
            "window_cell", "gain_cell"]
@@ -81,8 +83,7 @@ class Executor:
     model and x_r, so that workers need not find the orbit again)."""
 
     def __init__(self, workers: int = 0, scheduler: str = "", dask: str = "", preload=None):
-        if not (isinstance(workers, int) and not isinstance(workers, bool) and workers >= 0):
-            raise ValueError(f"workers must be an integer >= 0, got {workers!r}")
+        workers = _count(workers, "workers", 0)
         if dask not in ("", "local"):
             raise ValueError(f"dask must be '' or 'local', got {dask!r}")
         self.workers = workers or os.cpu_count() or 1

@@ -173,9 +173,9 @@ def test_return_from_papers_start(model, knee_bend):
     falls = gait.return_from_papers_start(model, cycle, 100.0, 10.0, 5, method="euler")
     assert falls.fell and not falls.returns and falls.summary().startswith("falls at t = ")
     assert len(falls.distances) == int(falls.result.t_final // T)
-    with pytest.raises(ValueError, match="cycles must be an int >= 1"):
+    with pytest.raises(ValueError, match="cycles must be an integer >= 1, got 0"):
         gait.return_from_papers_start(model, cycle, 1500.0, cycles=0)
-    with pytest.raises(ValueError, match="samples_per_cycle"):
+    with pytest.raises(TypeError, match="samples_per_cycle must be an integer, got float"):
         gait.return_from_papers_start(model, cycle, 1500.0, samples_per_cycle=1.5)
     with pytest.raises(ValueError, match="linear must be True or False"):
         gait.return_from_papers_start(model, cycle, 1500.0, linear=np.nan)

@@ -342,8 +342,8 @@ def test_gaits_side_by_side(model, cycle, tmp_path):
         plots.compare_gaits(model, {})
     with pytest.raises(ValueError, match="at most 5 gaits"):
         plots.compare_gaits(model, {str(i): cycle for i in range(6)})
-    for bad in (0, 1, 2.5, float("nan"), True):
-        with pytest.raises(ValueError, match="samples must be an integer >= 2"):
+    for bad, error in ((0, ValueError), (1, ValueError), (2.5, TypeError), (float("nan"), TypeError), (True, TypeError)):
+        with pytest.raises(error, match="samples must be an integer"):
             plots.compare_gaits(model, {"default": cycle}, samples=bad)
     plt = plots._plt()
     plt.close("all")

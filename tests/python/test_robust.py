@@ -267,7 +267,7 @@ def test_floquet_helpers_refuse_bad_shapes(setup):
     empty = floquet.StabilityMap(np.zeros(0), np.zeros(0), np.zeros(0), np.zeros((0, 0, 0)), 10.0, 0.0)
     with pytest.raises(ValueError, match="the stability map is empty"):
         empty.most_stable()
-    with pytest.raises(ValueError, match=r"mode must be in \[0, 16\], got 20"):
+    with pytest.raises(ValueError, match=r"mode must be an integer in \[0, 16\], got 20"):
         floquet.growth_along_cycle(model, cyc, 1500.0, mode=20)
     with pytest.raises(ValueError, match="perturbation must have 18 entries"):
         floquet.coefficient_traces(model, cyc, 1500.0, perturbation=np.zeros(3))
