@@ -7,7 +7,8 @@
 Two solves, each from the default gait as the warm start:
 1. the default gait's own curves as the target (how far from consistent its series are at the
    optimiser's orders, and how fast a warm start converges);
-2. the normative curves (the shipped "normative" gait's recipe, flexgait.optimize.NORMATIVE_RECIPE).
+2. the normative curves (the shipped "normative" gait's nine stages, flexgait.optimize.NORMATIVE_STAGES:
+   about 25 min).
 Each prints the NLP size, IPOPT's status, iterations and time, the HAT residual between
 collocation times, the constraint-model orbit from the result's hat_start and, for 2, the
 departure table and measure_walking. ``--quick`` runs only 1.

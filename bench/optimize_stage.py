@@ -1,8 +1,9 @@
-"""One more optimisation stage on a gait: the last of optimize.NORMATIVE_STAGES (its recipe,
-bounds and realism terms), started from GAIT (a name or a gait file: its constraint-model orbit
-refitted), with keywords changed, then the result measured (optimize.walking_report: the realism
-targets, the multipliers at 1500 and 700). The extra stage of docs/optimize.md ("All twelve
-targets, and a basin too small"), from bench/optimize_realism.py's gait:
+"""One more optimisation stage on a gait: stage 4 of optimize.NORMATIVE_STAGES (its recipe,
+bounds — 0.86 at 1500, 0.9 at 1700, >= 1.02 at 700 — and realism terms), started from GAIT (a
+name or a gait file: its constraint-model orbit refitted), with keywords changed, then the result
+measured (optimize.walking_report: the realism targets, the multipliers at 1500 and 700). Stages
+5 to 9 of the shipped recipe are this with their --set. The extra stage of docs/optimize.md ("All
+twelve targets, and a basin too small"), from bench/optimize_realism.py's gait:
 
     PYTHONPATH=python python3 bench/optimize_stage.py /tmp/realism.json --set liftoff_weight=1000 \\
         --set liftoff_share=0.7 --set total_grf_max=1.3 --set foot_grf_max=1.2 \\
@@ -36,7 +37,7 @@ def main(argv=None) -> int:
     ap.add_argument("--normative", default=gait.NORMATIVE_DATA)
     ap.add_argument("-o", "--output", help="write the result's gait file here")
     args = ap.parse_args(argv)
-    stage = dict(optimize.NORMATIVE_STAGES[-1])
+    stage = dict(optimize.NORMATIVE_STAGES[3])  # stage 4: the band
     stage.pop("from_orbit", None)  # the warm start is a gait: its orbit refitted, as from_orbit does
     for item in args.set:
         key, sep, text = item.partition("=")

@@ -37,8 +37,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from . import _core
+from . import _core, _count
 from ._core import PAPER_D, PAPER_PERIOD
+from .floquet import TRANSIENT_GROWTH_MAX_CYCLES, transient_growth
 from .gait import JOINTS, FourierSeries, JointReference, constraint_orbit, default_gait, reference_cycle
 
 __all__ = ["OptimizedGait", "optimize", "target_from_samples", "departure_table", "gait_phase_name", "departure_lines", "typical_grf", "typical_fore_aft_grf", "normative_gait",
@@ -291,9 +292,7 @@ def _check_growth_bounds(bounds) -> list:
     """``growth_bounds`` as a list of (P (3,), D, cycles, high)."""
     out = []
     for i, P, D, n, hi in _bound_entries(bounds, "growth_bounds", "P, D, cycles, high"):
-        n = _check_int(n, f"growth_bounds[{i}] cycles", 1)
-        if n > 100:
-            raise ValueError(f"growth_bounds[{i}] cycles must be <= 100, got {n}")
+        n = _count(n, f"growth_bounds[{i}] cycles", 1, TRANSIENT_GROWTH_MAX_CYCLES)
         out.append((P, D, n, _check_number(hi, f"growth_bounds[{i}] high", 0.0)))
     return out
 
@@ -382,8 +381,6 @@ class _Stability:
         moduli = _core.multiplier_moduli(phi[..., self._mi, :, :]) if self._mi else None
         if not self.growth:
             return moduli, None
-        from .floquet import transient_growth
-
         return moduli, transient_growth(phi[..., self._gi, :, :], max(n for _, _, n, _ in self.growth))
 
     def _constraints(self, phi: np.ndarray) -> np.ndarray:
@@ -557,12 +554,6 @@ def _check_number(v, name, low=None, allow_none=False, strict=True):
     return float(v)
 
 
-def _check_int(v, name, low):
-    if isinstance(v, bool) or not isinstance(v, (int, np.integer)) or v < low:
-        raise ValueError(f"{name} must be an int >= {low}, got {v!r}")
-    return int(v)
-
-
 def _warm_samples(model, warm, period: float):
     """Samples (t, q (N, 9)) of one period of a warm start and its speed: a JointReference (its
     constraint-model orbit and x_r give the HAT) or an OptimizedGait (its series). Time is scaled
@@ -688,14 +679,14 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         raise TypeError(f"target must be a JointReference (e.g. gait.fit_reference of the data), "
                         f"got {type(target).__name__}")
     T = _check_number(target.period if period is None else period, "period", 0.0)
-    order = _check_int(order, "order", 1)
-    hat_order = _check_int(hat_order, "hat_order", 1)
-    M = 2 * hat_order + 1 if collocation is None else _check_int(collocation, "collocation", 3)
+    order = _count(order, "order", 1)
+    hat_order = _count(hat_order, "hat_order", 1)
+    M = 2 * hat_order + 1 if collocation is None else _count(collocation, "collocation", 3)
     for v, nm in ((effort, "effort"), (grf_weight, "grf_weight"), (double_support_weight, "double_support_weight"),
                   (slip_weight, "slip_weight"), (smoothness, "smoothness"), (hat_tilt_weight, "hat_tilt_weight"),
                   (between_weight, "between_weight")):
         _check_number(v, nm, 0.0, strict=False)
-    max_iter = _check_int(max_iter, "max_iter", 0)
+    max_iter = _count(max_iter, "max_iter", 0)
     tol = _check_number(tol, "tol", 0.0)
     max_wall_time = _check_number(max_wall_time, "max_wall_time", 0.0)
     if weights is None:
@@ -756,10 +747,10 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
             raise ValueError(f"{keyword} needs method='gauss-newton' (its gradient is by finite differences)")
     if multiplier_bounds is not None or growth_bounds is not None:  # the stability terms' shared settings
         _check_number(stability_weight, "stability_weight", 0.0)
-        stability_steps = _check_int(stability_steps, "stability_steps", 2)
+        stability_steps = _count(stability_steps, "stability_steps", 2)
         _core._require_grid_steps(stability_steps)
     _check_number(clearance_weight, "clearance_weight", 0.0)
-    stages = _check_int(stages, "stages", 1)
+    stages = _count(stages, "stages", 1)
     if stages > 1:
         kw = dict(period=T, weights=w, order=order, hat_order=hat_order, collocation=collocation, effort=effort,
                   speed=speed, grf_template=grf_template, grf_weight=grf_weight, double_support=double_support,
@@ -1274,14 +1265,34 @@ NORMATIVE_RECIPE = {"target_order": 12, "period": PAPER_PERIOD, "order": 16, "ha
 _REALISM_TERMS = {"speed": (1.12, 1.4), "touchdown_weight": 100.0, "fore_aft_template": typical_fore_aft_grf,
                   "fore_aft_weight": 1000.0, "total_grf_max": 1.35, "total_grf_weight": 1000.0, "grf_weight": 600.0,
                   "clearance": (0.011, 0.64, 0.96)}
+_BAND = dict(NORMATIVE_RECIPE, max_iter=60, multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86), (1700.0, PAPER_D, None, 0.9),
+                                                              (UNSTABLE_P, PAPER_D, 1.02, None)),
+             stability_weight=1000.0, **_REALISM_TERMS)
+# Stages 5 to 9, each from the stage before's gait (its orbit refitted), with stage 4's terms and
+# bounds: the two targets stage 4 misses, in small steps (asked for at once from stage 4, an
+# exploratory run, the humps rose to 1.56 BW and the cycle no longer returned from the paper's
+# start). 5-6: a cap on each foot's vertical GRF (1.22 BW at weight 3000, then 1.18 at 30000:
+# the template's mean square pays little for a short push-off peak); 7: the lift-off limit at
+# 0.85/c (the toe let go 3 mm deep, rising faster than 1/c: double support 6.4 %); 8: the limit
+# at 0.8/c with the double-support term (share 0.10), no slip at ten times the weight (the slower
+# lift-off slid the toe 4 mm), the bound at 1500 tightened to 0.8 and the transient growth at
+# 1500 bounded by 60 (the linear response of the twelve-target recipe of bench/optimize_realism.py
+# grew 1570-fold: docs/optimize.md); 9: no slip at 100 times (3.7 mm left).
+_TOE_OFF = dict(_BAND, foot_grf_max=1.18, foot_grf_weight=30000.0, liftoff_weight=1000.0, from_orbit=True)
+_DOUBLE_SUPPORT = dict(_TOE_OFF, liftoff_share=0.8, slip_weight=100.0, double_support=0.10, double_support_weight=100.0,
+                       multiplier_bounds=((STABLE_P, PAPER_D, None, 0.8), (1700.0, PAPER_D, None, 0.9),
+                                          (UNSTABLE_P, PAPER_D, 1.02, None)),
+                       growth_bounds=((STABLE_P, PAPER_D, GROWTH_CYCLES, 60.0),))
 NORMATIVE_STAGES = (NORMATIVE_RECIPE,
                     dict(NORMATIVE_RECIPE, max_iter=60, **_REALISM_TERMS),
                     dict(NORMATIVE_RECIPE, max_iter=80, multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86),),
                          stability_weight=1000.0, **_REALISM_TERMS),
-                    dict(NORMATIVE_RECIPE, max_iter=60, multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86),
-                                                                           (1700.0, PAPER_D, None, 0.9),
-                                                                           (UNSTABLE_P, PAPER_D, 1.02, None)),
-                         stability_weight=1000.0, **_REALISM_TERMS))
+                    _BAND,
+                    dict(_BAND, foot_grf_max=1.22, foot_grf_weight=3000.0, from_orbit=True),
+                    dict(_BAND, foot_grf_max=1.18, foot_grf_weight=30000.0, from_orbit=True),
+                    dict(_TOE_OFF, liftoff_share=0.85),
+                    _DOUBLE_SUPPORT,
+                    dict(_DOUBLE_SUPPORT, slip_weight=1000.0))
 
 
 def normative_gait(model, path, stages=NORMATIVE_STAGES, **changes):

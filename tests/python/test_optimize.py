@@ -178,16 +178,11 @@ def test_fit_gait_optimize_writes_a_consistent_gait_and_the_departure_table(tmp_
     assert orbit.converged and orbit.newton_iterations == 0
 
 
-# The realism targets the shipped normative gait misses (docs/optimize.md): its push-off hump
-# (1.29 BW) and its double support (6.4 % per step).
-_NORMATIVE_MISSES = ("vertical GRF humps", "double support")
-
-
-def test_shipped_normative_gait_walks_meets_its_targets_and_has_the_papers_stability_pattern(model):
+def test_shipped_normative_gait_walks_meets_every_target_and_has_the_papers_stability_pattern(model):
     """The gait optimised from the normative curves (python -m flexgait.optimize, docs/optimize.md):
-    every realism target but the two it is documented to miss, measured here; stable at
-    P = 1500 and unstable at 700 (D = 10), the paper's pattern, with stability inside the
-    optimisation."""
+    every realism target of issue 15, measured here; stable at P = 1500 and unstable at 700
+    (D = 10), the paper's pattern, with stability inside the optimisation; the transient growth
+    bounded there too; and back on x_r from the paper's start."""
     from flexgait import floquet, measures
 
     ref = gait.gait_from_argument(model, "normative")
@@ -200,18 +195,20 @@ def test_shipped_normative_gait_walks_meets_its_targets_and_has_the_papers_stabi
     m = measures.measure_walking(model, ref, orbit, NORMATIVE)
     checks = measures.realism_checks(m)
     assert len(checks) == len(measures.REALISM_TARGETS)  # one check per target
-    for target, value, met in checks:
-        assert met != target.startswith(_NORMATIVE_MISSES), (target, value)
+    assert [(target, value) for target, value, met in checks if not met] == []
     lines = measures.realism_lines(m)
-    assert lines[-1] == f"{len(checks) - len(_NORMATIVE_MISSES)} of {len(checks)} realism targets met"
-    assert [line.startswith("MISS") for line in lines[:-1]] == [not met for _, _, met in checks]
-    assert floquet.floquet(model, cycle, 1500.0).max_multiplier <= 0.9
+    assert lines[-1] == f"{len(checks)} of {len(checks)} realism targets met"
+    assert not any(line.startswith("MISS") for line in lines)
+    stable = floquet.floquet(model, cycle, 1500.0)
+    assert stable.max_multiplier <= 0.9
     assert floquet.floquet(model, cycle, 700.0).max_multiplier > 1.0
+    # the recipe's last stages bound ||S^n||_2 <= 60 on the series; the orbit is within 0.02 of it
+    assert floquet.transient_growth(stable, optimize.GROWTH_CYCLES).max() <= 60.0 * 1.02
     # and it returns from the paper's start (theta + 0.001 rad) at P = 1500: a multiplier within
     # 0.9 is not enough — a 12-of-12 candidate at 0.89 did not (docs/optimize.md)
-    back = gait.return_from_papers_start(model, cycle, 1500.0, 10.0, 10, rtol=1e-10, atol=1e-12)
+    back = gait.return_from_papers_start(model, cycle, 1500.0, 10.0, 20, rtol=1e-10, atol=1e-12)
     d = back.distances
-    assert back.returns and len(d) == 10 and d[-1] < 1e-2 * d[0], back.summary()
+    assert back.returns and len(d) == 20 and d[-1] < 1e-2 * d[0], back.summary()
 
 
 def test_fit_gait_optimize_passes_the_stability_and_growth_bounds(tmp_path, monkeypatch):
@@ -442,14 +439,16 @@ def test_stability_speed_and_grf_terms_name_bad_arguments(model):
             optimize.optimize(model, kb, order=6, hat_order=8, multiplier_bounds=bounds)
     with pytest.raises(TypeError, match="multiplier_bounds"):
         optimize.optimize(model, kb, order=6, hat_order=8, multiplier_bounds=0.9)
-    for bounds, match in (([(1500.0, 10.0, 0, 50.0)], r"growth_bounds\[0\] cycles must be an int >= 1"),
-                          ([(1500.0, 10.0, 2.5, 50.0)], "cycles"), ([(1500.0, 10.0, 101, 50.0)], "<= 100"),
-                          ([(1500.0, 10.0, True, 50.0)], "cycles"),
+    for bounds, match in (([(1500.0, 10.0, 0, 50.0)], r"growth_bounds\[0\] cycles must be an integer in \[1, 1000\]"),
+                          ([(1500.0, 10.0, 1001, 50.0)], r"in \[1, 1000\], got 1001"),
                           ([(1500.0, 10.0, 5, float("nan"))], r"growth_bounds\[0\] high"),
                           ([(1500.0, 10.0, 5, -1.0)], "high"), ([(np.inf, 10.0, 5, 50.0)], "P must be"),
                           ([(1500.0, 10.0, 5)], r"must be \(P, D, cycles, high\)"), ([], "must not be empty")):
         with pytest.raises(ValueError, match=match):
             optimize.optimize(model, kb, order=6, hat_order=8, growth_bounds=bounds)
+    for n in (2.5, True):
+        with pytest.raises(TypeError, match=r"growth_bounds\[0\] cycles must be an integer, got"):
+            optimize.optimize(model, kb, order=6, hat_order=8, growth_bounds=[(1500.0, 10.0, n, 50.0)])
     with pytest.raises(TypeError, match="growth_bounds"):
         optimize.optimize(model, kb, order=6, hat_order=8, growth_bounds=50.0)
     with pytest.raises(ValueError, match="growth_bounds needs method='gauss-newton'"):
