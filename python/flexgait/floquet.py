@@ -368,14 +368,17 @@ def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0
                 pc = p[i - 1] + s * (p[i] - p[i - 1])
                 gc = start - pc * direction
                 detail = "leaves the unit circle" if abs(b) > 1 else "returns inside"
-                event = {"p": pc, "gains": gc, "kind": None, "detail": detail}
-                if abs(b.imag) > 1e-6 or abs(a.imag) > 1e-6:
-                    if (b if abs(b.imag) > 1e-6 else a).imag < 0:
-                        continue  # a real matrix's pair crosses together: one event, its upper member's
-                    event["kind"] = "neimark_sacker"
-                elif b.real < 0:
-                    event["kind"] = "flip"
-                else:
+                partner = None
+                if abs(a.imag) > 1e-6:  # where a's conjugate went
+                    k = min(others, key=lambda jj: abs(M[i - 1, jj] - np.conj(a)) if jj != j else np.inf)
+                    partner = M[i, k]
+                kind = _crossing_kind(a, b, partner)
+                if kind is None:
+                    continue
+                if kind != "neimark_sacker" and abs(a.imag) > 1e-6:
+                    detail += " (a complex pair turned real within the step)"
+                event = {"p": pc, "gains": gc, "kind": kind, "detail": detail}
+                if kind == "unit":
                     if not tau_known:
                         tau, tau_known = symmetry_shift(cycle, phi0), True
                     # at the sample past the crossing, where b is a multiplier (at the
@@ -387,6 +390,21 @@ def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0
                                "detail": f"complex pair turns real near {b.real:+.3f}"})
     events.sort(key=lambda e: e["p"])
     return RootLocus(p, gains, M, unit, events)
+
+
+def _crossing_kind(a: complex, b: complex, partner: complex | None = None) -> str | None:
+    """The kind of a tracked multiplier's crossing of the unit circle from ``a`` to ``b`` (the
+    samples either side; ``partner``: where a complex ``a``'s conjugate went): "neimark_sacker"
+    for a complex pair (counted once: its upper member's; None for the lower), "flip" through -1,
+    "unit" through +1 (classified further). A pair that turns real within the step and of which
+    only this member crossed collided first and crossed on the real axis — on the normative
+    gait's diagonal a pair near -0.955 turns real at P ~ 1059 and one of the two passes -1 at
+    ~ 1057.5, which a step of 5 N m/rad spans: a flip, not the pair's crossing."""
+    if abs(b.imag) > 1e-6:
+        return "neimark_sacker" if b.imag > 0 else None
+    if abs(a.imag) > 1e-6 and not (partner is not None and (abs(partner) - 1) * (abs(b) - 1) < 0):
+        return "neimark_sacker" if a.imag > 0 else None  # both crossed: the pair, colliding after
+    return "flip" if b.real < 0 else "unit"
 
 
 def _unit_crossing(model, cycle, grid, gains, multiplier, D, phi0, tau) -> dict:

@@ -51,9 +51,10 @@ def make_law(name: str, model, cycle, P, D=PAPER_D, settings: dict | None = None
 
 
 def _both_loaded(model, cycle, phases):
+    from .measures import feet_loaded
+
     x = cycle.state(np.asarray(phases, float) * cycle.period)
-    F = _core.contact_forces(model, x[:, :9], x[:, 9:])
-    return (F[:, 0, 1] + F[:, 1, 1] > 0) & (F[:, 2, 1] + F[:, 3, 1] > 0)
+    return feet_loaded(model, x[:, :9], x[:, 9:]).all(axis=1)
 
 
 def double_support(model, cycle, samples: int = 2000):

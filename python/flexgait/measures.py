@@ -13,12 +13,28 @@ import numpy as np
 
 from . import _core
 
-__all__ = ["WalkingMeasures", "measure_walking", "REALISM_TARGETS", "realism_checks", "realism_lines"]
+__all__ = ["WalkingMeasures", "measure_walking", "feet_loaded", "REALISM_TARGETS", "realism_checks", "realism_lines"]
 
 _DEG = np.pi / 180.0
 # of body weight: a contact point carrying less is unloaded (the compliant contact never gives
 # exactly zero while a point grazes the ground)
 _LOADED_SHARE = 1e-3
+
+
+def feet_loaded(model, q, qd) -> np.ndarray:
+    """Whether each foot carries load, (N, 2) booleans (left, right) for N states (q, qd in rows):
+    a foot is loaded when one of its contact points carries more than _LOADED_SHARE of body
+    weight. The one rule for double support: measure_walking's share, the intermittent study's
+    double-support phases and the figures' grey bands all read it."""
+    F = _core.contact_forces(model, np.atleast_2d(q), np.atleast_2d(qd))[:, :, 1]
+    return _loaded(F, model.body_weight)
+
+
+def _loaded(F_vertical: np.ndarray, body_weight: float) -> np.ndarray:
+    on = F_vertical > _LOADED_SHARE * body_weight  # (N, 4): heel_left, toe_left, heel_right, toe_right
+    return np.stack([on[:, :2].any(axis=1), on[:, 2:].any(axis=1)], axis=1)
+
+
 # the part of the swing over which clearance counts: the middle 80 %, leaving out toe-off and
 # the approach to heel contact, where the foot is meant to be at the ground
 _SWING_MIDDLE = (0.1, 0.9)
@@ -111,7 +127,8 @@ def measure_walking(model, reference, orbit, normative: str | None = None, sampl
     pts = np.array([_core.contact_points(model, x[:9], x[9:])[0] for x in r.x])  # (N, 4, 2)
     bw = model.body_weight
     loaded = F > _LOADED_SHARE * bw
-    left, right = loaded[:, :2].any(axis=1), loaded[:, 2:].any(axis=1)
+    feet = _loaded(F, bw)
+    left, right = feet[:, 0], feet[:, 1]
     ds = float(np.mean(left & right)) / 2.0
     hs = r.event_times("touchdown", point="heel_left")
     ph = ((hs / T + 0.5) % 1.0) - 0.5

@@ -131,11 +131,10 @@ def save_figure(fig, folder, figure: int | str, formats=("png",), dpi: int = 150
 
 
 def double_support_intervals(model, t, x):
-    """(start, end) times where both feet carry load, from sampled states."""
-    F = _core.contact_forces(model, x[:, :9], x[:, 9:])
-    left = F[:, 0, 1] + F[:, 1, 1] > 0
-    right = F[:, 2, 1] + F[:, 3, 1] > 0
-    both = left & right
+    """(start, end) times where both feet carry load (measures.feet_loaded), from sampled states."""
+    from .measures import feet_loaded
+
+    both = feet_loaded(model, x[:, :9], x[:, 9:]).all(axis=1)
     out, start = [], None
     for ti, b in zip(t, both):
         if b and start is None:

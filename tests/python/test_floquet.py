@@ -176,6 +176,32 @@ def walking(model):
     return cycle, floquet.variational_grid(model, cycle, 0.0, 2000)
 
 
+@pytest.mark.parametrize("a, b, partner, kind", [
+    (0.9 + 0.2j, 1.02 + 0.1j, None, "neimark_sacker"),  # a pair through the circle: its upper member's event
+    (0.9 - 0.2j, 1.02 - 0.1j, None, None),  # ... and none for the lower
+    (-0.955 - 0.05j, -1.036 + 0j, -0.884 + 0j, "flip"),  # collided inside, then one real through -1
+    (0.905 + 0.12j, 1.037 + 0j, 0.802 + 0j, "unit"),  # collided inside, then one real through +1
+    (0.95 + 0.1j, 1.05 + 0j, 1.03 + 0j, "neimark_sacker"),  # both out: the pair crossed, then collided
+    (0.95 - 0.1j, 1.03 + 0j, 1.05 + 0j, None),
+    (-0.9 + 0j, -1.1 + 0j, None, "flip"), (0.9 + 0j, 1.1 + 0j, None, "unit")])
+def test_a_crossing_is_classified_by_where_it_ends(a, b, partner, kind):
+    assert floquet._crossing_kind(a, b, partner) == kind
+
+
+def test_root_locus_reports_a_flip_that_follows_a_collision_within_one_step(model):
+    """On the shipped normative gait a complex pair near -0.955 turns real at P ~ 1059 and one
+    of the two passes -1 at ~ 1057.5 (docs/optimize.md, the band): a step of 5 N m/rad spans
+    both; the locus must report the flip, not drop it as the pair's lower member."""
+    ref = gait.gait_from_argument(model, "normative")
+    cycle = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
+    for P in (np.array([1062.0, 1057.0, 1052.0]), np.arange(1062.0, 1051.0, -1.0)):
+        locus = floquet.root_locus(model, cycle, p=1500.0 - P)
+        flips = [e for e in locus.events if e["kind"] == "flip"]
+        assert len(flips) == 1 and flips[0]["detail"].startswith("leaves the unit circle"), locus.events
+        assert 1052.0 < flips[0]["gains"][0] < 1062.0
+        assert not any(e["kind"] == "neimark_sacker" for e in locus.events)
+
+
 def test_default_gait_loses_stability_by_a_symmetric_transcritical_crossing(model, walking):
     """From P = 1500 down to 300 (D = 10) the one real +1 crossing, near P = 336, has a mode
     that the leg swap + half-period shift maps to itself (mu = +1 of S Phi_{T/2}): the cycles

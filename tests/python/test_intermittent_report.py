@@ -29,6 +29,16 @@ def test_the_analogue_is_the_documented_p_and_follows_its_rule(model, cycle):
     assert np.all(scan.max_multiplier > 1.0) and len(scan.settled) == 0
 
 
+def test_the_normative_gaits_analogue_follows_the_rule(model):
+    # the shipped normative gait (docs/optimize.md): 200 falls after 5 T (5.17), 190 before (4.64)
+    assert it.p_analogue("normative") == 190.0
+    ref = gait.gait_from_argument(model, "normative")
+    cycle = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
+    scan = it.scan_p_analogue(model, cycle, [200.0, 190.0], cycles=it.P_ANALOGUE_WITHIN + 1)
+    assert scan.analogue == 190.0
+    assert scan.fall_time[0] > it.P_ANALOGUE_WITHIN > scan.fall_time[1]
+
+
 def test_impact_landing_loads_by_name_and_is_on_its_orbit(model):
     ref = gait.gait_from_argument(model, "impact-landing")
     assert ref.period == pytest.approx(1.135)
@@ -36,6 +46,18 @@ def test_impact_landing_loads_by_name_and_is_on_its_orbit(model):
     orbit = gait.constraint_orbit(model, ref)
     assert orbit.converged and "after 0 Newton iterations" in orbit.message
     assert gait.gait_from_argument(model, "default").period == gait.default_gait().period
+
+
+def test_the_study_and_the_gait_measures_count_double_support_by_one_rule(model):
+    # measures.feet_loaded: the study's double-support phases of x_r and measure_walking's share
+    # on the constraint-model orbit agree on every shipped walking gait (the same motion)
+    from flexgait import measures
+
+    for name in ("designed", "impact-landing", "normative"):
+        ref = gait.gait_from_argument(model, name)
+        orbit = gait.constraint_orbit(model, ref)
+        _, _, share = study.double_support(model, gait.reference_cycle(model, ref, orbit))
+        assert share == pytest.approx(measures.measure_walking(model, ref, orbit).double_support, abs=1e-3), name
 
 
 def test_figure_functions_write_files(model, cycle, tmp_path):
@@ -46,7 +68,8 @@ def test_figure_functions_write_files(model, cycle, tmp_path):
     assert pd.fell and pd.t[-1] <= pd.fall_time < pd.t[-1] + cycle.period / 50  # the trace ends at the fall
     ws = study.window_study(model, cycle, it.p_analogue(), phi_on=[0.003, 0.5], w=[0.05, 0.1], controllers=("LCC",),
                             cycles=2)
-    assert ws.ds_share == pytest.approx(0.103, abs=0.01) and ws.map.dist["LCC"].shape == (2, 2)
+    # the gait's own double support (measures.feet_loaded: docs/default_gait.md's 9.0 %)
+    assert ws.ds_share == pytest.approx(0.090, abs=0.002) and ws.map.dist["LCC"].shape == (2, 2)
     figs = {"f8.png": plots.figure8_smc(tr), "f9.png": plots.figure9_lcc(pd), "f10.png": plots.figure10_window_map(ws)}
     for name, fig in figs.items():
         fig.savefig(tmp_path / name, dpi=40)
@@ -63,7 +86,7 @@ def test_report_at_a_tiny_size(tmp_path, capsys):
     assert re.search(r"SMC-onset: falls at 5\.\d\d T", out)
     assert re.search(r"SMC-phase: walks 6 cycles \(dist \d\.\de-0\d\)", out)
     assert re.search(r"LCC      : walks 6 cycles", out)
-    assert re.search(r"double support of x_r 10\.\d % T per step", out)
+    assert "double support of x_r 9.0 % T per step" in out  # measures.feet_loaded, the gait measure's 9.0 %
     for item in ("[5]", "[6]", "[7]"):
         assert item in out
     assert re.search(r"\[5\].*\n.*\n.*SMC-phase: walks 6 cycles.*\n\s+holds: partly", out)
