@@ -106,8 +106,9 @@ def stability_cost(model, name: str, repeat: int = 5) -> None:
                      (f"with growth over {optimize.GROWTH_CYCLES} cycles",
                       optimize._Stability(model, basis, bound, 1.0, optimize.STABILITY_STEPS, free, growth=growth))):
         gr = _gradient_times(st, p, basis.n, max(1, repeat // 2))
+        growth_text = f"; largest growth {max(g for _, g in st.report(p)[1]):.3g}" if st.growth else ""
         print(f"   {optimize.STABILITY_STEPS} steps, {name}: one gradient {np.median(gr):.2f} s "
-              f"(median of {max(1, repeat // 2)}); largest growth {max(g for _, g in st.report(p)[1]) if st.growth else float('nan'):.3g}")
+              f"(median of {max(1, repeat // 2)}){growth_text}")
 
 
 def _gradient_times(st, p, n: int, repeat: int) -> list:
