@@ -369,13 +369,13 @@ def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0
                 gc = start - pc * direction
                 detail = "leaves the unit circle" if abs(b) > 1 else "returns inside"
                 partner = None
-                if abs(a.imag) > 1e-6:  # where a's conjugate went
+                if _is_complex(a):  # where a's conjugate went
                     k = min(others, key=lambda jj: abs(M[i - 1, jj] - np.conj(a)) if jj != j else np.inf)
                     partner = M[i, k]
                 kind = _crossing_kind(a, b, partner)
                 if kind is None:
                     continue
-                if kind != "neimark_sacker" and abs(a.imag) > 1e-6:
+                if kind != "neimark_sacker" and partner is not None:
                     detail += " (a complex pair turned real within the step)"
                 event = {"p": pc, "gains": gc, "kind": kind, "detail": detail}
                 if kind == "unit":
@@ -392,6 +392,12 @@ def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0
     return RootLocus(p, gains, M, unit, events)
 
 
+def _is_complex(mu: complex) -> bool:
+    """A multiplier off the real axis, for classifying a crossing (a real matrix's real
+    multipliers carry rounding-level imaginary parts)."""
+    return abs(mu.imag) > 1e-6
+
+
 def _crossing_kind(a: complex, b: complex, partner: complex | None = None) -> str | None:
     """The kind of a tracked multiplier's crossing of the unit circle from ``a`` to ``b`` (the
     samples either side; ``partner``: where a complex ``a``'s conjugate went): "neimark_sacker"
@@ -400,9 +406,9 @@ def _crossing_kind(a: complex, b: complex, partner: complex | None = None) -> st
     only this member crossed collided first and crossed on the real axis — on the normative
     gait's diagonal a pair near -0.955 turns real at P ~ 1059 and one of the two passes -1 at
     ~ 1057.5, which a step of 5 N m/rad spans: a flip, not the pair's crossing."""
-    if abs(b.imag) > 1e-6:
+    if _is_complex(b):
         return "neimark_sacker" if b.imag > 0 else None
-    if abs(a.imag) > 1e-6 and not (partner is not None and (abs(partner) - 1) * (abs(b) - 1) < 0):
+    if _is_complex(a) and not (partner is not None and (abs(partner) - 1) * (abs(b) - 1) < 0):
         return "neimark_sacker" if a.imag > 0 else None  # both crossed: the pair, colliding after
     return "flip" if b.real < 0 else "unit"
 

@@ -27,12 +27,17 @@ def feet_loaded(model, q, qd) -> np.ndarray:
     weight. The one rule for double support: measure_walking's share, the intermittent study's
     double-support phases and the figures' grey bands all read it."""
     F = _core.contact_forces(model, np.atleast_2d(q), np.atleast_2d(qd))[:, :, 1]
-    return _loaded(F, model.body_weight)
+    return _feet(_points_loaded(F, model.body_weight))
 
 
-def _loaded(F_vertical: np.ndarray, body_weight: float) -> np.ndarray:
-    on = F_vertical > _LOADED_SHARE * body_weight  # (N, 4): heel_left, toe_left, heel_right, toe_right
-    return np.stack([on[:, :2].any(axis=1), on[:, 2:].any(axis=1)], axis=1)
+def _points_loaded(F_vertical: np.ndarray, body_weight: float) -> np.ndarray:
+    """(N, 4) vertical forces (heel_left, toe_left, heel_right, toe_right) -> which carry load."""
+    return F_vertical > _LOADED_SHARE * body_weight
+
+
+def _feet(points: np.ndarray) -> np.ndarray:
+    """(N, 4) loaded points -> (N, 2) loaded feet (left, right): a foot by any of its points."""
+    return np.stack([points[:, :2].any(axis=1), points[:, 2:].any(axis=1)], axis=1)
 
 
 # the part of the swing over which clearance counts: the middle 80 %, leaving out toe-off and
@@ -126,8 +131,8 @@ def measure_walking(model, reference, orbit, normative: str | None = None, sampl
     F = F2[:, :, 1]  # (N, 4) vertical
     pts = np.array([_core.contact_points(model, x[:9], x[9:])[0] for x in r.x])  # (N, 4, 2)
     bw = model.body_weight
-    loaded = F > _LOADED_SHARE * bw
-    feet = _loaded(F, bw)
+    loaded = _points_loaded(F, bw)
+    feet = _feet(loaded)
     left, right = feet[:, 0], feet[:, 1]
     ds = float(np.mean(left & right)) / 2.0
     hs = r.event_times("touchdown", point="heel_left")
