@@ -26,7 +26,11 @@ def feet_loaded(model, q, qd) -> np.ndarray:
     a foot is loaded when one of its contact points carries more than _LOADED_SHARE of body
     weight. The one rule for double support: measure_walking's share, the intermittent study's
     double-support phases and the figures' grey bands all read it."""
-    F = _core.contact_forces(model, np.atleast_2d(q), np.atleast_2d(qd))[:, :, 1]
+    try:
+        q, qd = np.atleast_2d(np.asarray(q, float)), np.atleast_2d(np.asarray(qd, float))
+    except (TypeError, ValueError):
+        raise TypeError("q and qd must be arrays of numbers, (9,) or (N, 9)") from None
+    F = _core.contact_forces(model, q, qd)[:, :, 1]
     return _feet(_points_loaded(F, model.body_weight))
 
 

@@ -58,6 +58,13 @@ def test_the_study_and_the_gait_measures_count_double_support_by_one_rule(model)
         orbit = gait.constraint_orbit(model, ref)
         _, _, share = study.double_support(model, gait.reference_cycle(model, ref, orbit))
         assert share == pytest.approx(measures.measure_walking(model, ref, orbit).double_support, abs=1e-3), name
+    q = np.zeros(9)
+    with pytest.raises(ValueError, match="non-finite entry 0"):
+        measures.feet_loaded(model, np.full(9, np.nan), q)
+    with pytest.raises(ValueError, match=r"shape \(9,\) or \(N, 9\)"):
+        measures.feet_loaded(model, np.zeros(5), q)
+    with pytest.raises(TypeError, match="q and qd must be arrays of numbers"):
+        measures.feet_loaded(model, "abc", q)
 
 
 def test_figure_functions_write_files(model, cycle, tmp_path):
