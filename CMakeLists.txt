@@ -78,8 +78,9 @@ if(NOT FLEXGAIT_BUILD_PYTHON)
     COMPATIBILITY SameMinorVersion)
   install(FILES ${CMAKE_CURRENT_BINARY_DIR}/flexgaitConfig.cmake ${CMAKE_CURRENT_BINARY_DIR}/flexgaitConfigVersion.cmake
     DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/flexgait)
-  # The default walking gait, for C++ apps: load_gait(<prefix>/share/flexgait/gaits/default.json).
-  install(FILES python/flexgait/gaits/default.json python/flexgait/gaits/impact_landing.json
+  # The shipped gaits, for C++ apps: load_gait(<prefix>/share/flexgait/gaits/normative.json) (the
+  # Python layer's default, flexgait.gait.DEFAULT_GAIT_NAME; docs/gait.md, "Named gaits").
+  install(FILES python/flexgait/gaits/designed.json python/flexgait/gaits/impact_landing.json
                 python/flexgait/gaits/normative.json
           DESTINATION ${CMAKE_INSTALL_DATADIR}/flexgait/gaits)
 endif()

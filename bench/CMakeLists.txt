@@ -6,7 +6,7 @@ target_link_libraries(bench_simulate PRIVATE flexgait::flexgait)
 add_executable(bench_floquet bench_floquet.cpp)
 target_link_libraries(bench_floquet PRIVATE flexgait::flexgait)
 foreach(_b bench_rhs bench_simulate)
-  target_compile_definitions(${_b} PRIVATE FLEXGAIT_DEFAULT_GAIT="${PROJECT_SOURCE_DIR}/python/flexgait/gaits/default.json")
+  target_compile_definitions(${_b} PRIVATE FLEXGAIT_DESIGNED_GAIT="${PROJECT_SOURCE_DIR}/python/flexgait/gaits/designed.json")
 endforeach()
 
 option(FLEXGAIT_BENCH_PINOCCHIO "Build bench_pinocchio when Pinocchio is found" ON)

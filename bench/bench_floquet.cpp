@@ -1,7 +1,7 @@
 // One monodromy matrix at a new gain set (variational equations, CVODES, and the gain-affine fast
 // path) on a gait: the provisional knee-bend reference, or the gait file given as the argument
-// (flexgait's default walking gait in scripts/bench.sh, which then also gets the stability check
-// of the default gait: stable at P = 1500, and what it is at 700); medians over gain sets,
+// (the designed walking gait in bench/run_benchmarks.sh, which then also gets the gait's stability
+// check: stable at P = 1500, and what it is at 700); medians over gain sets,
 // with the step count per period.
 #include <flexgait/flexgait.hpp>
 
@@ -26,7 +26,7 @@ int main(int argc, char** argv) {
   std::printf("gait: %s\n", ref.name.c_str());
   std::vector<double> wall, fd_wall;
   std::vector<long> steps;
-  std::vector<std::pair<double, FloquetAnalysis>> checked;  // the default gait's checked gain sets
+  std::vector<std::pair<double, FloquetAnalysis>> checked;  // the gait's checked gain sets
   for (double P : {1500.0, 1300.0, 1100.0, 900.0, 700.0}) {
     const TrackingLaw law(m, cycle, {P, P, P}, {10, 10, 10});
     const MonodromyResult r = monodromy_variational(m, law, cycle.state(0.0), 0.0, cycle.period);

@@ -4,8 +4,8 @@
     PYTHONPATH=python python3 bench/bench_optimize.py --measure GAIT     # the targets of a gait
     PYTHONPATH=python python3 bench/bench_optimize.py --stability [GAIT] # the stability term's cost
 
-Two solves, each from the default gait as the warm start:
-1. the default gait's own curves as the target (how far from consistent its series are at the
+Two solves, each from the designed gait as the warm start:
+1. the designed gait's own curves as the target (how far from consistent its series are at the
    optimiser's orders, and how fast a warm start converges);
 2. the normative curves (the shipped "normative" gait's nine stages, flexgait.optimize.NORMATIVE_STAGES:
    about 25 min).
@@ -48,8 +48,8 @@ def main(argv=None) -> int:
         return 0
 
     t0 = time.perf_counter()
-    r = optimize.optimize(model, gait.default_gait(), order=16, hat_order=60)
-    print(f"1. target = default gait, warm start = default gait ({time.perf_counter() - t0:.1f} s in all)")
+    r = optimize.optimize(model, gait.designed_gait(), order=16, hat_order=60)
+    print(f"1. target = designed gait, warm start = designed gait ({time.perf_counter() - t0:.1f} s in all)")
     for line in r.lines():
         print("   " + line)
     if args.quick:
@@ -57,7 +57,7 @@ def main(argv=None) -> int:
 
     t0 = time.perf_counter()
     r, phase, angles = optimize.normative_gait(model, args.normative)
-    print(f"2. target = normative curves, warm start = default gait ({time.perf_counter() - t0:.1f} s in all)")
+    print(f"2. target = normative curves, warm start = designed gait ({time.perf_counter() - t0:.1f} s in all)")
     for line in r.lines():
         print("   " + line)
     for line in optimize.departure_lines(optimize.departure_table(r.reference, phase, angles)):

@@ -63,13 +63,13 @@ void BM_mass_matrix(benchmark::State& st) {
 }
 BENCHMARK(BM_mass_matrix);
 
-// The default walking gait (python/flexgait/gaits/default.json), built once.
+// The designed walking gait (python/flexgait/gaits/designed.json), built once.
 struct Walking {
   Model m;
   JointReference ref;
   PeriodicOrbit orbit;
   ReferenceCycle cycle;
-  Walking() : ref(load_gait(FLEXGAIT_DEFAULT_GAIT)) {
+  Walking() : ref(load_gait(FLEXGAIT_DESIGNED_GAIT)) {
     orbit = constraint_orbit(m, ref);
     cycle = reference_cycle(m, ref, orbit);
   }

@@ -121,8 +121,8 @@ int main(int argc, char** argv) {
   const double dx = (e.result.x_final - c.result.x_final).cwiseAbs().maxCoeff();
   std::printf("ratio Euler / CVODE wall = %.1f; final states differ by %.2e (max abs)\n", e.wall / c.wall, dx);
 
-  // Walking: the default gait under TrackingLaw.
-  const JointReference ref = load_gait(FLEXGAIT_DEFAULT_GAIT);
+  // Walking: the designed gait under TrackingLaw.
+  const JointReference ref = load_gait(FLEXGAIT_DESIGNED_GAIT);
   const PeriodicOrbit orbit = constraint_orbit(m, ref);
   const ReferenceCycle cycle = reference_cycle(m, ref, orbit);
   const TrackingLaw walk(m, cycle, {1500, 1500, 1500}, {10, 10, 10});  // on the cycle's table: the default

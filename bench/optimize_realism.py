@@ -5,7 +5,7 @@ start (theta + 0.001 rad) at P = 1500 its full model does not return to x_r (doc
 
     PYTHONPATH=python python3 bench/optimize_realism.py [-o GAIT.json] [--cycles 30] [--liftoff-share 0.7]
 
-Five stages from the default gait (optimize.normative_gait): the shipped recipe's first stage,
+Five stages from the designed gait (optimize.normative_gait): the shipped recipe's first stage,
 then its realism terms with the lift-off term, caps on the total (1.3 BW) and per-foot (1.2 BW)
 vertical GRF and the vertical template at weight 1000; stability (<= 0.86 at 1500, >= 1.02 at
 700); the lift-off limit at 0.7/c with the per-foot cap at weight 10000, from the stage

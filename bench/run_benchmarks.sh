@@ -90,8 +90,8 @@ if [[ -x $build/bench/bench_simulate ]]; then
 fi
 if [[ -x $build/bench/bench_floquet ]]; then
   "$build/bench/bench_floquet"
-  echo "--- the same on flexgait's default walking gait"
-  "$build/bench/bench_floquet" "$repo/python/flexgait/gaits/default.json"
+  echo "--- the same on flexgait's designed walking gait"
+  "$build/bench/bench_floquet" "$repo/python/flexgait/gaits/designed.json"
   echo
 fi
 

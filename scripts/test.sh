@@ -25,7 +25,7 @@ echo "== C++ package: install, then build and run examples/standalone against it
 cmake --install build/release >/dev/null
 cmake -S examples/standalone -B build/example -G Ninja -DCMAKE_PREFIX_PATH="$ROOT/build/install" >/dev/null
 cmake --build build/example
-./build/example/flexgait_example "$ROOT/build/install/share/flexgait/gaits/default.json"
+./build/example/flexgait_example "$ROOT/build/install/share/flexgait/gaits/normative.json"
 
 echo "== Python: wheel into a fresh virtual environment, then pytest"
 rm -rf build/venv

@@ -1,6 +1,6 @@
 // Links flexgait::flexgait from an installed tree: builds the default model, stands it still,
-// and checks that the feet carry the body weight; given the installed default gait
-// (<prefix>/share/flexgait/gaits/default.json), loads it and finds its constraint-model orbit.
+// and checks that the feet carry the body weight; given an installed gait
+// (<prefix>/share/flexgait/gaits/normative.json), loads it and finds its constraint-model orbit.
 #include <flexgait/flexgait.hpp>
 
 #include <cstdio>

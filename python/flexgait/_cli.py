@@ -26,7 +26,7 @@ class ArgumentParser(argparse.ArgumentParser):
 def add_reference_arguments(ap: argparse.ArgumentParser) -> None:
     ap.add_argument("--gait", help="gait file (JSON), or a named gait: 'impact-landing' (the heel-strike variant, "
                     "docs/gait.md), 'normative' (optimised from the normative curves, docs/optimize.md), 'designed' "
-                    "(flexgait.design's, today the default), 'knee-bend' (the provisional knee-bend reference); "
+                    "(flexgait.design's, the default before), 'knee-bend' (the provisional knee-bend reference); "
                     "default: flexgait's default walking gait")
     ap.add_argument("--parameters", help="body/contact parameter file (JSON or TOML)")
     ap.add_argument("--speed", type=float, default=0.0, help="initial forward speed of the orbit guess (m/s)")

@@ -22,6 +22,8 @@ from ._core import PAPER_D
 
 __all__ = ["BelowEdgeRun", "below_edge_run", "main"]
 
+# Below the designed gait's edge (P = 336; docs/floquet.md): the gait the study was made on. The
+# default gait's edge is at 1057 and PD holds it down to 230 (docs/optimize.md), so give --P.
 DEFAULT_GAINS = (320.0, 300.0, 280.0, 250.0, 220.0, 200.0, 180.0, 150.0)
 # samples per cycle of the run: the symmetry check pairs samples half a cycle apart, so even
 _SAMPLES_PER_CYCLE = 200
@@ -37,14 +39,18 @@ _KEEP = np.arange(18) != 1  # every state but x, which translates
 class BelowEdgeRun:
     """One run from x_r(0) + dtheta on theta at gains P, D (N m/rad, N m s/rad).
 
-    ``outcome``: "fall", "settled" (onto a period-T cycle), or "moving" (neither by the end).
+    ``outcome``: "fall", "settled" (onto a period-T cycle), "period-2" (onto a cycle of period
+    2T, its stroboscopic samples alternating: what a flip crossing, a multiplier through -1,
+    leaves), or "moving" (none of them by the end).
     ``fall_cycle``: t_final / T of a fall (the fall is in cycle ceil of it), else None.
     ``strobe_distance``: |x(kT) - x_r(0)| (x excluded) at every stroboscopic sample k = 0, 1, ...
-    ``settled_cycle``: first k from which the steps |x(kT) - x((k-1)T)| stay below
-    _SETTLED_STEP. For a settled run: ``distance``, the last stroboscopic distance from x_r;
+    ``settled_cycle``: first k from which the steps |x(kT) - x((k-1)T)| (|x(kT) - x((k-2)T)|
+    for period-2) stay below _SETTLED_STEP; ``distance``: the last stroboscopic distance from
+    x_r (for period-2 also ``other_distance``, the one a cycle before). For a settled run: ``distance``, the last stroboscopic distance from x_r;
     ``asymmetry``, the largest |x(t + T/2) - S x(t)| (x excluded, S the leg swap) over the last
     cycle, against ``offset_range``, the largest |x(t) - x_r(t)| there (a symmetric cycle has
-    an asymmetry far below it); ``heel_contact_phase``, the phase (cycles) of its last left
+    an asymmetry far below it; None when x_r itself is not symmetric, floquet.symmetry_shift,
+    as the optimised gaits'); ``heel_contact_phase``, the phase (cycles) of its last left
     heel touchdown, ``tilt_offset`` theta - theta_r there (rad)."""
 
     P: float
@@ -61,19 +67,25 @@ class BelowEdgeRun:
     offset_range: float | None = None
     heel_contact_phase: float | None = None
     tilt_offset: float | None = None
+    other_distance: float | None = None
 
     def line(self) -> str:
         head = f"P = {self.P:g}: "
         if self.outcome == "fall":
             reason = self.message.rsplit(": ", 1)[-1]  # the message starts with its own (0-based) cycle index
             return head + f"falls at t = {self.fall_cycle:.2f} T, in cycle {int(np.ceil(self.fall_cycle))} ({reason})"
+        if self.outcome == "period-2":
+            return head + (f"settles by cycle {self.settled_cycle} onto a period-2T cycle, {self.other_distance:.4f} "
+                           f"and {self.distance:.4f} from x_r at alternate t = kT (x excluded): a flip's")
         if self.outcome == "moving":
             return head + (f"neither falls nor settles in {self.cycles} cycles; last stroboscopic distance "
                            f"{self.strobe_distance[-1]:.4f}, last step "
                            f"{abs(self.strobe_distance[-1] - self.strobe_distance[-2]):.2e}")
+        symmetry = ("x_r itself is not left-right symmetric" if self.asymmetry is None else
+                    f"asymmetry {self.asymmetry:.1e} against {self.offset_range:.4f} off x_r "
+                    f"({'symmetric' if self.symmetric else 'not symmetric'})")
         return head + (f"settles by cycle {self.settled_cycle} onto a period-T cycle {self.distance:.4f} from x_r "
-                       f"(x excluded); asymmetry {self.asymmetry:.1e} against {self.offset_range:.4f} off x_r "
-                       f"({'symmetric' if self.symmetric else 'not symmetric'}); at its left heel contact (phase "
+                       f"(x excluded); {symmetry}; at its left heel contact (phase "
                        f"{self.heel_contact_phase:+.4f}) the HAT tilt is {self.tilt_offset:+.5f} rad off x_r")
 
     @property
@@ -103,17 +115,21 @@ def below_edge_run(model, cycle, P, D: float = 10.0, cycles: int = 30, dtheta: f
         return out
     if r.status != "success":
         raise RuntimeError(f"below_edge_run at P = {P}: the simulation stopped: {r.message}")
-    steps = np.linalg.norm(np.diff(r.x[strobe][:, _KEEP], axis=0), axis=1)
-    big = np.flatnonzero(steps >= _SETTLED_STEP)
-    first = int(big[-1]) + 2 if len(big) else 1  # steps[k-1] is the step into sample k
+    xs = r.x[strobe][:, _KEEP]
+    first = _settled_from(np.linalg.norm(xs[1:] - xs[:-1], axis=1), 1)
     if cycles - first + 1 < _SETTLED_CYCLES:
+        first = _settled_from(np.linalg.norm(xs[2:] - xs[:-2], axis=1), 2)
+        if cycles - first + 1 >= 2 * _SETTLED_CYCLES:
+            out.outcome, out.settled_cycle = "period-2", first
+            out.distance, out.other_distance = float(dist[-1]), float(dist[-2])
         return out
     out.outcome, out.settled_cycle, out.distance = "settled", first, float(dist[-1])
     last = slice(len(r.t) - 1 - n, len(r.t))  # the last cycle, both ends
     x, t = r.x[last], r.t[last]
     half = n // 2
-    out.asymmetry = float(np.abs((x[half:] - x[:half + 1][:, floquet.LEG_SWAP])[:, _KEEP]).max())
     out.offset_range = float(np.abs((x - cycle.state(t))[:, _KEEP]).max())
+    if floquet.symmetry_shift(cycle) is not None:
+        out.asymmetry = float(np.abs((x[half:] - x[:half + 1][:, floquet.LEG_SWAP])[:, _KEEP]).max())
     hc = np.asarray(r.event_times("touchdown", point="heel_left"))
     hc = hc[hc >= t[0] - 0.25 * T]
     if len(hc):
@@ -124,6 +140,13 @@ def below_edge_run(model, cycle, P, D: float = 10.0, cycles: int = 30, dtheta: f
         out.heel_contact_phase = float(((th / T + 0.5) % 1.0) - 0.5)
         out.tilt_offset = float(theta - cycle.state(th)[0])
     return out
+
+
+def _settled_from(steps: np.ndarray, lag: int) -> int:
+    """First sample k from which every step (steps[j]: from sample j to j + lag) into it or
+    later is below _SETTLED_STEP."""
+    big = np.flatnonzero(steps >= _SETTLED_STEP)
+    return int(big[-1]) + lag + 1 if len(big) else lag
 
 
 def main(argv=None) -> int:

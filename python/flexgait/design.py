@@ -1,4 +1,4 @@
-"""Ground-frame design of a walking gait for the seven-link body (docs/default_gait.md).
+"""Ground-frame design of a walking gait for the seven-link body (docs/designed_gait.md).
 
 Stance is designed where walking is easy to state, in the ground frame, and its joint angles
 come out of inverse kinematics; swing, where it is easy to state, in joint space:
@@ -104,7 +104,7 @@ class GaitDesign:
     hip_low_phase: float = -0.02  # phase of its lowest point (and 0.5 later)
     hat_lean_deg: float = 0.0  # forward +
     min_stance_knee_deg: float = 8.0
-    order: int = 24  # of the fitted series (the paper's 8 ripples: docs/default_gait.md)
+    order: int = 24  # of the fitted series (the paper's 8 ripples: docs/designed_gait.md)
     samples: int = 1024  # per cycle, for the design and the fit
     iterations: int = 40  # of the ZMP correction per pass
     load_passes: int = 3  # updates of the stance points' loads from the designed motion
@@ -183,7 +183,7 @@ def _rot(a, v):
 class _Depths:
     """Designed depth in the ground (m) of the heel and toe of a stance foot over its own phase:
     the depth at which the contact law carries the point's share of the load, so that loads pass
-    from point to point and foot to foot without impacts (docs/default_gait.md). Each point's
+    from point to point and foot to foot without impacts (docs/designed_gait.md). Each point's
     share of the vertical force comes from the designed zero-moment point by the lever rule
     between the (at most two) loaded points; the depth solves F = k d^3 (1 + c d') (the contact
     law on a still point)."""

@@ -5,7 +5,7 @@
 
 designs the gait of flexgait.design.GaitDesign (with overrides), finds its constraint-model
 orbit, prints the walking measures (flexgait.measures) and writes the gait file
-(docs/default_gait.md). ``python -m flexgait.design`` runs this module's ``main``.
+(docs/designed_gait.md). ``python -m flexgait.design`` runs this module's ``main``.
 """
 
 from __future__ import annotations

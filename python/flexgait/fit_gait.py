@@ -56,7 +56,7 @@ def main(argv=None) -> int:
     ap.add_argument("--collocation", type=int, default=None,
                     help="--optimize: collocation times M (default 2 * hat order + 1)")
     ap.add_argument("--warm-start", default=None,
-                    help="--optimize: gait to start from (a file or a named gait; default: the default gait)")
+                    help="--optimize: gait to start from (a file or a named gait; default: the designed gait, as flexgait.optimize)")
     ap.add_argument("--speed-range", type=float, nargs=2, default=None, metavar=("LOW", "HIGH"),
                     help="--optimize: bounds on the walking speed (m/s)")
     ap.add_argument("--effort", type=float, default=0.0, help="--optimize: weight of the effort term")

@@ -239,14 +239,32 @@ class RootLocus:
     multipliers: np.ndarray   # (n, 18) complex; column j follows one multiplier
     unit_column: int
     # dicts: p, gains, kind ("neimark_sacker", "transcritical", "pitchfork", "flip", "collision"),
-    # detail; a +1 crossing also has "parity" (its mode's multiplier under the left-right
-    # symmetry, see root_locus; None for a gait without that symmetry) and "mode" (in words)
+    # detail ("leaves the unit circle" / "returns inside" for a crossing); a +1 crossing also has
+    # "parity" (its mode's multiplier under the left-right symmetry, see root_locus; None for a
+    # gait without that symmetry) and "mode" (in words); a real crossing right after a complex
+    # pair turned real within the same step has "collided": True
     events: list
 
     def max_multiplier(self) -> np.ndarray:
         m = np.abs(self.multipliers).copy()
         m[:, self.unit_column] = 0.0
         return m.max(axis=1)
+
+    def stable_band(self) -> tuple[float, float] | None:
+        """(low, high) of the first joint's gain (the diagonal's P) over the unbroken run of
+        stable samples that holds the path's start (the sample nearest p = 0), or None when the
+        start is unstable. A stable island further along is not part of it."""
+        ok = self.max_multiplier() < 1.0
+        i = int(np.argmin(np.abs(self.p)))
+        if not ok[i]:
+            return None
+        lo = hi = i
+        while lo > 0 and ok[lo - 1]:
+            lo -= 1
+        while hi < len(ok) - 1 and ok[hi + 1]:
+            hi += 1
+        P = self.gains[[lo, hi], 0]
+        return float(P.min()), float(P.max())
 
 
 def _track(prev: np.ndarray, new: np.ndarray) -> np.ndarray:
@@ -375,9 +393,9 @@ def root_locus(model, cycle, start=(1500.0, 1500.0, 1500.0), direction=(1.0, 1.0
                 kind = _crossing_kind(a, b, partner)
                 if kind is None:
                     continue
-                if kind != "neimark_sacker" and partner is not None:
-                    detail += " (a complex pair turned real within the step)"
                 event = {"p": pc, "gains": gc, "kind": kind, "detail": detail}
+                if kind != "neimark_sacker" and partner is not None:
+                    event["collided"] = True  # a complex pair that turned real within the step
                 if kind == "unit":
                     if not tau_known:
                         tau, tau_known = symmetry_shift(cycle, phi0), True

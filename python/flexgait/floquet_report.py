@@ -5,7 +5,7 @@ c-coefficient traces.
 
     python -m flexgait.floquet_report [--gait FILE.json | knee-bend] [--grid 8] [--figures DIR]
 
-With no gait file it uses flexgait's default walking gait (docs/default_gait.md).
+With no gait file it uses flexgait's default walking gait (docs/designed_gait.md).
 """
 
 from __future__ import annotations
@@ -55,11 +55,13 @@ def _report(args) -> int:
     for e in locus.events:
         mode = f"; {e['mode']}" if "mode" in e else ""
         print(f"  P = {e['gains'][0]:7.1f}: {e['kind']}, {e['detail']}{mode}")
-    stable = locus.max_multiplier() < 1.0
-    if stable.any():
+    band = locus.stable_band()
+    if band is not None:
         P = locus.gains[:, 0]
-        print(f"  stable on the diagonal for P in [{P[stable].min():g}, {P[stable].max():g}] (grid step "
-              f"{abs(P[1] - P[0]):g}); most stable at P = {P[np.argmin(locus.max_multiplier())]:g}")
+        islands = (locus.max_multiplier() < 1.0) & ((P < band[0]) | (P > band[1]))
+        print(f"  stable on the diagonal for P in [{band[0]:g}, {band[1]:g}] (grid step {abs(P[1] - P[0]):g})"
+              + (f", and again for P in [{P[islands].min():g}, {P[islands].max():g}]" if islands.any() else "")
+              + f"; most stable at P = {P[np.argmin(locus.max_multiplier())]:g}")
     dims = []
     for P in (300.0, 100.0, 0.0):
         a = floquet.analyze_monodromy(floquet.monodromy_affine(grid, P, floquet.PAPER_D))

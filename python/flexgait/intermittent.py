@@ -22,7 +22,7 @@ import numpy as np
 
 from . import _core, _count
 from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, IntermittentLaw, TrackingLaw
-from .gait import papers_start
+from .gait import gait_name, papers_start
 
 _trapezoid = getattr(np, "trapezoid", None) or getattr(np, "trapz")  # renamed in NumPy 2
 
@@ -44,7 +44,7 @@ PAPER_SETTINGS = {"P_plus": 500.0, "D_plus": 10.0, "phi_on": 0.003, "w": 0.10}
 # P_ANALOGUE_STEP down the diagonal (D = 10) whose run from the paper's start falls before
 # t = P_ANALOGUE_WITHIN periods (scan_p_analogue computes it). Values per named gait
 # (docs/intermittent.md, "The P analogue"):
-#   default:        edge P = 336; 240-330 do not fall (settle near x_r); 230 falls at 7.56 T,
+#   designed:       edge P = 336; 240-330 do not fall (settle near x_r); 230 falls at 7.56 T,
 #                   220 at 5.96 T, 210 at 5.20 T, 200 at 4.72 T  ->  200 (0.60 of the edge)
 #   impact-landing: edge P = 771; 760 down to 250 do not fall in 15 cycles (the paper's 700
 #                   among them); 240 falls at 14.84 T, 230 at 14.32 T, 220 at 4.98 T  ->  220
@@ -53,17 +53,17 @@ PAPER_SETTINGS = {"P_plus": 500.0, "D_plus": 10.0, "phi_on": 0.003, "w": 0.10}
 #                   210 at 6.17 T, 200 at 5.17 T, 190 at 4.64 T  ->  190
 P_ANALOGUE_WITHIN = 5
 P_ANALOGUE_STEP = 10.0
-P_ANALOGUE = {"default": 200.0, "impact-landing": 220.0, "normative": 190.0}
+P_ANALOGUE = {"designed": 200.0, "impact-landing": 220.0, "normative": 190.0}
 
 
 # Figure 10's grid as the paper draws it: phi_on over the whole cycle, w from 1 % to 15 % of T.
 WINDOW_GRID = {"phi_points": 20, "w_points": 20, "w_from": 0.01, "w_to": 0.15}
 
 
-def p_analogue(gait: str = "default") -> float:
+def p_analogue(gait: str | None = "default") -> float:
     """The P (every joint, N m/rad; D = 10) standing in for the paper's 700 on a named gait
-    (P_ANALOGUE, chosen by scan_p_analogue's rule)."""
-    key = "default" if gait is None else str(gait)
+    (P_ANALOGUE, chosen by scan_p_analogue's rule; None and "default" name the default gait)."""
+    key = gait_name(gait)
     if key not in P_ANALOGUE:
         raise ValueError(f"no documented P analogue for gait {gait!r}; known: {', '.join(P_ANALOGUE)} "
                          "(compute one with scan_p_analogue)")

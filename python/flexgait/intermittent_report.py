@@ -74,7 +74,7 @@ def _report(args) -> int:
     cycle = gait.reference_cycle(model, ref, orbit)
     T = cycle.period
     t_start = time.time()
-    gname = "default" if args.gait is None else args.gait
+    gname = gait.gait_name(args.gait) or args.gait
     s = intermittent.PAPER_SETTINGS
     print(f"preset {preset}; settings: P+ = {s['P_plus']:g}, D+ = {s['D_plus']:g}, phi_on = {s['phi_on']:g}, "
           f"w = {s['w']:g} s, D = 10 (every joint); CVODE; start x_r(0) + 0.001 rad on theta")
@@ -84,7 +84,7 @@ def _report(args) -> int:
     if args.P is not None:
         P = args.P
         print(f"P = {P:g} given")
-    elif gname in intermittent.P_ANALOGUE:
+    elif gname in intermittent.P_ANALOGUE:  # a shipped gait: check the documented value
         P = intermittent.p_analogue(gname)
         scan = intermittent.scan_p_analogue(model, cycle, [P + intermittent.P_ANALOGUE_STEP, P],
                                             cycles=intermittent.P_ANALOGUE_WITHIN + 1, workers=args.workers)

@@ -110,6 +110,11 @@ class Trace:
     def fell(self) -> bool:
         return bool(np.isfinite(self.fall_time))
 
+    @property
+    def returned(self) -> bool:
+        """Walked every cycle and ended near x_r (dist < DIST_CLASSES[0]), not on another cycle."""
+        return not self.fell and float(self.run.dist) < DIST_CLASSES[0]
+
     def outcome(self) -> str:
         if self.fell:
             return f"falls at {self.fall_time / self.period:.2f} T"
@@ -351,9 +356,12 @@ def claims(traces: dict, ws: WindowStudy | None, gs: GainStudy | None, headline:
         h = traces[headline]
         holds_smc, holds_lcc = not h.fell, lcc.fell
         why = []
-        if not holds_lcc:
+        if not holds_lcc and lcc.returned:
             why.append(f"LCC walks too ({lcc.outcome()}): where the unstable mode lies in the joint states "
                        "during the window, pulling the joints to x_r removes it (docs/intermittent.md)")
+        elif not holds_lcc:
+            why.append(f"LCC does not fall but does not stabilize x_r either ({lcc.outcome()}: on another cycle, "
+                       "as continuous PD below the edge)")
         if "SMC-onset" in smc and smc["SMC-onset"].fell:
             why.append("the paper's onset basis fails: the unstable eigenvector turns across the window "
                        "(heel-contact/toe-off jumps), so the frozen projector pushes along the wrong direction")

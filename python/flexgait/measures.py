@@ -1,6 +1,6 @@
 """Measures of any walking reference on its constraint-model orbit: speed, stride, contact
 timing, double support, swing clearance, stance slip, ground reaction forces and the RMS from
-normative curves (the default-gait criteria of docs/default_gait.md). They read only the
+normative curves (the default-gait criteria of docs/designed_gait.md). They read only the
 reference and its orbit, however the gait was made (designed by flexgait.design, fitted to
 data, or from a file).
 """
@@ -75,7 +75,7 @@ REALISM_TARGETS = {
 @dataclass
 class WalkingMeasures:
     """What the default-gait criteria ask of a walking reference, measured on one period of
-    its constraint-model orbit (docs/default_gait.md). Phases in cycles, lengths in m."""
+    its constraint-model orbit (docs/designed_gait.md). Phases in cycles, lengths in m."""
 
     speed: float  # m/s
     stride: float  # m

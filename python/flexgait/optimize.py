@@ -40,7 +40,7 @@ import numpy as np
 from . import _core, _count
 from ._core import PAPER_D, PAPER_PERIOD
 from .floquet import TRANSIENT_GROWTH_MAX_CYCLES, transient_growth
-from .gait import JOINTS, FourierSeries, JointReference, constraint_orbit, default_gait, reference_cycle
+from .gait import JOINTS, FourierSeries, JointReference, constraint_orbit, designed_gait, reference_cycle
 
 __all__ = ["OptimizedGait", "optimize", "target_from_samples", "departure_table", "gait_phase_name", "departure_lines", "typical_grf", "typical_fore_aft_grf", "normative_gait",
            "walking_report", "report_and_save", "NORMATIVE_RECIPE", "NORMATIVE_STAGES", "STABLE_P", "UNSTABLE_P", "GROWTH_CYCLES", "STABLE_AT_1500", "STABILITY_STEPS",
@@ -605,7 +605,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         mean squared departure in deg^2.
     order, hat_order: Fourier orders of the joints and of the HAT theta, x, y.
     collocation: M, the number of equally spaced times where U_HAT = 0 (default 2 hat_order + 1).
-    warm_start: a JointReference (default: the default gait) or an OptimizedGait to start from.
+    warm_start: a JointReference (default: the designed gait, gait.designed_gait: a hand-made motion the model walks) or an OptimizedGait to start from.
     effort: weight of mean ||U_joints||^2 / (BW m)^2.
     speed: (low, high) bounds on the walking speed v (m/s), or a number to fix it.
     grf_template: a callable phase -> vertical GRF of the left foot in BW (e.g. ``typical_grf``)
@@ -762,7 +762,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
                   liftoff_weight=liftoff_weight, liftoff_share=liftoff_share, foot_grf_max=foot_grf_max, foot_grf_weight=foot_grf_weight,
                   multiplier_bounds=multiplier_bounds, growth_bounds=growth_bounds,
                   stability_weight=stability_weight, stability_steps=stability_steps)
-        start = default_gait() if warm_start is None else warm_start
+        start = designed_gait() if warm_start is None else warm_start
         start_ref = start.reference if isinstance(start, OptimizedGait) else start
         prev, done = start, []
         t_begin = time.perf_counter()
@@ -797,7 +797,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     dyn = _Dynamics(model, basis, t_all, contact)
 
     # warm start
-    tw, qw, vw = _warm_samples(model, default_gait() if warm_start is None else warm_start, T)
+    tw, qw, vw = _warm_samples(model, designed_gait() if warm_start is None else warm_start, T)
     with _OneBlasThread():
         p0 = basis.fit(tw, qw, vw)
     p0[basis.layout[1].start] = 0.0  # x's constant: the model is invariant under x shifts
@@ -1297,7 +1297,7 @@ NORMATIVE_STAGES = (NORMATIVE_RECIPE,
 
 def normative_gait(model, path, stages=NORMATIVE_STAGES, **changes):
     """Optimise the gait nearest to the normative curves of ``path`` (the layout of
-    flexgait.gait.NORMATIVE_DATA, gait.read_normative_csv) from the default gait (or
+    flexgait.gait.NORMATIVE_DATA, gait.read_normative_csv) from the designed gait (or
     ``warm_start``), in ``stages`` (each a recipe of optimize's keywords plus ``period`` and
     ``target_order``, and ``from_orbit``: True to start from the stage before's gait — its
     constraint-model orbit refitted — rather than its series; each started from the one before;

@@ -239,7 +239,7 @@ def hat_motion(t, q, title="HAT motion"):
 
 def save_reference_figures(model, cycle, folder, normative=None, samples: int = 400) -> list[str]:
     """Writes the four figures of one cycle of x_r to ``folder``; returns the file paths. (The
-    names are those docs/default_gait.md shows; the stick pictures are the paper's figure 2.)"""
+    names are those docs/designed_gait.md shows; the stick pictures are the paper's figure 2.)"""
     plt = _plt()
     os.makedirs(folder, exist_ok=True)
     t = np.linspace(0.0, cycle.period, samples)

@@ -18,7 +18,7 @@ add_executable(flexgait_tests
   test_sampled.cpp
 )
 target_link_libraries(flexgait_tests PRIVATE flexgait::flexgait Catch2::Catch2)
-target_compile_definitions(flexgait_tests PRIVATE FLEXGAIT_DEFAULT_GAIT="${PROJECT_SOURCE_DIR}/python/flexgait/gaits/default.json")
+target_compile_definitions(flexgait_tests PRIVATE FLEXGAIT_DESIGNED_GAIT="${PROJECT_SOURCE_DIR}/python/flexgait/gaits/designed.json")
 # One CTest entry per TEST_CASE (Catch2's own discovery, after each build), so that `ctest -j` spreads the cases over
 # the cores; a name must not contain ';' (CMake's list separator).
 include(Catch)

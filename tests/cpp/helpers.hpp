@@ -47,7 +47,7 @@ struct CycleFixture {
   }
 };
 using KneeBend = CycleFixture;
-using DefaultGait = CycleFixture;
+using DesignedGait = CycleFixture;
 
 // The provisional knee-bend reference.
 inline const KneeBend& knee_bend() {
@@ -55,9 +55,10 @@ inline const KneeBend& knee_bend() {
   return kb;
 }
 
-// flexgait's default walking gait (python/flexgait/gaits/default.json).
-inline const DefaultGait& default_gait() {
-  static const CycleFixture g([](const Model&) { return load_gait(FLEXGAIT_DEFAULT_GAIT); });
+// flexgait.design's walking gait (python/flexgait/gaits/designed.json): the C++ tests' walking
+// cycle (their tolerances were set on it; the Python layer's default gait is another).
+inline const DesignedGait& designed_gait() {
+  static const CycleFixture g([](const Model&) { return load_gait(FLEXGAIT_DESIGNED_GAIT); });
   return g;
 }
 

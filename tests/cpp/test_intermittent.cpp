@@ -11,7 +11,7 @@ constexpr double kPLow = 200.0;  // continuous PD is unstable here on the defaul
 
 const Vec9 kPPlus = gain_diagonal({500, 500, 500}), kDPlus = gain_diagonal({10, 10, 10});
 
-TrackingLaw low_gains(const test::DefaultGait& g) { return TrackingLaw(g.model, g.cycle, {kPLow, kPLow, kPLow}, {10, 10, 10}); }
+TrackingLaw low_gains(const test::DesignedGait& g) { return TrackingLaw(g.model, g.cycle, {kPLow, kPLow, kPLow}, {10, 10, 10}); }
 
 // The leg swap on the 18 states (left and right joints, angles and rates).
 Mat18 leg_swap() {
@@ -28,7 +28,7 @@ Mat18 leg_swap() {
 }  // namespace
 
 TEST_CASE("U_int acts only in its windows, and the integrators land on every switch", "[intermittent]") {
-  const test::DefaultGait& g = test::default_gait();
+  const test::DesignedGait& g = test::designed_gait();
   const TrackingLaw base = low_gains(g);
   const IntermittentLaw law = lcc(base, kPPlus, kDPlus, 0.003, 0.10);
   const double T = g.cycle.period;
@@ -68,7 +68,7 @@ TEST_CASE("U_int acts only in its windows, and the integrators land on every swi
 }
 
 TEST_CASE("with P+ = D+ = 0 both controllers are TrackingLaw to the bit", "[intermittent]") {
-  const test::DefaultGait& g = test::default_gait();
+  const test::DesignedGait& g = test::designed_gait();
   const TrackingLaw base = low_gains(g);
   const IntermittentLaw zero = lcc(base, Vec9::Zero(), Vec9::Zero(), 0.003, 0.10);
   CHECK(zero.switching_times(0.0, 10.0).empty());
@@ -86,7 +86,7 @@ TEST_CASE("with P+ = D+ = 0 both controllers are TrackingLaw to the bit", "[inte
 }
 
 TEST_CASE("SMC's target has no unstable coefficient and keeps the stable ones", "[intermittent]") {
-  const test::DefaultGait& g = test::default_gait();
+  const test::DesignedGait& g = test::designed_gait();
   const TrackingLaw base = low_gains(g);
   const IntermittentLaw law = smc(g.model, base, kPPlus, kDPlus, 0.003, 0.10);
   REQUIRE(law.projector.size() == 2);
@@ -113,7 +113,7 @@ TEST_CASE("SMC's target has no unstable coefficient and keeps the stable ones", 
 }
 
 TEST_CASE("the second window's basis is the first one's mirror on a symmetric gait", "[intermittent]") {
-  const test::DefaultGait& g = test::default_gait();
+  const test::DesignedGait& g = test::designed_gait();
   const IntermittentLaw law = smc(g.model, low_gains(g), kPPlus, kDPlus, 0.003, 0.10);
   const Mat18 S = leg_swap();
   const Mat18 mirrored = S * law.projector[0] * S;
@@ -124,7 +124,7 @@ TEST_CASE("the second window's basis is the first one's mirror on a symmetric ga
 }
 
 TEST_CASE("the controlled cycle's linear monodromy: fast path, variational and finite differences agree", "[intermittent]") {
-  const test::DefaultGait& g = test::default_gait();
+  const test::DesignedGait& g = test::designed_gait();
   const TrackingLaw base = low_gains(g);
   const double T = g.cycle.period;
   const VariationalGrid grid = variational_grid(g.model, g.cycle, 0.0);
@@ -155,7 +155,7 @@ TEST_CASE("the controlled cycle's linear monodromy: fast path, variational and f
 }
 
 TEST_CASE("intermittent controllers refuse bad settings", "[intermittent][errors]") {
-  const test::DefaultGait& g = test::default_gait();
+  const test::DesignedGait& g = test::designed_gait();
   const TrackingLaw base = low_gains(g);
   const double T = g.cycle.period;
   CHECK_THROWS_WITH(lcc(base, kPPlus, kDPlus, 0.003, 0.0), Catch::Contains("w must lie in (0, T/2)"));
@@ -180,7 +180,7 @@ TEST_CASE("intermittent controllers refuse bad settings", "[intermittent][errors
 
 TEST_CASE("the intermittent monodromy: the block steps keep the dense route's numbers, the shared products the block steps'",
           "[intermittent]") {
-  const test::DefaultGait& g = test::default_gait();
+  const test::DesignedGait& g = test::designed_gait();
   const TrackingLaw base = low_gains(g);
   const double T = g.cycle.period;
   const VariationalGrid grid = variational_grid(g.model, g.cycle, 0.0);

@@ -7,7 +7,7 @@
 using namespace flexgait;
 
 TEST_CASE("the orbit search starts from hat_start with no transients, whatever the options", "[rules][gait]") {
-  const test::DefaultGait& g = test::default_gait();
+  const test::DesignedGait& g = test::designed_gait();
   REQUIRE(g.ref.hat_start.size() == 6);
   CHECK(g.orbit.converged);
   CHECK(g.orbit.newton_iterations == 0);
@@ -55,7 +55,7 @@ TEST_CASE("cycle indices count the law's own period", "[rules][integrators]") {
 }
 
 TEST_CASE("eq. (2.8) holds through the period seam, and more knots do not make it worse", "[rules][reference]") {
-  const test::DefaultGait& g = test::default_gait();
+  const test::DesignedGait& g = test::designed_gait();
   const double W = g.model.body_weight(), T = g.cycle.period;
   for (int samples : {4096, 8192}) {
     const ReferenceCycle c = samples == 4096 ? g.cycle : reference_cycle(g.model, g.ref, g.orbit, samples);

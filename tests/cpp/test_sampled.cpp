@@ -11,7 +11,7 @@ namespace {
 
 // x_r of the default gait sampled at `steps` + 1 times, with qdd from the full model under U_ff
 // (x_r solves it, eq. 2.8).
-MotionSamples xr_samples(const test::DefaultGait& c, int steps) {
+MotionSamples xr_samples(const test::DesignedGait& c, int steps) {
   TrackingLaw zero_gains(c.model, c.cycle, {}, {});
   MotionSamples s(steps + 1, 27);
   for (int k = 0; k <= steps; ++k) {
@@ -26,7 +26,7 @@ MotionSamples xr_samples(const test::DefaultGait& c, int steps) {
 }  // namespace
 
 TEST_CASE("the fast path along samples of x_r is the cycle's own", "[floquet][sampled]") {
-  const test::DefaultGait& c = test::default_gait();
+  const test::DesignedGait& c = test::designed_gait();
   const int steps = 400;
   const MotionSamples s = xr_samples(c, steps);
   const VariationalGrid from_cycle = variational_grid(c.model, c.cycle, 0.0, steps);
@@ -51,7 +51,7 @@ TEST_CASE("the fast path along samples of x_r is the cycle's own", "[floquet][sa
 
 TEST_CASE("sampled_monodromies and sampled_moduli: the motion's first, then the motion moved along each direction",
           "[floquet][sampled]") {
-  const test::DefaultGait& c = test::default_gait();
+  const test::DesignedGait& c = test::designed_gait();
   const int steps = 200;
   const MotionSamples s = xr_samples(c, steps);
   const std::vector<GainSet> gains = {{gain_diagonal({1500, 1500, 1500}), gain_diagonal({10, 10, 10})},
@@ -90,7 +90,7 @@ TEST_CASE("sampled_monodromies and sampled_moduli: the motion's first, then the 
 }
 
 TEST_CASE("sampled_moduli and variational_grid_from_samples name bad input", "[floquet][sampled][errors]") {
-  const test::DefaultGait& c = test::default_gait();
+  const test::DesignedGait& c = test::designed_gait();
   const MotionSamples s = xr_samples(c, 20);
   const std::vector<GainSet> gains = {{gain_diagonal({1500, 1500, 1500}), gain_diagonal({10, 10, 10})}};
   const double T = c.cycle.period;

@@ -41,7 +41,7 @@ TrackingLaw table_law(const TrackingLaw& law) {
 }  // namespace
 
 TEST_CASE("the feed-forward table agrees with the direct evaluation to round-off, through the seam", "[speed][reference]") {
-  const test::DefaultGait& g = test::default_gait();
+  const test::DesignedGait& g = test::designed_gait();
   REQUIRE(g.cycle.feedforward_table);
   const FeedforwardTable& tab = *g.cycle.feedforward_table;
   CHECK(tab.built_for(g.model));
@@ -89,7 +89,7 @@ TEST_CASE("the feed-forward table agrees with the direct evaluation to round-off
 }
 
 TEST_CASE("10 walking cycles under the table give the direct evaluation's trajectory", "[speed][integrators]") {
-  const test::DefaultGait& g = test::default_gait();
+  const test::DesignedGait& g = test::designed_gait();
   const double T = g.cycle.period;
   TrackingLaw direct(g.model, g.cycle, {1500, 1500, 1500}, {10, 10, 10});
   direct.use_direct();
@@ -168,7 +168,7 @@ Mat18 dense_trapezoid(const VariationalGrid& g, const Vec9& P, const Vec9& D, in
 }  // namespace
 
 TEST_CASE("the block-structured gain-affine monodromy equals the dense trapezoid + Richardson", "[speed][floquet]") {
-  const test::DefaultGait& g = test::default_gait();
+  const test::DesignedGait& g = test::designed_gait();
   const VariationalGrid grid = variational_grid(g.model, g.cycle);
   double worst = 0.0, worst_mu = 0.0;
   for (const JointGains& p : {JointGains{1500, 1500, 1500}, JointGains{700, 700, 700}, JointGains{300, 300, 300},

@@ -354,6 +354,8 @@ def gait_entries():
         "flexgait.gait.load_gait": Entry(fn(gait.load_gait), {
             "path": Arg("path", lambda f: f.files["gait.json"], names=("file", "JSON", "period", "joints"))}),
         "flexgait.gait.default_gait": Entry(fn(gait.default_gait), {}),
+        "flexgait.gait.designed_gait": Entry(fn(gait.designed_gait), {}),
+        "flexgait.gait.gait_name": Entry(fn(gait.gait_name), {"name": Arg("str", "default", names=("gait",))}),
         "flexgait.gait.impact_landing_gait": Entry(fn(gait.impact_landing_gait), {}),
         "flexgait.gait.gait_from_argument": Entry(fn(gait.gait_from_argument), {
             "model": M, "name": Arg("path", None, names=("file", "JSON", "period", "joints", "gait"))}),
@@ -425,6 +427,7 @@ def floquet_entries():
             "grid": Arg("obj", None)}),
         "flexgait.floquet.RootLocus": Exempt("a plain record of root_locus's results"),
         "flexgait.floquet.RootLocus.max_multiplier": Entry(method(lambda f: f.locus, "max_multiplier"), {}),
+        "flexgait.floquet.RootLocus.stable_band": Entry(method(lambda f: f.locus, "stable_band"), {}),
         "flexgait.floquet.root_locus": Entry(fn(floquet.root_locus), {
             "model": M, "cycle": CYC, "start": Arg("arr", np.full(3, 1500.0), (3,)),
             "direction": Arg("arr", np.ones(3), (3,)), "p": Arg("seq", [0.0, 10.0]), "D": Arg("num", 10.0),

@@ -10,7 +10,7 @@ from flexgait.below_edge import below_edge_run, main
 
 @pytest.fixture(scope="module")
 def cycle(model):
-    ref = gait.default_gait()
+    ref = gait.designed_gait()
     return gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
 
 
@@ -31,6 +31,17 @@ def test_falls_further_below(model, cycle, capsys):
     run = below_edge_run(model, cycle, 150.0, cycles=6)
     assert run.outcome == "fall" and 3.0 < run.fall_cycle < 4.0
     assert run.distance is None and run.symmetric is None
-    assert main(["--P", "150", "--cycles", "6"]) == 0
+    assert main(["--gait", "designed", "--P", "150", "--cycles", "6"]) == 0
     assert "P = 150: falls at t = 3.41 T, in cycle 4 (HAT tilt beyond max_tilt)" in capsys.readouterr().out
     assert main(["--cycles", "3"]) == 2
+
+
+def test_below_a_flip_it_settles_onto_a_period_two_cycle(model):
+    """The default gait loses stability at P ~ 1057 by a flip (a multiplier through -1,
+    docs/floquet.md): at P = 1000 the run from the paper's start settles onto a cycle of period
+    2T, its stroboscopic samples alternating between two distances from x_r."""
+    ref = gait.default_gait()
+    run = below_edge_run(model, gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref)), 1000.0)
+    assert run.outcome == "period-2" and run.settled_cycle <= 24
+    assert sorted([run.distance, run.other_distance]) == pytest.approx([0.0776, 0.2209], abs=2e-3)
+    assert "period-2T cycle" in run.line() and run.symmetric is None

@@ -205,8 +205,14 @@ def test_interrupted_sweep_resumes_to_the_same_result(tmp_path, how):
     else:
         workers = [c for c in _children(proc.pid)]
         assert workers, "no worker processes"
+        killed = 0
         for w in workers:  # the spawn pool's resource tracker is a child too; any worker death breaks the pool
-            os.kill(w, signal.SIGKILL)
+            try:
+                os.kill(w, signal.SIGKILL)
+                killed += 1
+            except ProcessLookupError:  # a child that exited between the listing and the kill
+                pass
+        assert killed, "every worker had exited before it could be killed"
     out, err = proc.communicate(timeout=60)
     stored = len(list(cells.glob("*.npz")))
     if how == "sigint":

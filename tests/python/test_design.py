@@ -1,6 +1,7 @@
 """The ground-frame gait design (flexgait.design), its command (flexgait.design_command), the
-walking measures (flexgait.measures), and the shipped default gait: every criterion of its
-acceptance (docs/default_gait.md) checked on the file itself."""
+walking measures (flexgait.measures), and the shipped designed gait (the default until the
+optimised one, docs/optimize.md): every criterion of its acceptance (docs/designed_gait.md) checked
+on the file itself."""
 
 import json
 import pathlib
@@ -25,9 +26,9 @@ def designed(model):
 
 
 @pytest.fixture(scope="module")
-def default(model):
-    """The shipped default gait, its constraint-model orbit from the file's hat_start, x_r."""
-    ref = gait.default_gait()
+def shipped(model):
+    """The shipped designed gait, its constraint-model orbit from the file's hat_start, x_r."""
+    ref = gait.designed_gait()
     orbit = gait.constraint_orbit(model, ref)
     assert orbit.converged, orbit.message
     return ref, orbit, gait.reference_cycle(model, ref, orbit)
@@ -91,9 +92,9 @@ def test_fit_reproduces_the_design(designed):
     assert np.sqrt(np.mean((q - g.q[:, 3:]) ** 2, axis=0)).max() < np.deg2rad(0.1)
 
 
-def test_regeneration_reproduces_the_shipped_default(designed):
+def test_regeneration_reproduces_the_shipped_designed_gait(designed):
     ref, _, _ = designed
-    with open(gait.DEFAULT_GAIT) as fh:
+    with open(gait.DESIGNED_GAIT) as fh:
         shipped = json.load(fh)
     mine = json.loads(ref.to_json())
     # the design inputs are recorded in the file, and they are GaitDesign's defaults
@@ -112,7 +113,7 @@ def test_design_command_writes_a_gait_with_its_orbit(tmp_path, capsys):
     text = capsys.readouterr().out
     assert "full model, P = 1500, D = 10" in text and "stable" in text
     ref = gait.load_gait(out)
-    np.testing.assert_allclose(ref.hat_start, gait.default_gait().hat_start, atol=1e-7)
+    np.testing.assert_allclose(ref.hat_start, gait.designed_gait().hat_start, atol=1e-7)
 
 
 @pytest.mark.parametrize("args, message", [
@@ -156,8 +157,8 @@ def test_measures_do_not_depend_on_the_designer():
     assert r.returncode == 0, r.stdout + r.stderr
 
 
-def test_default_gait_meets_the_walking_criteria(model, default):
-    ref, orbit, _ = default
+def test_designed_gait_meets_the_walking_criteria(model, shipped):
+    ref, orbit, _ = shipped
     # the file's hat_start is a point of the orbit: no Newton step needed
     assert orbit.newton_iterations <= 1
     # no shuffling: the orbit's stride is the designed one within 2 % (slip would shorten it)
@@ -171,17 +172,17 @@ def test_default_gait_meets_the_walking_criteria(model, default):
     first, valley, second = m.grf_peaks
     # double-humped, peaks ~1-1.25 body weight (measured 1.07 and 1.24)
     assert 0.95 < first < 1.25 and 0.95 < second < 1.25 and valley < 0.9 and m.max_grf < 1.3
-    if m.rms_vs_normative_deg:  # measured 10.0, 21.8, 13.5 deg (docs/default_gait.md)
+    if m.rms_vs_normative_deg:  # measured 10.0, 21.8, 13.5 deg (docs/designed_gait.md)
         r = m.rms_vs_normative_deg
         assert r["ankle_left"] < 11 and r["knee_left"] < 23 and r["hip_left"] < 15
 
 
-def test_default_gait_stability_structure(model, default):
+def test_designed_gait_stability_structure(model, shipped):
     """Item 2 of the acceptance, D = 10 on every joint: stable at P = 1500 (every multiplier but
     the unit one inside the unit circle). The paper's cycle is unstable at 700; ours is stable
-    from P ~ 340 to ~ 2180 on the diagonal (docs/default_gait.md), so 700 is stable and 300 and
+    from P ~ 340 to ~ 2180 on the diagonal (docs/designed_gait.md), so 700 is stable and 300 and
     3000 are not."""
-    _, _, cycle = default
+    _, _, cycle = shipped
     grid = variational_grid(model, cycle, 0.0, 2000)
     result = {P: analyze_monodromy(monodromy_affine(grid, P, 10.0)) for P in (3000.0, 1500.0, 700.0, 300.0)}
     assert result[1500.0].stable and result[1500.0].max_multiplier < 0.9
@@ -194,11 +195,11 @@ def test_default_gait_stability_structure(model, default):
     assert exact.max_multiplier == pytest.approx(result[1500.0].max_multiplier, rel=1e-5)
 
 
-def test_growth_along_the_cycle_multiplies_to_the_multiplier(model, default):
+def test_growth_along_the_cycle_multiplies_to_the_multiplier(model, shipped):
     """The pieces' growth factors of a real mode multiply to its multiplier."""
     from flexgait.floquet import growth_along_cycle
 
-    _, _, cycle = default
+    _, _, cycle = shipped
     g = growth_along_cycle(model, cycle, 300.0, 10.0, pieces=20)
     assert abs(g.multiplier.imag) < 1e-9 and abs(g.multiplier) > 1.0  # the real unstable one
     assert np.prod(g.growth) == pytest.approx(abs(g.multiplier), rel=1e-5)

@@ -171,7 +171,7 @@ def test_symmetry_shift():
 
 @pytest.fixture(scope="module")
 def walking(model):
-    ref = gait.default_gait()
+    ref = gait.designed_gait()
     cycle = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
     return cycle, floquet.variational_grid(model, cycle, 0.0, 2000)
 
@@ -197,16 +197,17 @@ def test_root_locus_reports_a_flip_that_follows_a_collision_within_one_step(mode
     for P in (np.array([1062.0, 1057.0, 1052.0]), np.arange(1062.0, 1051.0, -1.0)):
         locus = floquet.root_locus(model, cycle, p=1500.0 - P)
         flips = [e for e in locus.events if e["kind"] == "flip"]
-        assert len(flips) == 1 and flips[0]["detail"].startswith("leaves the unit circle"), locus.events
+        assert len(flips) == 1 and flips[0]["detail"] == "leaves the unit circle", locus.events
+        assert flips[0].get("collided", False) == (len(P) == 3)  # the step of 5 spans the collision too
         assert 1052.0 < flips[0]["gains"][0] < 1062.0
         assert not any(e["kind"] == "neimark_sacker" for e in locus.events)
 
 
-def test_default_gait_loses_stability_by_a_symmetric_transcritical_crossing(model, walking):
+def test_designed_gait_loses_stability_by_a_symmetric_transcritical_crossing(model, walking):
     """From P = 1500 down to 300 (D = 10) the one real +1 crossing, near P = 336, has a mode
     that the leg swap + half-period shift maps to itself (mu = +1 of S Phi_{T/2}): the cycles
     that branch off x_r are left-right symmetric, the crossing transcritical, not a
-    symmetry-breaking pitchfork. The default gait is symmetric with shift T/2."""
+    symmetry-breaking pitchfork. The designed gait is symmetric with shift T/2."""
     cycle, grid = walking
     assert floquet.symmetry_shift(cycle) == pytest.approx(cycle.period / 2)
     locus = floquet.root_locus(model, cycle, p=np.linspace(0.0, 1200.0, 121), grid=grid)
@@ -251,3 +252,15 @@ def test_transient_growth_of_a_jordan_block():
     for cycles in (0, 1001, 2.5, True):
         with pytest.raises((TypeError, ValueError), match="cycles"):
             floquet.transient_growth(M, cycles)
+
+
+def test_stable_band_is_the_run_that_holds_the_start():
+    # P = 1500 - p on the diagonal: stable around the start and on an island further down
+    p = np.arange(-3.0, 8.0) * 100.0
+    mod = np.array([1.2, 0.9, 0.8, 0.7, 0.8, 0.95, 1.1, 0.9, 0.9, 1.3, 1.4])  # start: p = 0, index 3
+    M = np.stack([np.ones(len(p)), mod], axis=1).astype(complex)
+    gains = 1500.0 - p[:, None] * np.ones(3)
+    locus = floquet.RootLocus(p, gains, M, 0, [])
+    assert locus.stable_band() == (1300.0, 1700.0)  # not the island at 1000-1100
+    M[3, 1] = 1.05
+    assert floquet.RootLocus(p, gains, M, 0, []).stable_band() is None

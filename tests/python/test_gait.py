@@ -99,7 +99,7 @@ def test_gait_from_argument(model):
     assert gait.gait_from_argument(model, None).name == gait.default_gait().name
     kb = gait.gait_from_argument(model, "knee-bend")
     assert kb.hat_start is None and "knee" in kb.name.lower()
-    assert gait.gait_from_argument(model, "designed").to_json() == gait.default_gait().to_json()
+    assert gait.gait_from_argument(model, "designed").to_json() == gait.designed_gait().to_json()
     assert gait.gait_from_argument(model, "normative").name == "normative"
     for name in gait.NAMED_GAITS:  # every listed name loads
         assert gait.gait_from_argument(model, name).period > 0
@@ -188,7 +188,7 @@ def test_return_from_papers_start(model, knee_bend):
 
 
 def test_constraint_model_topples_on_the_normative_curves(model):
-    # Textbook curves are not consistent with this body (docs/default_gait.md).
+    # Textbook curves are not consistent with this body (docs/designed_gait.md).
     phase, angles = gait.read_normative_csv(NORMATIVE)
     ref = gait.fit_reference(phase, angles, 1.135, 8)
     q, qd, _ = ref.evaluate(np.array(0.0))

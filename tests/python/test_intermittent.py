@@ -1,4 +1,5 @@
-"""flexgait.intermittent: SMC and LCC (paper §5) on the default walking gait."""
+"""flexgait.intermittent: SMC and LCC (paper §5) on the designed walking gait (the numbers were
+measured on it; docs/intermittent.md has the default gait's report)."""
 
 import numpy as np
 import pytest
@@ -7,12 +8,12 @@ import flexgait as fg
 from flexgait import floquet, gait
 from flexgait import intermittent as it
 
-P_LOW = it.p_analogue()  # 200: continuous PD is unstable here on the default gait and falls in its 5th cycle
+P_LOW = it.p_analogue("designed")  # 200: continuous PD is unstable here on the designed gait and falls in its 5th cycle
 
 
 @pytest.fixture(scope="module")
 def cycle(model):
-    return gait.reference_cycle(model, gait.default_gait())
+    return gait.reference_cycle(model, gait.designed_gait())
 
 
 def _paper(model, cycle, name, P=P_LOW, **kw):

@@ -14,11 +14,12 @@ from flexgait import intermittent_study as study
 
 @pytest.fixture(scope="module")
 def cycle(model):
-    return gait.reference_cycle(model, gait.default_gait())
+    return gait.reference_cycle(model, gait.designed_gait())
 
 
 def test_the_analogue_is_the_documented_p_and_follows_its_rule(model, cycle):
-    assert it.p_analogue() == it.p_analogue("default") == 200.0
+    assert it.p_analogue("designed") == 200.0
+    assert it.p_analogue() == it.p_analogue("default") == it.p_analogue(None) == it.p_analogue(gait.DEFAULT_GAIT_NAME)
     assert it.p_analogue("impact-landing") == 220.0
     with pytest.raises(ValueError, match="no documented P analogue"):
         it.p_analogue("knee-bend")
@@ -45,7 +46,7 @@ def test_impact_landing_loads_by_name_and_is_on_its_orbit(model):
     assert gait.impact_landing_gait().hat_start is not None
     orbit = gait.constraint_orbit(model, ref)
     assert orbit.converged and "after 0 Newton iterations" in orbit.message
-    assert gait.gait_from_argument(model, "default").period == gait.default_gait().period
+    assert gait.gait_from_argument(model, "default").to_json() == gait.default_gait().to_json()
 
 
 def test_the_study_and_the_gait_measures_count_double_support_by_one_rule(model):
@@ -69,13 +70,13 @@ def test_the_study_and_the_gait_measures_count_double_support_by_one_rule(model)
 
 def test_figure_functions_write_files(model, cycle, tmp_path):
     plt = plots._plt()
-    tr = study.trace(model, cycle, "LCC", it.p_analogue(), cycles=2, samples_per_cycle=50)
+    tr = study.trace(model, cycle, "LCC", it.p_analogue("designed"), cycles=2, samples_per_cycle=50)
     assert not tr.fell and tr.on.any() and tr.c.shape == (len(tr.t), 3) and tr.grf.shape == (len(tr.t), 2)
     pd = study.trace(model, cycle, "PD", 150.0, cycles=5, samples_per_cycle=50)
     assert pd.fell and pd.t[-1] <= pd.fall_time < pd.t[-1] + cycle.period / 50  # the trace ends at the fall
-    ws = study.window_study(model, cycle, it.p_analogue(), phi_on=[0.003, 0.5], w=[0.05, 0.1], controllers=("LCC",),
+    ws = study.window_study(model, cycle, it.p_analogue("designed"), phi_on=[0.003, 0.5], w=[0.05, 0.1], controllers=("LCC",),
                             cycles=2)
-    # the gait's own double support (measures.feet_loaded: docs/default_gait.md's 9.0 %)
+    # the gait's own double support (measures.feet_loaded: docs/designed_gait.md's 9.0 %)
     assert ws.ds_share == pytest.approx(0.090, abs=0.002) and ws.map.dist["LCC"].shape == (2, 2)
     figs = {"f8.png": plots.figure8_smc(tr), "f9.png": plots.figure9_lcc(pd), "f10.png": plots.figure10_window_map(ws)}
     for name, fig in figs.items():
@@ -85,7 +86,7 @@ def test_figure_functions_write_files(model, cycle, tmp_path):
 
 
 def test_report_at_a_tiny_size(tmp_path, capsys):
-    args = ["--quick", "--phi", "2", "--w", "2", "--cycles", "6", "--gain-axis", "2", "--gain-cycles", "6",
+    args = ["--quick", "--gait", "designed", "--phi", "2", "--w", "2", "--cycles", "6", "--gain-axis", "2", "--gain-cycles", "6",
             "--trace-cycles", "6", "--figures", str(tmp_path)]
     assert intermittent_report.main(args) == 0
     out = capsys.readouterr().out

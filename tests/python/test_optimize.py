@@ -241,8 +241,8 @@ def test_fit_gait_optimize_defaults_are_the_normative_recipe():
 
 
 def test_from_the_designed_gait_to_its_own_curves_converges_to_a_stationary_point(model):
-    # the default (designed) gait as warm start and target: Gauss-Newton reaches a KKT point
-    r = optimize.optimize(model, gait.default_gait(), order=16, hat_order=60)
+    # the designed gait as warm start and target: Gauss-Newton reaches a KKT point
+    r = optimize.optimize(model, gait.designed_gait(), order=16, hat_order=60)
     assert r.success and r.iterations <= 30, r.lines()
     assert r.kkt_residual < 1e-4, r.kkt_residual
     assert r.max_hat_residual <= 1e-9 and r.max_hat_residual_fine < 1e-2

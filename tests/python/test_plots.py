@@ -19,13 +19,13 @@ plt = plots._plt()
 
 @pytest.fixture(scope="module")
 def cycle(model):
-    return gait.reference_cycle(model, gait.default_gait())
+    return gait.reference_cycle(model, gait.designed_gait())
 
 
 @pytest.fixture(scope="module")
 def locus(model, cycle):
     grid = floquet.variational_grid(model, cycle, 0.0, 1000)  # coarse: the figure, not the numbers, is tested
-    # P from 3000 down to 200 by 50: where the default gait regains stability, loses it, and a pair collides
+    # P from 3000 down to 200 by 50: where the designed gait regains stability, loses it, and a pair collides
     return floquet.root_locus(model, cycle, p=np.linspace(-1500.0, 1300.0, 57), grid=grid)
 
 

@@ -3,6 +3,8 @@
 import pathlib
 import re
 
+import pytest
+
 README = pathlib.Path(__file__).resolve().parents[2] / "README.md"
 
 
@@ -13,7 +15,10 @@ def test_readme_python_blocks_run():
     for block in blocks:
         exec(compile(block, str(README), "exec"), namespace)
     assert namespace["res"].status == "success"
-    assert namespace["fl"].stable and namespace["smc"].base.P[3] == 200.0
+    ns = namespace
+    assert ns["fl"].stable and ns["smc"].base.P[3] == ns["it"].p_analogue() == 190.0
+    # the values the README's comments state
+    assert ns["it"].linear_monodromy(ns["model"], ns["cycle"], ns["smc"]).max_multiplier == pytest.approx(0.247, abs=1e-3)
 
 
 def test_readme_command_line_tour_runs(tmp_path):

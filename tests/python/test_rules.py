@@ -28,7 +28,7 @@ def test_the_one_liner_finds_the_default_orbit(model, default_cycle):
     # Passing options no longer drops the "hat_start: no transient cycles" rule.
     orbit = gait.constraint_orbit(model, gait.default_gait(), options=fg.OrbitOptions(rtol=1e-12, tolerance=1e-9))
     assert orbit.converged and orbit.newton_iterations == 0
-    assert default_cycle.speed == pytest.approx(1.111, abs=1e-3)
+    assert default_cycle.speed == pytest.approx(1.120, abs=1e-3)  # the normative gait (docs/optimize.md)
     with pytest.raises(TypeError, match="unknown option 'speed'"):
         gait.constraint_orbit(model, gait.default_gait(), speed=1.0)
 

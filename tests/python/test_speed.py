@@ -13,10 +13,13 @@ def default_cycle(model):
     return gait.reference_cycle(model, gait.default_gait())
 
 
-def test_table_agrees_with_direct_evaluation_through_the_seam(model, default_cycle):
-    cycle = default_cycle
+# The table's U_ff error (feedforward_table.hpp): 7e-11 of its largest value on the designed gait,
+# 9e-10 on the optimised one (the default: its HAT series of order 60 bends faster).
+@pytest.mark.parametrize("name, relative, torque", [("designed", 1e-10, 2e-11), ("default", 2e-9, 5e-10)])
+def test_table_agrees_with_direct_evaluation_through_the_seam(model, default_cycle, name, relative, torque):
+    cycle = default_cycle if name == "default" else gait.reference_cycle(model, gait.designed_gait())
     err = cycle.feedforward_table_error
-    assert err is not None and err["relative"] < 1e-10 and err["q"] < 1e-13
+    assert err is not None and err["relative"] < relative and err["q"] < 1e-13
     fast = gait.TrackingLaw(model, cycle, 1500.0, 10.0, table=True)
     direct = gait.TrackingLaw(model, cycle, 1500.0, 10.0, table=False)
     assert fast.tabulated and not direct.tabulated
@@ -29,7 +32,7 @@ def test_table_agrees_with_direct_evaluation_through_the_seam(model, default_cyc
         uf, ud = _core.torque(fast, xi, ti), _core.torque(direct, xi, ti)
         assert not uf[:3].any()
         worst = max(worst, np.abs(uf - ud).max())
-    assert worst < 2e-11 * model.body_weight
+    assert worst < torque * model.body_weight
     # eq. (2.8) on the same grid
     assert np.abs(cycle.feedforward(model, t)[:, :3]).max() < 1e-6 * model.body_weight
 

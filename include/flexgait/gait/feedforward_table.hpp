@@ -8,8 +8,8 @@
 // of degree kDegree over 18 outputs (vectorised, no allocation).
 //
 // Accuracy (measured at build time, max_error): qbar to 4e-15 rad, qbar' to 5e-14 rad/s, U_ff
-// to 7e-9 N m (7e-11 of its largest value) on the default walking gait, largest just after the
-// heel strikes — not round-off, and not the HAT accelerations' round-off either (taking those
+// to 7e-9 N m (7e-11 of its largest value) on the designed walking gait, largest just after the
+// heel strikes (1.4e-7 N m, 9e-10, on the optimised normative gait, whose HAT series is of order 60) — not round-off, and not the HAT accelerations' round-off either (taking those
 // from the HAT tables' own arithmetic changed nothing); degree 13 or two pieces per interval gain
 // one decade only. The cause is not pinned down (a candidate: U_ff's terms quadratic in the HAT
 // rates, of degree 12 within an interval). A walking run under it stays as close to the direct

@@ -118,19 +118,21 @@ def _sim_outcome(ds) -> str:
     return f"walks {int(ds.attrs['cycles'])} cycles (dist {float(ds.attrs['dist']):.1e})"
 
 
+def _through(event) -> str:
+    return "-1" if event["kind"] == "flip" else "+1"
+
+
 def claim_rows(res: dict) -> list[dict]:
     """CLAIMS.md items 1-7: {item, claim, paper, ours, holds, why} from the loaded result datasets
     ``res`` (name -> Dataset, as written by flexgait reproduce); "not yet built" where missing."""
     rows = {}
     fq, loc = res.get("floquet"), res.get("root_locus")
-    stable_band = None
+    stable_band, loss = None, None
     if loc is not None:
         lr = results.root_locus_from(loc)
-        mm = lr.max_multiplier()
-        P = lr.gains[:, 0]
-        ok = mm < 1.0
-        if ok.any():
-            stable_band = (float(P[ok].min()), float(P[ok].max()))
+        stable_band = lr.stable_band()
+        # going down from P = 1500 (p > 0): the first crossing out of the unit circle
+        loss = next((e for e in lr.events if e["p"] > 0 and e["detail"] == "leaves the unit circle"), None)
     if fq is not None and "sim_P1500" in res and "sim_P700" in res:
         m15, x15 = _mult(fq, "P1500")
         m7, x7 = _mult(fq, "P700")
@@ -142,10 +144,15 @@ def claim_rows(res: dict) -> list[dict]:
             a = res["sim_analogue"]
             Pa = json.loads(a.attrs["P"])[0]
             ours += f"; the analogue P = {Pa:g}: {_sim_outcome(a)}"
-        if not falls7:
-            why = ("our default gait is stable at 700" + (f" (stable on the diagonal for P in [{stable_band[0]:g}, "
-                   f"{stable_band[1]:g}])" if stable_band else "") + "; the paper's role of 700 is played by the "
-                   "analogue (docs/intermittent.md)")
+        band = (f" (stable on the diagonal for P in [{stable_band[0]:g}, {stable_band[1]:g}])"
+                if stable_band else "")
+        if not falls7 and x7 < 1:
+            why = (f"our default gait is stable at 700{band}; the paper's role of 700 is played by the analogue "
+                   "(docs/intermittent.md)")
+        elif not falls7:
+            why = (f"x_r is unstable at 700 as the paper's{band}, but PD from the paper's start does not fall: it "
+                   "settles on another cycle near x_r (docs/floquet.md, 'Below the edge'); the paper's role of 700 "
+                   "is played by the analogue (docs/intermittent.md)")
         holds = "yes" if (x15 < 1 and s15.attrs["status"] != "fall" and falls7) else \
             "partly" if (x15 < 1 and s15.attrs["status"] != "fall") else "no"
         rows[1] = dict(paper="1500 stable; 700 falls within a few steps", ours=ours, holds=holds, why=why)
@@ -154,7 +161,6 @@ def claim_rows(res: dict) -> list[dict]:
         unit = lr.multipliers[:, lr.unit_column]
         unit_err = float(np.abs(unit - 1.0).max())
         below = [e for e in lr.events if e["p"] > 0]
-        loss = next((e for e in below if e["detail"] == "leaves the unit circle"), None)
         coll = [e for e in below if e["kind"] == "collision"]
         ev = "; ".join(f"P = {e['gains'][0]:.0f}: {e['kind'] or ''} ({e['detail']})" for e in below[:4])
         ours = (f"unit multiplier within {unit_err:.1e} of 1; " +
@@ -163,8 +169,8 @@ def claim_rows(res: dict) -> list[dict]:
         ns = loss is not None and loss["kind"] == "neimark_sacker"
         holds = "yes" if ns and coll and unit_err < 1e-3 else "partly" if unit_err < 1e-3 and loss else "no"
         why = "as the paper" if holds == "yes" else (
-            (f"our cycle loses stability through +1 ({loss['kind']}: a real multiplier), not a complex pair; "
-             "the contact law and gait differ from the paper's" if loss and not ns else "") or
+            (f"our cycle loses stability by one real multiplier through {_through(loss)} ({loss['kind']}), not a "
+             "complex pair; the contact law and gait differ from the paper's" if loss and not ns else "") or
             "no collision of a complex pair on the path")
         rows[2] = dict(paper="unit multiplier; NS at ~890; collision ~645; real unstable below", ours=ours,
                        holds=holds, why=why)
@@ -206,7 +212,10 @@ def claim_rows(res: dict) -> list[dict]:
         holds = "yes" if pair_out else "no"
         why = "as the paper" if pair_out else (
             f"our cycle is stable at 700 (max |mu| {x7:.3f}); where it is unstable (below the loss of stability) a "
-            "single real multiplier leaves, not a pair")
+            "single real multiplier leaves, not a pair" if x7 < 1 else
+            f"the dominant multiplier at 700 is real ({m7[0].real:.3f}), not a complex pair" +
+            (f": the cycle lost stability at P = {loss['gains'][0]:.0f} by one real multiplier through "
+             f"{_through(loss)} ({loss['kind']})" if loss else ""))
         rows[4] = dict(paper="complex pair |lambda| > 1 and a real lambda_3 < 1", ours=ours, holds=holds, why=why)
     tr, wm, gm = res.get("traces"), res.get("window_map"), res.get("gain_map")
     if tr is not None or wm is not None or gm is not None:
