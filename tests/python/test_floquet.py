@@ -199,6 +199,9 @@ def test_root_locus_reports_a_flip_that_follows_a_collision_within_one_step(mode
         flips = [e for e in locus.events if e["kind"] == "flip"]
         assert len(flips) == 1 and flips[0]["detail"] == "leaves the unit circle", locus.events
         assert flips[0].get("collided", False) == (len(P) == 3)  # the step of 5 spans the collision too
+        # figure 4 marks that flip as where stability is lost (it matched the detail's text)
+        from flexgait.plots import locus_marks
+        assert [m["stability"] for m in locus_marks(locus) if m["kind"] == "flip"] == ["lost"]
         assert 1052.0 < flips[0]["gains"][0] < 1062.0
         assert not any(e["kind"] == "neimark_sacker" for e in locus.events)
 
