@@ -70,8 +70,9 @@ def main(argv=None) -> int:
 def stability_cost(model, name: str, repeat: int = 5) -> None:
     """The stability term (optimize's multiplier_bounds) on the series of a gait — its joints and
     the Fourier fit of its x_r's HAT motion at the optimiser's orders (16, 60): one evaluation (the
-    moduli at P = 1500, D = 10) and one finite-difference gradient (562 unknowns), medians, at
-    several grid sizes, against the fast path and the CVODES route on the gait's own x_r."""
+    moduli at P = 1500, D = 10) and one gradient (562 unknowns) by the adjoint and by forward
+    differences (the peer, in the same run), medians, at several grid sizes, against the fast
+    path and the CVODES route on the gait's own x_r."""
     ref = gait.gait_from_argument(model, name)
     orbit = gait.constraint_orbit(model, ref)
     cycle = gait.reference_cycle(model, ref, orbit)
@@ -94,10 +95,28 @@ def stability_cost(model, name: str, repeat: int = 5) -> None:
             t1 = time.perf_counter()
             m = _core.multiplier_moduli(st._monodromies(p))
             ev.append(time.perf_counter() - t1)
-        gr = _gradient_times(st, p, basis.n, max(1, repeat // 2))
+        times, J = {}, {}
+        for how in optimize.STABILITY_GRADIENTS:  # every modulus is near a bound of 0: all 17 rows
+            st.gradient = how
+            times[how], J[how] = _gradient_times(st, p, basis.n, max(1, repeat // 2))
+        ad, fd = np.median(times["adjoint"]), np.median(times["differences"])
+        off = np.abs(J["adjoint"] - J["differences"]).max() / np.abs(J["adjoint"]).max()
         print(f"   {steps:5d} steps: max |multiplier| {m[0, 0, 0]:.4f} (x_r {exact:.4f}); one evaluation "
-              f"{1e3 * np.median(ev):.1f} ms, one gradient {np.median(gr):.2f} s (medians of {repeat} and "
-              f"{max(1, repeat // 2)})")
+              f"{1e3 * np.median(ev):.1f} ms; one gradient of the 17 moduli: adjoint {ad:.2f} s, differences "
+              f"{fd:.2f} s (the peer: {fd / ad:.1f}x the adjoint's), which differ by {off:.1e} of the largest entry "
+              f"(medians of {repeat} and {max(1, repeat // 2)})")
+    # as in the recipe's stages: a bound just under the largest modulus, so only the rows of the
+    # leading pair are near it (the adjoint's cost grows with the rows near, the differences' not)
+    near = [(np.full(3, 1500.0), 10.0, None, float(m[0, 0, 0]) - 0.01)]
+    st = optimize._Stability(model, basis, near, 1.0, optimize.STABILITY_STEPS, free)
+    times = {}
+    for how in optimize.STABILITY_GRADIENTS:
+        st.gradient = how
+        times[how], _ = _gradient_times(st, p, basis.n, max(1, repeat // 2))
+    c = st._c(p)
+    print(f"   {optimize.STABILITY_STEPS} steps, bound {near[0][3]:.4f} ({int(np.sum(c > -10 * optimize._STABILITY_SMOOTHING))} "
+          f"rows near it): one gradient, adjoint {np.median(times['adjoint']):.2f} s, differences "
+          f"{np.median(times['differences']):.2f} s ({np.median(times['differences']) / np.median(times['adjoint']):.1f}x)")
     # the growth term beside it (growth_bounds, same gain set: the same fast paths, plus the
     # matrix powers and norms), at the default grid
     bound = [(np.full(3, 1500.0), 10.0, None, 0.0)]
@@ -105,21 +124,22 @@ def stability_cost(model, name: str, repeat: int = 5) -> None:
     for name, st in (("multipliers alone", optimize._Stability(model, basis, bound, 1.0, optimize.STABILITY_STEPS, free)),
                      (f"with growth over {optimize.GROWTH_CYCLES} cycles",
                       optimize._Stability(model, basis, bound, 1.0, optimize.STABILITY_STEPS, free, growth=growth))):
-        gr = _gradient_times(st, p, basis.n, max(1, repeat // 2))
+        gr, _ = _gradient_times(st, p, basis.n, max(1, repeat // 2))
         growth_text = f"; largest growth {max(g for _, g in st.report(p)[1]):.3g}" if st.growth else ""
-        print(f"   {optimize.STABILITY_STEPS} steps, {name}: one gradient {np.median(gr):.2f} s "
+        print(f"   {optimize.STABILITY_STEPS} steps, {name}: one gradient ({st.gradient}) {np.median(gr):.2f} s "
               f"(median of {max(1, repeat // 2)}){growth_text}")
 
 
-def _gradient_times(st, p, n: int, repeat: int) -> list:
-    """Wall times (s) of ``repeat`` finite-difference gradients of a stability term at p."""
+def _gradient_times(st, p, n: int, repeat: int) -> tuple[list, np.ndarray]:
+    """Wall times (s) of ``repeat`` gradients of a stability term at p (its own gradient
+    route), and the last gradient."""
     out = []
     for _ in range(repeat):
         st._values = (None, None)
         t1 = time.perf_counter()
-        st.jacobian(p, n)
+        J = st.jacobian(p, n)
         out.append(time.perf_counter() - t1)
-    return out
+    return out, J
 
 
 def report(model, ref, orbit, normative) -> None:

@@ -17,8 +17,9 @@ import time
 import flexgait as fg
 from flexgait import gait, optimize
 
+# stability_gradient: the shipped recipe's (forward differences), the route these stages were run with
 _TERMS = dict(optimize._REALISM_TERMS, liftoff_weight=1000.0, total_grf_max=1.3, foot_grf_max=1.2,
-              foot_grf_weight=3000.0, grf_weight=1000.0)
+              foot_grf_weight=3000.0, grf_weight=1000.0, stability_gradient=optimize._RECIPE_GRADIENT)
 _INSTABILITY = (optimize.UNSTABLE_P, optimize.PAPER_D, 1.02, None)
 _BASE = optimize.NORMATIVE_RECIPE
 

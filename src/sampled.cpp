@@ -66,6 +66,34 @@ VariationalGrid variational_grid_from_samples(const Model& model, double period,
   return g;
 }
 
+SampledGridJet sampled_grid_jet(const Model& model, double period, const MotionSamples& samples, double step,
+                                int threads, const std::function<bool()>& interrupt, bool* interrupted) {
+  detail::require_positive(period, "period");
+  detail::require_positive(step, "step");
+  require_samples(samples);
+  SampledGridJet jet;
+  fill_grid(model, period, samples, nullptr, 0, 0.0, jet.grid);
+  const std::size_t n = static_cast<std::size_t>(samples.rows());
+  jet.dB0.resize(n);
+  jet.dJ_inv.resize(n);
+  const VariationalGrid& g = jet.grid;
+  const bool stopped = detail::parallel_cells(n, threads, interrupt, [&](std::size_t k) {
+    const Eigen::Index r = static_cast<Eigen::Index>(k);
+    for (int c = 0; c < 3 * kNq; ++c) {
+      Vec9 q = samples.row(r).segment<kNq>(0).transpose(), w = samples.row(r).segment<kNq>(kNq).transpose(),
+           a = samples.row(r).segment<kNq>(2 * kNq).transpose();
+      (c < kNq ? q : c < 2 * kNq ? w : a)(c % kNq) += step;
+      Mat18 D0;
+      Mat9 J_inv;
+      grid_point(model, q, w, a, D0, J_inv);
+      jet.dB0[k].middleCols<kNx>(kNx * c) = (D0.bottomRows<kNq>() - g.D0[k].bottomRows<kNq>()) / step;
+      jet.dJ_inv[k].middleCols<kNq>(kNq * c) = (J_inv - g.J_inv[k]) / step;
+    }
+  });
+  if (interrupted) *interrupted = stopped;
+  return jet;
+}
+
 Moduli17 multiplier_moduli(const Mat18& Phi) {
   Vec18 ex = Vec18::Zero();
   ex(kX) = 1.0;

@@ -25,6 +25,7 @@ import numpy as np
 from . import gait
 from ._core import PAPER_PERIOD
 from ._cli import ArgumentParser, check_writable_file
+from . import optimize
 from .optimize import NORMATIVE_RECIPE
 
 
@@ -94,6 +95,9 @@ def main(argv=None) -> int:
                     help="--optimize: the full model's largest amplification of a perturbation after n = 1.."
                          "optimize.GROWTH_CYCLES cycles at P = 1500, D = 10 within HIGH (growth_bounds; states in SI "
                          "units), a penalty inside the optimisation (docs/optimize.md)")
+    ap.add_argument("--stability-gradient", choices=optimize.STABILITY_GRADIENTS, default=_optimize_default("stability_gradient"),
+                    help="--optimize: how --stability and --growth get their gradient: the adjoint of the fast path "
+                         "(default) or forward differences in every coefficient (5-8 times slower)")
     ap.add_argument("--max-iter", type=int, default=_optimize_default("max_iter"), help="--optimize: solver iterations at most")
     ap.add_argument("--max-time", type=float, default=600.0, help="--optimize: IPOPT's wall-time limit (s)")
     args = ap.parse_args(argv)
@@ -177,6 +181,7 @@ def _optimize(args, phase, angles, period) -> int:
                                [(optimize.STABLE_P, optimize.PAPER_D, None, args.stability)],
                                growth_bounds=None if args.growth is None else
                                [(optimize.STABLE_P, optimize.PAPER_D, optimize.GROWTH_CYCLES, args.growth)],
+                               stability_gradient=args.stability_gradient,
                                name=args.name or args.samples,
                                source=f"flexgait.fit_gait --optimize (joints order {args.order}, HAT order "
                                       f"{args.hat_order}) from {args.samples}")

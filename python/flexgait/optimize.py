@@ -21,7 +21,7 @@ Formulation (direct collocation on a spectral basis):
 - derivatives exact: the inverse dynamics and contact quantities with their Jacobians come
   from the C++ core by forward-mode AD (``_core.inverse_dynamics_jacobian``,
   ``_core.contact_jacobian``), chained through the linear Fourier map (the multipliers' by
-  finite differences of the fast path); a constrained Gauss-Newton method solves (default), or
+  the adjoint of the fast path, or its finite differences); a constrained Gauss-Newton method solves (default), or
   IPOPT (bundled with CasADi) with a limited-memory Hessian.
 
 The result is an ordinary gait file (``OptimizedGait.reference``, a JointReference with
@@ -43,7 +43,7 @@ from .floquet import TRANSIENT_GROWTH_MAX_CYCLES, transient_growth
 from .gait import JOINTS, FourierSeries, JointReference, constraint_orbit, designed_gait, reference_cycle
 
 __all__ = ["OptimizedGait", "optimize", "target_from_samples", "departure_table", "gait_phase_name", "departure_lines", "typical_grf", "typical_fore_aft_grf", "normative_gait",
-           "walking_report", "report_and_save", "NORMATIVE_RECIPE", "NORMATIVE_STAGES", "STABLE_P", "UNSTABLE_P", "GROWTH_CYCLES", "STABLE_AT_1500", "STABILITY_STEPS",
+           "walking_report", "report_and_save", "NORMATIVE_RECIPE", "NORMATIVE_STAGES", "STABLE_P", "UNSTABLE_P", "GROWTH_CYCLES", "STABLE_AT_1500", "STABILITY_STEPS", "STABILITY_GRADIENTS",
            "CASADI_MISSING"]
 
 _DEG = np.pi / 180.0
@@ -58,6 +58,8 @@ _SLIP_SPEED = 0.01
 # Intervals of the stability term's grid over one period: its largest multiplier is within ~1e-3 of
 # the 2000-interval grid's on the normative gait (bench/bench_optimize.py --stability), at half the cost.
 STABILITY_STEPS = 1000
+# How the stability terms' gradient is formed (optimize's stability_gradient; the first is the default).
+STABILITY_GRADIENTS = ("adjoint", "differences")
 # The paper's stable gains (P on every joint, N m/rad; with PAPER_D) and the issue's stability
 # criterion there: every non-unit multiplier within 0.9.
 STABLE_P = 1500.0
@@ -317,6 +319,105 @@ class _SpeedRange:
         return J
 
 
+_LEFT_OUT_X = np.arange(18) != 1  # the x translation's row and column (state 1)
+
+
+def _steps(A: np.ndarray, a: float):
+    """The trapezoidal steps of dX/dt = A(t) X over the points of A (n, 18, 18), half-step a:
+    M_k = L_k^-1 R_k with L_k = I - a A_{k+1}, R_k = I + a A_k; returns (M, L^-1, prefix, suffix)
+    with prefix[k] = M_{k-1} ... M_0 and suffix[k] = M_{K-1} ... M_{k+1} (K steps)."""
+    eye = np.eye(18)
+    Linv = np.linalg.inv(eye - a * A[1:])
+    M = Linv @ (eye + a * A[:-1])
+    K = len(M)
+    pre, suf = np.empty_like(M), np.empty_like(M)
+    pre[0] = suf[K - 1] = eye
+    for k in range(1, K):
+        pre[k] = M[k - 1] @ pre[k - 1]
+        suf[K - 1 - k] = suf[K - k] @ M[K - k]
+    return M, Linv, pre, suf
+
+
+def _trace_weights(Q: np.ndarray, M, Linv, pre, suf, a: float) -> np.ndarray:
+    """W (K + 1, 18, 18) with tr(Q dPhi) = sum_j tr(W_j dA_j) (Q a matrix, or a pair (b, c) for
+    the rank-one outer(b, c)) for Phi = M_{K-1} ... M_0, the
+    trapezoidal product of _steps: dM_k = L_k^-1 a (dA_k + dA_{k+1} M_k), so grid point j
+    collects Y_j from the step it starts and M_{j-1} Y_{j-1} from the one it ends, Y_k = a
+    (prefix_k Q suffix_k) L_k^-1."""
+    if isinstance(Q, tuple):  # Q = outer(b, c): Y_k = a outer(prefix_k b, L_k^-T suffix_k^T c)
+        bv, cv = Q
+        beta = np.concatenate([pre @ bv, (M[-1] @ pre[-1] @ bv)[None]])  # prefix_j b, j = 0..K
+        gam = np.einsum("kji,kj->ki", Linv, np.einsum("kji,j->ki", suf, cv))
+        eta = np.zeros_like(beta)
+        eta[:-1] += gam
+        eta[1:] += gam
+        return a * np.einsum("ki,kj->kij", beta, eta)
+    Y = a * (pre @ Q @ suf) @ Linv
+    W = np.zeros((len(M) + 1, 18, 18), dtype=Y.dtype)
+    W[:-1] += Y
+    W[1:] += M @ Y
+    return W
+
+
+def _fast_path_monodromy_and_weights(D0b, Ji, P, D, period, Qs):
+    """The gain-affine fast path's monodromy along the grid (D0's bottom rows D0b (n, 9, 18), J^-1
+    (n, 9, 9); Richardson on the steps h and 2h as monodromy_affine) under gains P, D (9,), and
+    for each Q of Qs (callable Phi -> list of 18 x 18) the weights G_j (9 x 18) with
+    Re tr(Q dPhi) = Re sum_j <G_j, dB_j>, B_j the bottom rows of D at point j."""
+    n = len(D0b)
+    A = np.zeros((n, 18, 18))
+    A[:, :9, 9:] = np.eye(9)
+    A[:, 9:, :9] = D0b[:, :, :9] - Ji * P[None, None, :]
+    A[:, 9:, 9:] = D0b[:, :, 9:] - Ji * D[None, None, :]
+    a = 0.5 * period / (n - 1)
+    fine, coarse = _steps(A, a), _steps(A[::2], 2.0 * a)
+    phi = (4.0 * fine[0][-1] @ fine[2][-1] - coarse[0][-1] @ coarse[2][-1]) / 3.0
+    out = []
+    for Q in Qs(phi):
+        W = 4.0 * _trace_weights(Q, *fine, a) / 3.0
+        W[::2] -= _trace_weights(Q, *coarse, 2.0 * a) / 3.0
+        out.append(np.swapaxes(W[:, :, 9:], 1, 2))  # G_j[m, c] = W_j[c, 9 + m]
+    return phi, out
+
+
+def _reduced(Phi: np.ndarray) -> np.ndarray:
+    return Phi[np.ix_(_LEFT_OUT_X, _LEFT_OUT_X)]
+
+
+def _embed(M17: np.ndarray) -> np.ndarray:
+    Q = np.zeros((18, 18), dtype=M17.dtype)
+    Q[np.ix_(_LEFT_OUT_X, _LEFT_OUT_X)] = M17
+    return Q
+
+
+def _modulus_weights(Phi: np.ndarray, which) -> list:
+    """Q = outer(b, c), as the pair (b, c), with d|mu_i| = Re tr(Q dPhi) for the i-th largest modulus (i in which) of the
+    multipliers other than the x translation's (a simple eigenvalue of the reduced monodromy:
+    d mu = w^H dR v with w^H v = 1)."""
+    mu, V = np.linalg.eig(_reduced(Phi))
+    order = np.argsort(-np.abs(mu), kind="stable")
+    Vinv = np.linalg.inv(V)
+    out = []
+    for i in which:
+        j = order[i]
+        bv, cv = np.zeros(18, complex), np.zeros(18, complex)
+        bv[_LEFT_OUT_X], cv[_LEFT_OUT_X] = V[:, j] * (np.conj(mu[j]) / abs(mu[j])), Vinv[j]
+        out.append((bv, cv))  # Q = outer(bv, cv), rank one
+    return out
+
+
+def _growth_weights(Phi: np.ndarray, n: int) -> np.ndarray:
+    """Q with d||S^n||_2 = tr(Q dPhi), S the reduced monodromy (d sigma = u^T d(S^n) v)."""
+    S = _reduced(Phi)
+    powers = [np.eye(17)]
+    for _ in range(n):
+        powers.append(S @ powers[-1])
+    U, _, Vt = np.linalg.svd(powers[n])
+    u, v = U[:, 0], Vt[0]
+    M = sum(np.outer(powers[n - 1 - i] @ v, powers[i].T @ u) for i in range(n))
+    return _embed(M)
+
+
 class _Stability:
     """The full model's Floquet quantities along the candidate's own motion as smoothed hinge
     residuals sqrt(w) s(c(p)), s(c) = (c + sqrt(c^2 + eps^2)) / 2, of the constraints c <= 0:
@@ -326,15 +427,17 @@ class _Stability:
     perturbation after n cycles, states in SI units). The candidate's x_r is its series (joints
     and HAT) sampled at ``steps`` + 1 times, fed forward its own inverse dynamics
     (``_core.sampled_monodromies``: the gain-affine fast path on that grid), so no orbit search
-    is needed per evaluation. The Jacobian is by forward differences in every free coefficient,
-    in parallel over the cores, formed only while a constraint is within 10 eps of its bound.
+    is needed per evaluation. The Jacobian, formed only while a constraint is within 10 eps of
+    its bound, is by the adjoint (``gradient="adjoint"``, adjoint_jacobian) or by forward
+    differences in every free coefficient in parallel over the cores ("differences").
     Smoothed: with max(0, c) the iterates zigzagged across the kink. A penalty, not a
     constraint: as an SQP inequality the step that satisfied its linearisation left the range
     where the moduli are near linear, and the line search failed."""
 
     def __init__(self, model, basis: _Basis, bounds: list, weight: float, steps: int, free: np.ndarray,
-                 step: float = 1e-6, growth: list = ()):
+                 step: float = 1e-6, growth: list = (), gradient: str = STABILITY_GRADIENTS[0]):
         self.model, self.bounds, self.growth, self.h, self.sw = model, bounds, list(growth), step, np.sqrt(weight)
+        self.gradient = gradient
         self.period = basis.period
         t = np.arange(steps + 1) * (basis.period / steps)
         # per coordinate: its own columns of the basis (value, rate, acceleration) at the samples
@@ -415,18 +518,75 @@ class _Stability:
         return self.sw * 0.5 * (c + np.sqrt(c * c + e * e))
 
     def jacobian(self, p: np.ndarray, n: int) -> np.ndarray:
-        """The hinges' Jacobian (rows, n): s'(c) times the constraints' by forward differences,
-        for the constraints above -10 eps (below, s' < 0.0025: taken as 0)."""
+        """The hinges' Jacobian (rows, n): s'(c) times the constraints' (by the adjoint or
+        forward differences, ``gradient``), for the constraints above -10 eps (below, s' <
+        0.0025: taken as 0)."""
         c, e = self._c(p), _STABILITY_SMOOTHING
         J = np.zeros((self.rows, n))
         near = c > -10.0 * e
         if not np.any(near):
             return J  # every hinge far below its bound: no differences needed
         self.gradients += 1
-        cc = self._constraints(self._monodromies(p, self.directions))
         ds = 0.5 * (1.0 + c / np.sqrt(c * c + e * e))
-        J[:, self.free] = np.where(near[:, None], ds[:, None] * ((cc[1:] - cc[:1]) / self.h).T, 0.0)
+        if self.gradient == "adjoint":
+            dc = self.adjoint_jacobian(p, near)
+        else:
+            cc = self._constraints(self._monodromies(p, self.directions))
+            dc = ((cc[1:] - cc[:1]) / self.h).T
+        J[:, self.free] = np.where(near[:, None], ds[:, None] * dc, 0.0)
         return self.sw * J
+
+    def _rows(self):
+        """Per constraint row (the order of _constraints): (gain set index, kind, k, sign) with
+        kind "modulus" (the k-th largest) or "growth" (n = k)."""
+        rows = []
+        for i, (_, _, lo, hi) in enumerate(self.bounds):
+            if hi is not None:
+                rows += [(self._mi[i], "modulus", k, 1.0) for k in range(17)]
+            if lo is not None:
+                rows.append((self._mi[i], "modulus", 0, -1.0))
+        for i, (_, _, n, _) in enumerate(self.growth):
+            rows += [(self._gi[i], "growth", k, 1.0) for k in range(1, n + 1)]
+        return rows
+
+    def adjoint_jacobian(self, p: np.ndarray, rows=None) -> np.ndarray:
+        """dc/d(free coefficients), (rows, n_free), by the adjoint of the fast path: the 27
+        perturbed grids of _core.sampled_grid_jet (forward differences of step h in each
+        sample's values) and one backward pass per row, where the differences build a grid and a
+        monodromy per free coefficient. ``rows``: a mask of the rows wanted (others 0)."""
+        t0 = time.perf_counter()
+        D0, Ji, dB0, dJ = _core.sampled_grid_jet(self.model, self.period, self.samples(p), self.h)
+        D0b = D0[:, 9:, :]
+        table = self._rows()
+        want = np.ones(len(table), bool) if rows is None else np.asarray(rows, bool)
+        out = np.zeros((len(table), len(self.free)))
+        g_all = np.zeros((len(table), len(D0), 27))  # dc/d(sample value) per row
+        for gi, (P, D) in enumerate(self.gains):
+            mine = [r for r, (g, _, _, _) in enumerate(table) if g == gi and want[r]]
+            if not mine:
+                continue
+
+            def weights(phi, mine=mine):
+                Qs = []
+                for r in mine:
+                    _, kind, k, sign = table[r]
+                    Q = _modulus_weights(phi, [k])[0] if kind == "modulus" else _growth_weights(phi, k)
+                    Qs.append((sign * Q[0], Q[1]) if isinstance(Q, tuple) else sign * Q)
+                return Qs
+
+            P9, D9 = (np.concatenate([np.zeros(3), g, g]) for g in (P, D))  # (Pa, Pk, Ph) on both limbs
+            _, Gs = _fast_path_monodromy_and_weights(D0b, Ji, P9, D9, self.period, weights)
+            for r, G in zip(mine, Gs):
+                H = G[:, :, :9] * P9[None, None, :] + G[:, :, 9:] * D9[None, None, :]
+                g_all[r] = (np.einsum("jmc,jkmc->jk", G, dB0) - np.einsum("jmc,jkmc->jk", H, dJ)).real
+        idx = np.flatnonzero(want)
+        g4 = g_all[idx].reshape(len(idx), len(D0), 3, 9)  # (rows, point, q/omega/qdd, coordinate)
+        for c in range(9):
+            sel = np.flatnonzero(self.coord == c)
+            if len(sel):
+                out[np.ix_(idx, sel)] = np.einsum("rjk,ajk->ra", g4[:, :, :, c], self.directions[sel])
+        self.time += time.perf_counter() - t0
+        return out
 
     def report(self, p: np.ndarray) -> tuple[list, list]:
         """Per multiplier bound its largest modulus, per growth bound its largest ||S^n||_2."""
@@ -596,7 +756,8 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
              total_grf_max: float | None = None, total_grf_weight: float = 0.0, touchdown_weight: float = 0.0,
              liftoff_weight: float = 0.0, liftoff_share: float = 1.0, foot_grf_max: float | None = None, foot_grf_weight: float = 0.0,
              multiplier_bounds=None, growth_bounds=None,
-             stability_weight: float = 1e4, stability_steps: int = STABILITY_STEPS) -> OptimizedGait:
+             stability_weight: float = 1e4, stability_steps: int = STABILITY_STEPS,
+             stability_gradient: str = STABILITY_GRADIENTS[0]) -> OptimizedGait:
     """The nearest dynamically consistent gait to ``target`` (module docstring, docs/optimize.md).
 
     target: a JointReference of the curves to track (e.g. ``gait.fit_reference`` of data); its
@@ -647,8 +808,12 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         dynamics; the gain-affine fast path on ``stability_steps`` intervals) must have moduli
         <= high (every non-unit one) and a largest modulus >= low (None: no such side), as hinge
         penalties with weight ``stability_weight`` on the squared excess (1e4: an excess of 0.01
-        costs 1, as 1 deg RMS of tracking; the hinge smoothed over 0.002), their gradient by
-        forward differences in every free coefficient, formed only near a bound.
+        costs 1, as 1 deg RMS of tracking; the hinge smoothed over 0.002), their gradient
+        (``stability_gradient``) formed only near a bound: "adjoint" (default) by one backward
+        pass through the fast path's steps and the grid's derivative in the samples; or
+        "differences", forward differences in every free coefficient (step 1e-6: within about
+        1 % of the adjoint's, which agrees with differences of step 1e-8 to 1e-4; 5-8 times
+        slower).
         ``STABLE_AT_1500`` is the issue's criterion (<= 0.9 at P = 1500, D = 10). Gauss-Newton
         only.
     growth_bounds: transient growth inside the optimisation — a sequence of (P, D, cycles, high):
@@ -744,11 +909,13 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         growth_bounds = _check_growth_bounds(growth_bounds)
     for keyword, bounds in (("multiplier_bounds", multiplier_bounds), ("growth_bounds", growth_bounds)):
         if bounds is not None and method != "gauss-newton":
-            raise ValueError(f"{keyword} needs method='gauss-newton' (its gradient is by finite differences)")
+            raise ValueError(f"{keyword} needs method='gauss-newton' (the IPOPT route has no stability terms)")
     if multiplier_bounds is not None or growth_bounds is not None:  # the stability terms' shared settings
         _check_number(stability_weight, "stability_weight", 0.0)
         stability_steps = _count(stability_steps, "stability_steps", 2)
         _core._require_grid_steps(stability_steps)
+        if stability_gradient not in STABILITY_GRADIENTS:
+            raise ValueError(f"stability_gradient must be one of {STABILITY_GRADIENTS}, got {stability_gradient!r}")
     _check_number(clearance_weight, "clearance_weight", 0.0)
     stages = _count(stages, "stages", 1)
     if stages > 1:
@@ -761,7 +928,8 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
                   total_grf_max=total_grf_max, total_grf_weight=total_grf_weight, touchdown_weight=touchdown_weight,
                   liftoff_weight=liftoff_weight, liftoff_share=liftoff_share, foot_grf_max=foot_grf_max, foot_grf_weight=foot_grf_weight,
                   multiplier_bounds=multiplier_bounds, growth_bounds=growth_bounds,
-                  stability_weight=stability_weight, stability_steps=stability_steps)
+                  stability_weight=stability_weight, stability_steps=stability_steps,
+                  stability_gradient=stability_gradient)
         start = designed_gait() if warm_start is None else warm_start
         start_ref = start.reference if isinstance(start, OptimizedGait) else start
         prev, done = start, []
@@ -970,7 +1138,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     stab = None
     if multiplier_bounds is not None or growth_bounds is not None:
         stab = _Stability(model, basis, multiplier_bounds or [], stability_weight, stability_steps,
-                          np.flatnonzero(lbx != ubx), growth=growth_bounds or [])
+                          np.flatnonzero(lbx != ubx), growth=growth_bounds or [], gradient=stability_gradient)
         extras.append(stab)
     if method == "gauss-newton":
         r_terms = ca.Function("flexgait_residual_terms", [ys], [r_nl, ca.jacobian(r_nl, ys)])
@@ -1016,7 +1184,7 @@ def _gauss_newton(dyn, L, l0, r_terms, g_terms, p0, lbx, ubx, lbg, ubg, max_iter
     J'J — exact for the tracking terms, which are linear. Equality constraints only; bounds that
     fix a variable (lbx == ubx) remove it, other bounds are projected. ``extras`` (_Stability,
     _SpeedRange) add residual rows whose Jacobians are formed only at accepted iterates (trial
-    points need values only; the stability term's Jacobian is by finite differences)."""
+    points need values only; the stability term's Jacobian costs 27 grids or more)."""
     t0 = time.perf_counter()
     if np.any(lbg != ubg):
         raise ValueError("method 'gauss-newton' takes equality constraints only")
@@ -1265,9 +1433,12 @@ NORMATIVE_RECIPE = {"target_order": 12, "period": PAPER_PERIOD, "order": 16, "ha
 _REALISM_TERMS = {"speed": (1.12, 1.4), "touchdown_weight": 100.0, "fore_aft_template": typical_fore_aft_grf,
                   "fore_aft_weight": 1000.0, "total_grf_max": 1.35, "total_grf_weight": 1000.0, "grf_weight": 600.0,
                   "clearance": (0.011, 0.64, 0.96)}
+# The shipped recipe's stability gradient: forward differences, the route it was found with (with
+# the adjoint, the default since, the same nine stages end elsewhere: docs/optimize.md, "Time").
+_RECIPE_GRADIENT = "differences"
 _BAND = dict(NORMATIVE_RECIPE, max_iter=60, multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86), (1700.0, PAPER_D, None, 0.9),
                                                               (UNSTABLE_P, PAPER_D, 1.02, None)),
-             stability_weight=1000.0, **_REALISM_TERMS)
+             stability_weight=1000.0, stability_gradient=_RECIPE_GRADIENT, **_REALISM_TERMS)
 # Stages 5 to 9, each from the stage before's gait (its orbit refitted), with stage 4's terms and
 # bounds: the two targets stage 4 misses, in small steps (asked for at once from stage 4, an
 # exploratory run, the humps rose to 1.56 BW and the cycle no longer returned from the paper's
@@ -1286,7 +1457,7 @@ _DOUBLE_SUPPORT = dict(_TOE_OFF, liftoff_share=0.8, slip_weight=100.0, double_su
 NORMATIVE_STAGES = (NORMATIVE_RECIPE,
                     dict(NORMATIVE_RECIPE, max_iter=60, **_REALISM_TERMS),
                     dict(NORMATIVE_RECIPE, max_iter=80, multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86),),
-                         stability_weight=1000.0, **_REALISM_TERMS),
+                         stability_weight=1000.0, stability_gradient=_RECIPE_GRADIENT, **_REALISM_TERMS),
                     _BAND,
                     dict(_BAND, foot_grf_max=1.22, foot_grf_weight=3000.0, from_orbit=True),
                     dict(_BAND, foot_grf_max=1.18, foot_grf_weight=30000.0, from_orbit=True),
@@ -1314,7 +1485,7 @@ def normative_gait(model, path, stages=NORMATIVE_STAGES, **changes):
     phase, angles = read_normative_csv(path)
     warm = changes.pop("warm_start", None)
     source = (f"flexgait.optimize.normative_gait from {os.path.basename(str(path))}, {len(stages)} stage(s); "
-              + "; ".join(f"stage {j}: " + ", ".join(f"{key}={_recipe_text(v)}" for key, v in sorted(st.items()))
+              + "; ".join(f"stage {j}: " + ", ".join(f"{key}={_recipe_text(v)}" for key, v in sorted(dict(st, **changes).items()))
                           for j, st in enumerate(stages, 1)))
     done = []
     for stage in stages:
@@ -1397,6 +1568,8 @@ def main(argv=None) -> int:
     ap.add_argument("-o", "--output", help="write the gait file here")
     ap.add_argument("--stages", type=int, default=len(NORMATIVE_STAGES),
                     help=f"run the first N of the {len(NORMATIVE_STAGES)} stages (1: tracking, GRF template, no slip)")
+    ap.add_argument("--stability-gradient", choices=STABILITY_GRADIENTS, default=None,
+                    help=f"the stability terms' gradient in every stage (default: the recipe's, {_RECIPE_GRADIENT!r})")
     args = ap.parse_args(argv)
     if not 1 <= args.stages <= len(NORMATIVE_STAGES):
         print(f"error: --stages must be in 1..{len(NORMATIVE_STAGES)}, got {args.stages}", file=sys.stderr)
@@ -1404,7 +1577,8 @@ def main(argv=None) -> int:
     model = make_model()
     try:
         t0 = time.perf_counter()
-        result, phase, angles = normative_gait(model, args.normative, NORMATIVE_STAGES[:args.stages])
+        changes = {} if args.stability_gradient is None else {"stability_gradient": args.stability_gradient}
+        result, phase, angles = normative_gait(model, args.normative, NORMATIVE_STAGES[:args.stages], **changes)
     except (ValueError, FileNotFoundError) as err:
         print(f"error: {err}", file=sys.stderr)
         return 2

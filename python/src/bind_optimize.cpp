@@ -134,6 +134,42 @@ void bind_optimize(py::module_& mod) {
      "(steps + 1, 27), q, omega, qdd) under its own inverse dynamics as feed-forward plus PD gains (P, D) by the "
      "gain-affine fast path, and of the motion with coordinate[j] moved by step * directions[j] (columns: q, "
      "omega, qdd) for each j: finite-difference columns (flexgait.optimize's stability terms).");
+  mod.def("sampled_grid_jet", [](const Model& m, double period, const Array& samples, double step, int threads) {
+    if (!(samples.ndim() == 2 && samples.shape(1) == 3 * kNq))
+      throw py::value_error("samples must have shape (steps + 1, 27) (q, omega, qdd per row), got " + shape_of(samples));
+    const py::ssize_t rows = samples.shape(0);
+    MotionSamples s(rows, 3 * kNq);
+    std::copy(samples.data(), samples.data() + rows * 3 * kNq, s.data());
+    SampledGridJet jet;
+    bool interrupted = false;
+    {
+      py::gil_scoped_release release;
+      jet = sampled_grid_jet(m, period, s, step, threads, python_interrupt(), &interrupted);
+    }
+    if (interrupted) throw py::error_already_set();
+    constexpr int kS = 3 * kNq;
+    Array D0 = new_array({rows, kNx, kNx}), Ji = new_array({rows, kNq, kNq});
+    Array dB = new_array({rows, kS, kNq, kNx}), dJ = new_array({rows, kS, kNq, kNq});
+    double *o0 = D0.mutable_data(), *o1 = Ji.mutable_data(), *o2 = dB.mutable_data(), *o3 = dJ.mutable_data();
+    for (py::ssize_t k = 0; k < rows; ++k) {
+      const std::size_t i = static_cast<std::size_t>(k);
+      for (int r = 0; r < kNx; ++r)
+        for (int c = 0; c < kNx; ++c) *o0++ = jet.grid.D0[i](r, c);
+      for (int r = 0; r < kNq; ++r)
+        for (int c = 0; c < kNq; ++c) *o1++ = jet.grid.J_inv[i](r, c);
+      for (int b = 0; b < kS; ++b)
+        for (int r = 0; r < kNq; ++r)
+          for (int c = 0; c < kNx; ++c) *o2++ = jet.dB0[i](r, kNx * b + c);
+      for (int b = 0; b < kS; ++b)
+        for (int r = 0; r < kNq; ++r)
+          for (int c = 0; c < kNq; ++c) *o3++ = jet.dJ_inv[i](r, kNq * b + c);
+    }
+    return py::make_tuple(D0, Ji, dB, dJ);
+  }, py::arg("model"), py::arg("period"), py::arg("samples"), py::arg("step") = 1e-6, py::arg("threads") = 0,
+     "The fast path's grid along the sampled motion (samples: (steps + 1, 27), q, omega, qdd) and its derivative "
+     "in each sample's 27 values by forward differences of step: (D0 (N, 18, 18), J_inv (N, 9, 9), dB0 (N, 27, 9, "
+     "18) the bottom rows of D0, dJ_inv (N, 27, 9, 9)); sample value c = 9 * (0 q, 1 omega, 2 qdd) + coordinate. "
+     "What flexgait.optimize's adjoint stability gradient needs.");
   mod.def("multiplier_moduli", [](const Array& monodromies) {
     if (!(monodromies.ndim() >= 2 && monodromies.shape(monodromies.ndim() - 1) == kNx &&
           monodromies.shape(monodromies.ndim() - 2) == kNx))

@@ -556,3 +556,64 @@ def test_normative_gait_command_and_stages_name_bad_arguments(model, capsys):
     assert optimize.NORMATIVE_STAGES[0] is optimize.NORMATIVE_RECIPE
     last = optimize.NORMATIVE_STAGES[-1]["multiplier_bounds"]
     assert any(P == optimize.STABLE_P and hi is not None and hi <= 0.9 for P, _, _, hi in last)
+
+
+def test_adjoint_stability_gradient_is_the_differences_limit(model):
+    """The stability terms' adjoint gradient (one backward pass through the fast path and the
+    grid's derivative in the samples) against forward differences in the coefficients: those
+    of step 1e-8 agree to 1e-3 (the optimiser's old step 1e-6 is off by about 1 %: curvature),
+    for multiplier moduli above and below, a lower bound and the transient growth."""
+    ref = gait.default_gait()
+    basis = optimize._Basis(ref.period, 16, 60)
+    p = basis.fit(*optimize._warm_samples(model, ref, ref.period))
+    free = np.arange(0, basis.n - 1, 23)  # a sample of the coefficients, the speed's included
+    free = np.append(free[free != basis.layout[1].start], basis.layout["v"])
+    bounds = [(np.full(3, 1500.0), 10.0, None, 0.8), (np.full(3, 700.0), 10.0, 1.02, None)]
+    growth = [(np.full(3, 1500.0), 10.0, 3, 60.0)]
+    h = 1e-8
+    st = optimize._Stability(model, basis, bounds, 1000.0, 400, free, step=h, growth=growth)
+    rows = np.zeros(st.rows, bool)
+    rows[[0, 2, 4, 17, 18, 19, 20]] = True  # 1500: largest, third, fifth; 700: lower bound; growth n = 1..3
+    adj = st.adjoint_jacobian(p, rows)
+    cc = st._constraints(st._monodromies(p, st.directions))
+    fd = ((cc[1:] - cc[:1]) / h).T
+    assert not adj[~rows].any()
+    for r in np.flatnonzero(rows):
+        scale = np.abs(fd[r]).max()
+        assert scale > 0 and np.abs(adj[r] - fd[r]).max() < 1e-3 * scale, (r, np.abs(adj[r] - fd[r]).max() / scale)
+    # the jet's bad input names what is wrong
+    s = st.samples(p)
+    with pytest.raises(ValueError, match=r"samples must have shape \(steps \+ 1, 27\)"):
+        _core.sampled_grid_jet(model, ref.period, s[:, :18])
+    with pytest.raises(ValueError, match="step"):
+        _core.sampled_grid_jet(model, ref.period, s, -1.0)
+    bad = s.copy()
+    bad[3, 20] = np.nan
+    with pytest.raises(ValueError, match=r"samples\[3, 20\] \(qdd y\) is not finite"):
+        _core.sampled_grid_jet(model, ref.period, bad)
+    with pytest.raises(ValueError, match="stability_gradient must be one of"):
+        optimize.optimize(model, ref, order=4, hat_order=10, multiplier_bounds=optimize.STABLE_AT_1500,
+                          stability_gradient="exact")
+
+
+def test_trace_weights_rank_one_and_matrix_forms_agree_and_match_differences():
+    """tr(Q dPhi) = sum_j tr(W_j dA_j) for the trapezoidal product: the rank-one pair (b, c) and
+    the matrix outer(b, c) give the same weights, and both the change of tr(Q Phi) under a small
+    change of one point's A."""
+    rng = np.random.default_rng(1)
+    A = rng.normal(size=(9, 18, 18)) * 0.3
+    a = 0.01
+    b, c = rng.normal(size=18) + 1j * rng.normal(size=18), rng.normal(size=18)
+    steps = optimize._steps(A, a)
+    W = optimize._trace_weights(np.outer(b, c), *steps, a)
+    np.testing.assert_allclose(optimize._trace_weights((b, c), *steps, a), W, atol=1e-14)
+    dA = np.zeros_like(A)
+    dA[4] = rng.normal(size=(18, 18))
+    h = 1e-7
+
+    def phi(A_):
+        M, _, pre, _ = optimize._steps(A_, a)
+        return M[-1] @ pre[-1]
+
+    fd = (np.trace(np.outer(b, c) @ phi(A + h * dA)) - np.trace(np.outer(b, c) @ phi(A))) / h
+    assert abs(np.trace(W[4] @ dA[4]) - fd) < 1e-5 * abs(fd)

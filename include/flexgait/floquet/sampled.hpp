@@ -25,6 +25,22 @@ using Moduli17 = Eigen::Matrix<double, kNx - 1, 1>;
 // this is variational_grid's grid up to the HAT rows of U (zero on x_r, eq. 2.8).
 VariationalGrid variational_grid_from_samples(const Model& model, double period, const MotionSamples& samples);
 
+// The grid above and its derivative in each sample's 27 values (q, omega, qdd; grid point k
+// depends on sample k alone) by forward differences of `step`: d(bottom rows of D0)/ds and
+// d(J^-1)/ds, what an adjoint gradient of the fast path's monodromy in the samples needs (the
+// monodromy is a product of steps, each of two neighbouring points: its derivative in all
+// samples costs these 27 perturbed grids and a backward pass, not one grid per direction as
+// sampled_monodromies' differences). Runs on `threads` threads (0: all cores).
+struct SampledGridJet {
+  VariationalGrid grid;
+  // per grid point: 27 blocks side by side, block c = d/ds_c (c = 9 * {0 q, 1 omega, 2 qdd} + coordinate)
+  std::vector<Eigen::Matrix<double, kNq, kNx * 3 * kNq>> dB0;
+  std::vector<Eigen::Matrix<double, kNq, kNq * 3 * kNq>> dJ_inv;
+};
+SampledGridJet sampled_grid_jet(const Model& model, double period, const MotionSamples& samples, double step,
+                                int threads = 0, const std::function<bool()>& interrupt = {},
+                                bool* interrupted = nullptr);
+
 // Phi's column x is e_x exactly (shift invariance: nothing depends on x), so its other 17
 // multipliers are the eigenvalues of Phi without row and column x (std::runtime_error if that
 // column is not e_x to 1e-9, or when the eigen-decomposition fails).
