@@ -4,6 +4,7 @@
 #include "helpers.hpp"
 
 #include <algorithm>
+#include <limits>
 
 using namespace flexgait;
 
@@ -116,4 +117,39 @@ TEST_CASE("sampled_moduli and variational_grid_from_samples name bad input", "[f
   Mat18 not_shift_invariant = Mat18::Identity();
   not_shift_invariant(0, 1) = 0.5;
   CHECK_THROWS_WITH(multiplier_moduli(not_shift_invariant), Catch::Contains("not e_x"));
+}
+
+TEST_CASE("sampled_grid_jet: the grid of the samples and its derivative in each sample's values", "[floquet][sampled]") {
+  const test::DesignedGait& c = test::designed_gait();
+  const int steps = 20;
+  const MotionSamples s = xr_samples(c, steps);
+  const double h = 1e-6;
+  const SampledGridJet jet = sampled_grid_jet(c.model, c.cycle.period, s, h, 2);
+  const VariationalGrid g = variational_grid_from_samples(c.model, c.cycle.period, s);
+  REQUIRE(jet.grid.steps == steps);
+  REQUIRE(jet.dB0.size() == static_cast<std::size_t>(steps + 1));
+  CHECK(jet.grid.D0[7] == g.D0[7]);
+  // one grid point, one value of each kind (q knee_left, omega theta, qdd hip_right): central
+  // differences of the whole grid, where only that point moves
+  for (const int col : {4, 9, 26}) {
+    const int k = 7;
+    MotionSamples up = s, down = s;
+    up(k, col) += 1e-5;
+    down(k, col) -= 1e-5;
+    const VariationalGrid gu = variational_grid_from_samples(c.model, c.cycle.period, up),
+                          gd = variational_grid_from_samples(c.model, c.cycle.period, down);
+    const Eigen::Matrix<double, 9, 18> dB = (gu.D0[k].bottomRows<9>() - gd.D0[k].bottomRows<9>()) / 2e-5;
+    const Mat9 dJ = (gu.J_inv[k] - gd.J_inv[k]) / 2e-5;
+    const Eigen::Matrix<double, 9, 18> jB = jet.dB0[k].middleCols<18>(18 * col);
+    const Mat9 jJ = jet.dJ_inv[k].middleCols<9>(9 * col);
+    INFO("column " << col << ": |dB0| " << dB.cwiseAbs().maxCoeff() << ", off by " << (jB - dB).cwiseAbs().maxCoeff());
+    CHECK((jB - dB).cwiseAbs().maxCoeff() <= 1e-4 * (1.0 + dB.cwiseAbs().maxCoeff()));
+    CHECK((jJ - dJ).cwiseAbs().maxCoeff() <= 1e-4 * (1.0 + dJ.cwiseAbs().maxCoeff()));
+    CHECK((gu.D0[k + 1] - g.D0[k + 1]).cwiseAbs().maxCoeff() == 0.0);  // the neighbours do not move
+  }
+  CHECK_THROWS_WITH(sampled_grid_jet(c.model, c.cycle.period, s, -1.0), Catch::Contains("step"));
+  CHECK_THROWS_WITH(sampled_grid_jet(c.model, 0.0, s, h), Catch::Contains("period"));
+  MotionSamples bad = s;
+  bad(3, 20) = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_WITH(sampled_grid_jet(c.model, c.cycle.period, bad, h), Catch::Contains("samples[3, 20]"));
 }
