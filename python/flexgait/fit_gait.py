@@ -97,7 +97,7 @@ def main(argv=None) -> int:
                          "units), a penalty inside the optimisation (docs/optimize.md)")
     ap.add_argument("--stability-gradient", choices=optimize.STABILITY_GRADIENTS, default=_optimize_default("stability_gradient"),
                     help="--optimize: how --stability and --growth get their gradient: the adjoint of the fast path "
-                         "(default) or forward differences in every coefficient (5-8 times slower)")
+                         "(default) or forward differences in every coefficient (2.5-5 times slower, docs/optimize.md)")
     ap.add_argument("--max-iter", type=int, default=_optimize_default("max_iter"), help="--optimize: solver iterations at most")
     ap.add_argument("--max-time", type=float, default=600.0, help="--optimize: IPOPT's wall-time limit (s)")
     args = ap.parse_args(argv)

@@ -812,7 +812,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         (``stability_gradient``) formed only near a bound: "adjoint" (default) by one backward
         pass through the fast path's steps and the grid's derivative in the samples; or
         "differences", forward differences in every free coefficient (step 1e-6: within about
-        1 % of the adjoint's, which agrees with differences of step 1e-8 to 1e-4; 5-8 times
+        1 % of the adjoint's, which agrees with differences of step 1e-8 to 1e-4; 2.5-5 times
         slower).
         ``STABLE_AT_1500`` is the issue's criterion (<= 0.9 at P = 1500, D = 10). Gauss-Newton
         only.
