@@ -5,7 +5,7 @@ c-coefficient traces.
 
     python -m flexgait.floquet_report [--gait FILE.json | knee-bend] [--grid 8] [--figures DIR]
 
-With no gait file it uses flexgait's default walking gait (docs/designed_gait.md).
+With no gait file it uses flexgait's default walking gait (docs/optimize.md; --gait designed for docs/designed_gait.md's).
 """
 
 from __future__ import annotations

@@ -1,8 +1,8 @@
 """Measures of any walking reference on its constraint-model orbit: speed, stride, contact
 timing, double support, swing clearance, stance slip, ground reaction forces and the RMS from
-normative curves (the default-gait criteria of docs/designed_gait.md). They read only the
-reference and its orbit, however the gait was made (designed by flexgait.design, fitted to
-data, or from a file).
+normative curves (the designed gait's criteria, docs/designed_gait.md, and the realism targets of
+docs/optimize.md). They read only the reference and its orbit, however the gait was made
+(designed by flexgait.design, fitted to data, optimised, or from a file).
 """
 
 from __future__ import annotations

@@ -4,7 +4,7 @@ of eq. (2.8) and of the full model started on and near x_r; figures to a folder.
     python -m flexgait.reference_report [--gait FILE.json | knee-bend] [--normative CSV] [--figures DIR]
                                         [--compare NAME_OR_FILE ...]
 
-With no gait file it uses flexgait's default walking gait (docs/designed_gait.md); ``knee-bend``
+With no gait file it uses flexgait's default walking gait (docs/optimize.md); ``knee-bend``
 is the provisional reference of rhythmic knee bends with both feet planted
 (flexgait.gait.knee_bend_reference). ``--normative`` overlays normative joint-angle curves. ``--compare`` draws this gait and the
 named ones (``gait.NAMED_GAITS`` or gait files) side by side against the normative curves
