@@ -46,7 +46,7 @@ class BelowEdgeRun:
     ``strobe_distance``: |x(kT) - x_r(0)| (x excluded) at every stroboscopic sample k = 0, 1, ...
     ``settled_cycle``: first k from which the steps |x(kT) - x((k-1)T)| (|x(kT) - x((k-2)T)|
     for period-2) stay below _SETTLED_STEP; ``distance``: the last stroboscopic distance from
-    x_r (for period-2 also ``other_distance``, the one a cycle before). For a settled run: ``distance``, the last stroboscopic distance from x_r;
+    x_r (for period-2 also ``other_distance``, the one a cycle before). For a settled run:
     ``asymmetry``, the largest |x(t + T/2) - S x(t)| (x excluded, S the leg swap) over the last
     cycle, against ``offset_range``, the largest |x(t) - x_r(t)| there (a symmetric cycle has
     an asymmetry far below it; None when x_r itself is not symmetric, floquet.symmetry_shift,

@@ -567,10 +567,13 @@ class _Stability:
                 continue
 
             def weights(phi, mine=mine):
+                # one eigen-decomposition for every modulus row of this gain set
+                ks = [table[r][2] for r in mine if table[r][1] == "modulus"]
+                moduli = iter(_modulus_weights(phi, ks))
                 Qs = []
                 for r in mine:
                     _, kind, k, sign = table[r]
-                    Q = _modulus_weights(phi, [k])[0] if kind == "modulus" else _growth_weights(phi, k)
+                    Q = next(moduli) if kind == "modulus" else _growth_weights(phi, k)
                     Qs.append((sign * Q[0], Q[1]) if isinstance(Q, tuple) else sign * Q)
                 return Qs
 
