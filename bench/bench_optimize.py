@@ -8,7 +8,7 @@ Two solves, each from the designed gait as the warm start:
 1. the designed gait's own curves as the target (how far from consistent its series are at the
    optimiser's orders, and how fast a warm start converges);
 2. the normative curves (the shipped "normative" gait's nine stages, flexgait.optimize.NORMATIVE_STAGES:
-   about 25 min).
+   about 7 min; bench/optimize_recipe.py runs them with every check of the shipped gait's test).
 Each prints the NLP size, IPOPT's status, iterations and time, the HAT residual between
 collocation times, the constraint-model orbit from the result's hat_start and, for 2, the
 departure table and measure_walking. ``--quick`` runs only 1.

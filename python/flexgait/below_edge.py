@@ -23,7 +23,7 @@ from ._core import PAPER_D
 __all__ = ["BelowEdgeRun", "below_edge_run", "main"]
 
 # Below the designed gait's edge (P = 336; docs/floquet.md): the gait the study was made on. The
-# default gait's edge is at 1057 and PD holds it down to 230 (docs/optimize.md), so give --P.
+# default gait's edge is at 1010 and PD holds it down to 230 (docs/optimize.md), so give --P.
 DEFAULT_GAINS = (320.0, 300.0, 280.0, 250.0, 220.0, 200.0, 180.0, 150.0)
 # samples per cycle of the run: the symmetry check pairs samples half a cycle apart, so even
 _SAMPLES_PER_CYCLE = 200

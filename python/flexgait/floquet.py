@@ -13,7 +13,7 @@ from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, MonodromyOptions, Variationa
 
 __all__ = ["floquet", "monodromy", "analyze_monodromy", "impedance_split", "FloquetAnalysis",
            "VariationalGrid", "variational_grid", "monodromy_affine", "StabilityMap", "stability_map", "RootLocus",
-           "root_locus", "LEG_SWAP", "leg_swap_matrix", "symmetry_shift", "classify_unit_crossing", "CycleGrowth",
+           "root_locus", "LEG_SWAP", "leg_swap_matrix", "symmetry_shift", "asymmetry", "classify_unit_crossing", "CycleGrowth",
            "growth_along_cycle", "eigenvector_phase_scan", "coefficient_traces", "transient_growth",
            "TRANSIENT_GROWTH_MAX_CYCLES"]
 
@@ -300,14 +300,26 @@ def symmetry_shift(cycle, phi0: float = 0.0, samples: int = 64, tol: float = 1e-
     samples = _count(samples, "samples", 1, 100000)
     if not (_number(tol, "tol") > 0):
         raise ValueError(f"tol must be > 0, got {tol!r}")
-    T = cycle.period
-    t = np.arange(samples) * T / samples
-    keep = np.arange(18) != _X
-    for tau in (0.5 * T, 0.0):
-        err = max(np.abs((cycle.state(ti + tau, phi0) - cycle.state(ti, phi0)[LEG_SWAP])[keep]).max() for ti in t)
-        if err <= tol:
+    for tau in (0.5 * cycle.period, 0.0):
+        if asymmetry(cycle, tau, phi0, samples).max() <= tol:
             return tau
     return None
+
+
+def asymmetry(cycle, tau=None, phi0: float = 0.0, samples: int = 64) -> np.ndarray:
+    """How far the cycle is from its left-right symmetry with shift ``tau`` (default T/2): per
+    state (18,), the largest abs(x_r(t + tau) - S x_r(t)) over ``samples`` times of one period
+    (rad, m, rad/s, m/s; x's entry 0: x translates). symmetry_shift's test."""
+    if not (hasattr(cycle, "period") and hasattr(cycle, "state")):
+        raise TypeError(f"cycle must be a ReferenceCycle (with period and state), got {type(cycle).__name__}")
+    _number(phi0, "phi0")
+    samples = _count(samples, "samples", 1, 100000)
+    T = cycle.period
+    tau = 0.5 * T if tau is None else _number(tau, "tau")
+    t = np.arange(samples) * T / samples
+    err = np.max([np.abs(cycle.state(ti + tau, phi0) - cycle.state(ti, phi0)[LEG_SWAP]) for ti in t], axis=0)
+    err[_X] = 0.0
+    return err
 
 
 def classify_unit_crossing(monodromy, symmetry_map, multiplier: complex = 1.0):
@@ -422,8 +434,8 @@ def _crossing_kind(a: complex, b: complex, partner: complex | None = None) -> st
     for a complex pair (counted once: its upper member's; None for the lower), "flip" through -1,
     "unit" through +1 (classified further). A pair that turns real within the step and of which
     only this member crossed collided first and crossed on the real axis — on the normative
-    gait's diagonal a pair near -0.955 turns real at P ~ 1059 and one of the two passes -1 at
-    ~ 1057.5, which a step of 5 N m/rad spans: a flip, not the pair's crossing."""
+    gait's diagonal a pair near -0.947 turns real at P ~ 1011.9 and one of the two passes -1 at
+    ~ 1010.1, which a step of 5 N m/rad spans: a flip, not the pair's crossing."""
     if _is_complex(b):
         return "neimark_sacker" if b.imag > 0 else None
     if _is_complex(a) and not (partner is not None and (abs(partner) - 1) * (abs(b) - 1) < 0):

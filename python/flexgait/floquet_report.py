@@ -41,6 +41,14 @@ def _report(args) -> int:
     if isinstance(orbit, int):
         return orbit
     cycle = gait.reference_cycle(model, ref, orbit)
+    shift = floquet.symmetry_shift(cycle)
+    if shift is None:  # what "not symmetric" amounts to: the +1 crossings below are then transcritical
+        a = np.degrees(floquet.asymmetry(cycle))
+        print("left-right symmetry: none; max |x_r(t + T/2) - S x_r(t)| ankle {:.2f}, knee {:.2f}, hip {:.2f}, "
+              "HAT tilt {:.2f} deg; joint rates up to {:.2f} rad/s".format(
+                  *(max(a[i], a[i + 3]) for i in (3, 4, 5)), a[0], np.radians(a[12:18]).max()))
+    else:
+        print(f"left-right symmetry: x_r(t + {shift / cycle.period:g} T) = S x_r(t)")
     print("D = 10 N m s/rad on every joint")
     for P in (1500.0, 700.0):
         fl = floquet.floquet(model, cycle, P)

@@ -299,9 +299,10 @@ def reference_cycle(model, reference: JointReference, orbit: PeriodicOrbit | Non
 PAPERS_START_TILT = 0.001  # rad
 # A run "returns to x_r" when its last cycle's distance is below RETURN_SHARE of its first's and
 # within RETURN_LINEAR_SLACK times the linearised run's (the same start scaled by
-# _LINEAR_SCALE, its distances divided by it): a run that only halves its distance while its
-# linearisation has decayed far more is still out in the nonlinear regime, not back
-# (docs/gait.md).
+# _LINEAR_SCALE, its distances divided by it), with x_r stable at the run's gains: a run that
+# only halves its distance while its linearisation has decayed far more is still out in the
+# nonlinear regime, not back; one that stays near an unstable x_r is not back either, however
+# near it is after a few cycles (docs/gait.md).
 RETURN_SHARE = 0.5
 RETURN_LINEAR_SLACK = 2.0
 _LINEAR_SCALE = 1e-3
@@ -335,6 +336,9 @@ class ReturnRun:
     distances: np.ndarray
     linear: np.ndarray | None = None
     from_on_cycle: np.ndarray | None = None
+    # x_r's largest multiplier modulus at these gains (x translation excluded; the fast path),
+    # None if not computed: a run cannot return to an unstable x_r, however near it stays
+    max_multiplier: float | None = None
 
     @property
     def fell(self) -> bool:
@@ -342,10 +346,13 @@ class ReturnRun:
 
     @property
     def returns(self) -> bool:
-        """Walked every cycle, the last cycle's distance below RETURN_SHARE of the first's and,
-        when the linearised run was made, within RETURN_LINEAR_SLACK times its last."""
+        """Walked every cycle, the last cycle's distance below RETURN_SHARE of the first's, x_r
+        stable at these gains (when ``max_multiplier`` is known) and, when the linearised run was
+        made, within RETURN_LINEAR_SLACK times its last."""
         d, lin, on = self.distances, self.linear, self.from_on_cycle
         if not (self.result.status == "success" and len(d) >= 2 and d[-1] < RETURN_SHARE * d[0]):
+            return False
+        if self.max_multiplier is not None and not self.max_multiplier < 1.0:
             return False
         if lin is None or on is None:
             return True
@@ -360,6 +367,8 @@ class ReturnRun:
         d = self.distances
         verdict = ("one cycle, no verdict" if len(d) < 2 else "returns to x_r" if self.returns else
                    "does not return")
+        if self.max_multiplier is not None and not self.max_multiplier < 1.0:
+            verdict += f" (x_r unstable here: max |multiplier| {self.max_multiplier:.3f})"
         lin = ("" if self.linear is None or not len(self.linear) else
                f" (from the run started on x_r {self.from_on_cycle[-1]:.2e}, linearised {self.linear[-1]:.2e})")
         return (f"{r.status}, {verdict}: max |x - x_r| (x excluded) {d[0]:.2e} in the first cycle, "
@@ -381,7 +390,7 @@ def return_from_papers_start(model, cycle: ReferenceCycle, P, D: float = _core.P
         raise TypeError(f"cycle must be a ReferenceCycle, got {type(cycle).__name__}")
     cycles, samples_per_cycle = _count(cycles, "cycles"), _count(samples_per_cycle, "samples_per_cycle", 2)
     if not isinstance(linear, (bool, np.bool_)):
-        raise ValueError(f"linear must be True or False, got {linear!r}")
+        raise TypeError(f"linear must be True or False, got {type(linear).__name__} {linear!r}")
     T = cycle.period
     t_eval = np.linspace(0.0, cycles * T, cycles * samples_per_cycle + 1)
     law = TrackingLaw(model, cycle, P, D)
@@ -397,8 +406,12 @@ def return_from_papers_start(model, cycle: ReferenceCycle, P, D: float = _core.P
         return np.array([d[k * samples_per_cycle:(k + 1) * samples_per_cycle + 1].max() for k in range(done)])
 
     r = run(tilt)
-    lin = from_on = None
+    lin = from_on = mu = None
     if linear and tilt != 0:
+        from .floquet import analyze_monodromy, monodromy_affine
+
+        mu = float(analyze_monodromy(monodromy_affine(_core.variational_grid(model, cycle, 0.0, _core.VARIATIONAL_GRID_STEPS),
+                                                      P, D)).max_multiplier)
         # from the same method's run started on x_r, not from x_r itself: the integrator's own
         # departure (Euler's, a tolerance's) would be scaled up with the distances
         on, near = run(0.0), run(tilt * _LINEAR_SCALE)
@@ -407,7 +420,7 @@ def return_from_papers_start(model, cycle: ReferenceCycle, P, D: float = _core.P
             from_on = per_cycle(r, on.x[:len(r.t)])
         else:  # the run on x_r or the linearised one fell: no linear answer to compare with
             lin = from_on = np.zeros(0)
-    return ReturnRun(r, T, per_cycle(r, cycle.state(r.t)), lin, from_on)
+    return ReturnRun(r, T, per_cycle(r, cycle.state(r.t)), lin, from_on, mu)
 
 
 @dataclass

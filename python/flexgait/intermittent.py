@@ -48,9 +48,9 @@ PAPER_SETTINGS = {"P_plus": 500.0, "D_plus": 10.0, "phi_on": 0.003, "w": 0.10}
 #                   220 at 5.96 T, 210 at 5.20 T, 200 at 4.72 T  ->  200 (0.60 of the edge)
 #   impact-landing: edge P = 771; 760 down to 250 do not fall in 15 cycles (the paper's 700
 #                   among them); 240 falls at 14.84 T, 230 at 14.32 T, 220 at 4.98 T  ->  220
-#   normative:      edge P = 1057 (a flip); 1050 down to 230 do not fall in 15 cycles (the
-#                   paper's 700 among them; stable again for 260-300); 220 falls at 8.18 T,
-#                   210 at 6.17 T, 200 at 5.17 T, 190 at 4.64 T  ->  190
+#   normative:      edge P = 1010 (a flip); 1010 down to 230 do not fall in 15 cycles (the
+#                   paper's 700 among them; stable again for 260-300); 220 falls at 8.19 T,
+#                   210 at 6.17 T, 200 at 5.17 T, 190 at 4.63 T  ->  190
 P_ANALOGUE_WITHIN = 5
 P_ANALOGUE_STEP = 10.0
 P_ANALOGUE = {"designed": 200.0, "impact-landing": 220.0, "normative": 190.0}

@@ -26,6 +26,7 @@ import numpy as np
 from . import _core
 from ._core import PAPER_D, VARIATIONAL_GRID_STEPS, TrackingLaw
 from .intermittent import LCC, PAPER_SETTINGS, SMC, WindowMap, linear_monodromy, run, window_map
+from .measures import _intervals
 
 __all__ = ["CONTROLLERS", "HIGH_GAIN_P", "DIST_CLASSES", "make_law", "double_support", "Trace", "trace",
            "WindowStudy", "window_study", "GainStudy", "unstable_cells", "gain_study", "gain_run", "energetics", "Agreement", "agreement", "claims"]
@@ -63,13 +64,7 @@ def double_support(model, cycle, samples: int = 2000):
     phases in [0, 1] (an interval through phase 0 appears as two); share: their total / 2."""
     ph = np.arange(samples) / samples
     both = _both_loaded(model, cycle, ph)
-    intervals, start = [], None
-    for p, b in zip(np.append(ph, 1.0), np.append(both, False)):
-        if b and start is None:
-            start = p
-        if not b and start is not None:
-            intervals.append((float(start), float(p)))
-            start = None
+    intervals = _intervals(ph, both, end=1.0)
     share = float(both.mean() / 2.0)
     return (lambda phases: _both_loaded(model, cycle, np.mod(phases, 1.0))), intervals, share
 

@@ -34,6 +34,17 @@ def feet_loaded(model, q, qd) -> np.ndarray:
     return _feet(_points_loaded(F, model.body_weight))
 
 
+def _intervals(t, mask, end=None) -> list[tuple[float, float]]:
+    """(start, end) of each run of True in ``mask`` over the samples ``t``: a run starts at its
+    first sample and ends at the first sample after it; one still open at the last sample ends
+    at ``end`` (default t[-1]). The one rule for turning sampled contact into intervals (the
+    figures' grey bands, the intermittent study's double-support phases)."""
+    t, mask = np.asarray(t, float), np.asarray(mask, bool)
+    edges = np.flatnonzero(np.diff(np.r_[False, mask, False].astype(np.int8)))
+    ends = np.append(t, t[-1] if end is None else end)
+    return [(float(t[a]), float(ends[b])) for a, b in zip(edges[::2], edges[1::2])]
+
+
 def _points_loaded(F_vertical: np.ndarray, body_weight: float) -> np.ndarray:
     """(N, 4) vertical forces (heel_left, toe_left, heel_right, toe_right) -> which carry load."""
     return F_vertical > _LOADED_SHARE * body_weight

@@ -142,6 +142,8 @@ class OptimizedGait:
     stability_evaluations: int = 0
     stability_gradients: int = 0
     stability_time: float = 0.0
+    # normative_gait: the stages' solves before this one, in order (each with its own gait and counts)
+    earlier_stages: list = field(default_factory=list, repr=False)
 
     def lines(self) -> list[str]:
         o = self.orbit
@@ -1429,16 +1431,17 @@ NORMATIVE_RECIPE = {"target_order": 12, "period": PAPER_PERIOD, "order": 16, "ha
 # fore-aft GRF template, a cap on the total vertical GRF, the vertical template at twice the
 # weight, swing clearance over the middle 80 % of swing with a 1 mm margin); 3 adds stability
 # inside the optimisation: every non-unit multiplier within 0.86 at P = 1500, D = 10 (a margin
-# under the issue's 0.9 for the series' difference from the gait's own orbit, 0.02 at most in the
-# runs of docs/optimize.md); 4 widens it into a band around 1500 — within 0.9 at 1700 too — and
+# under the issue's 0.9 for the series' difference from the gait's own orbit, up to 0.02 at 1500
+# in the runs of docs/optimize.md); 4 widens it into a band around 1500 — within 0.9 at 1700 too — and
 # asks for the paper's instability at 700 (largest modulus beyond 1.02). Asked for all three at
 # once from stage 2 (an exploratory run), the steps stalled before the bound at 1700 was met.
 _REALISM_TERMS = {"speed": (1.12, 1.4), "touchdown_weight": 100.0, "fore_aft_template": typical_fore_aft_grf,
                   "fore_aft_weight": 1000.0, "total_grf_max": 1.35, "total_grf_weight": 1000.0, "grf_weight": 600.0,
                   "clearance": (0.011, 0.64, 0.96)}
-# The shipped recipe's stability gradient: forward differences, the route it was found with (with
-# the adjoint, the default since, the same nine stages end elsewhere: docs/optimize.md, "Time").
-_RECIPE_GRADIENT = "differences"
+# The shipped recipe's stability gradient, pinned so the recipe does not move with optimize's
+# default: the adjoint (forward differences, the route the first shipped gait was found with,
+# take 25 min for the same nine stages: docs/optimize.md, "Time").
+_RECIPE_GRADIENT = "adjoint"
 _BAND = dict(NORMATIVE_RECIPE, max_iter=60, multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86), (1700.0, PAPER_D, None, 0.9),
                                                               (UNSTABLE_P, PAPER_D, 1.02, None)),
              stability_weight=1000.0, stability_gradient=_RECIPE_GRADIENT, **_REALISM_TERMS)
@@ -1457,6 +1460,9 @@ _DOUBLE_SUPPORT = dict(_TOE_OFF, liftoff_share=0.8, slip_weight=100.0, double_su
                        multiplier_bounds=((STABLE_P, PAPER_D, None, 0.8), (1700.0, PAPER_D, None, 0.9),
                                           (UNSTABLE_P, PAPER_D, 1.02, None)),
                        growth_bounds=((STABLE_P, PAPER_D, GROWTH_CYCLES, 60.0),))
+# Stages 8-9 need more than 60 iterations with the adjoint gradient (at 60 they stop on a gait
+# missing propulsion and slip that does not return from the paper's start: docs/optimize.md).
+_LAST_ITERATIONS = 150
 NORMATIVE_STAGES = (NORMATIVE_RECIPE,
                     dict(NORMATIVE_RECIPE, max_iter=60, **_REALISM_TERMS),
                     dict(NORMATIVE_RECIPE, max_iter=80, multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86),),
@@ -1465,8 +1471,8 @@ NORMATIVE_STAGES = (NORMATIVE_RECIPE,
                     dict(_BAND, foot_grf_max=1.22, foot_grf_weight=3000.0, from_orbit=True),
                     dict(_BAND, foot_grf_max=1.18, foot_grf_weight=30000.0, from_orbit=True),
                     dict(_TOE_OFF, liftoff_share=0.85),
-                    _DOUBLE_SUPPORT,
-                    dict(_DOUBLE_SUPPORT, slip_weight=1000.0))
+                    dict(_DOUBLE_SUPPORT, max_iter=_LAST_ITERATIONS),
+                    dict(_DOUBLE_SUPPORT, slip_weight=1000.0, max_iter=_LAST_ITERATIONS))
 
 
 def normative_gait(model, path, stages=NORMATIVE_STAGES, **changes):
@@ -1506,6 +1512,7 @@ def _combine_stages(done: list, stages: int) -> OptimizedGait:
     """The last of a sequence of solves, each started from the one before, with the totals:
     iterations and solver time summed, ``log`` each stage's report."""
     last = done[-1]
+    last.earlier_stages = done[:-1]
     last.log = [f"stage {k}/{stages}: " + line for k, r in enumerate(done, 1) for line in r.lines()]
     last.iterations, last.solve_time = sum(r.iterations for r in done), sum(r.solve_time for r in done)
     return last

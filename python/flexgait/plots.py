@@ -132,19 +132,9 @@ def save_figure(fig, folder, figure: int | str, formats=("png",), dpi: int = 150
 
 def double_support_intervals(model, t, x):
     """(start, end) times where both feet carry load (measures.feet_loaded), from sampled states."""
-    from .measures import feet_loaded
+    from .measures import _intervals, feet_loaded
 
-    both = feet_loaded(model, x[:, :9], x[:, 9:]).all(axis=1)
-    out, start = [], None
-    for ti, b in zip(t, both):
-        if b and start is None:
-            start = ti
-        if not b and start is not None:
-            out.append((start, ti))
-            start = None
-    if start is not None:
-        out.append((start, t[-1]))
-    return out
+    return _intervals(t, feet_loaded(model, x[:, :9], x[:, 9:]).all(axis=1))
 
 
 def _limb_chain(p, side):

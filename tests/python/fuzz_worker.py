@@ -405,6 +405,8 @@ def floquet_entries():
         "flexgait.floquet.leg_swap_matrix": Entry(fn(floquet.leg_swap_matrix), {}),
         "flexgait.floquet.symmetry_shift": Entry(fn(floquet.symmetry_shift), {
             "cycle": CYC, "phi0": PHI0, "samples": Arg("int", 8), "tol": Arg("num", 1e-6)}),
+        "flexgait.floquet.asymmetry": Entry(fn(floquet.asymmetry), {
+            "cycle": CYC, "tau": Arg("num", 0.5), "phi0": PHI0, "samples": Arg("int", 8)}),
         "flexgait.floquet.classify_unit_crossing": Entry(fn(floquet.classify_unit_crossing), {
             "monodromy": Arg("arr", lambda f: f.phi, (18, 18)),
             "symmetry_map": Arg("arr", lambda f: floquet.leg_swap_matrix(), (18, 18), names=("symmetry",)),

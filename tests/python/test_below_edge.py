@@ -37,11 +37,11 @@ def test_falls_further_below(model, cycle, capsys):
 
 
 def test_below_a_flip_it_settles_onto_a_period_two_cycle(model):
-    """The default gait loses stability at P ~ 1057 by a flip (a multiplier through -1,
-    docs/floquet.md): at P = 1000 the run from the paper's start settles onto a cycle of period
+    """The default gait loses stability at P ~ 1010 by a flip (a multiplier through -1,
+    docs/floquet.md): at P = 800 the run from the paper's start settles onto a cycle of period
     2T, its stroboscopic samples alternating between two distances from x_r."""
     ref = gait.default_gait()
-    run = below_edge_run(model, gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref)), 1000.0)
+    run = below_edge_run(model, gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref)), 800.0)
     assert run.outcome == "period-2" and run.settled_cycle <= 24
-    assert sorted([run.distance, run.other_distance]) == pytest.approx([0.0776, 0.2209], abs=2e-3)
+    assert sorted([run.distance, run.other_distance]) == pytest.approx([0.0917, 0.1796], abs=2e-3)
     assert "period-2T cycle" in run.line() and run.symmetric is None

@@ -167,6 +167,16 @@ def test_symmetry_shift():
     assert floquet.symmetry_shift(_Cycle(lambda t: left(t - 0.5))) == 0.5
     assert floquet.symmetry_shift(_Cycle(left)) == 0.0
     assert floquet.symmetry_shift(_Cycle(lambda t: left(t - 0.45))) is None
+    # what symmetry_shift tests, per state: the right joints lag 0.05 T too little
+    a = floquet.asymmetry(_Cycle(lambda t: left(t - 0.45)), samples=400)
+    assert a[1] == 0.0 and a[0] < 1e-12 and a[2] < 1e-12  # the HAT tilt is periodic in T/2; x translates
+    assert a[3:9] == pytest.approx(2 * np.sin(np.pi * 0.05), rel=1e-3)  # |sin(u) - sin(u + 0.1 pi)| at most
+    assert floquet.asymmetry(_Cycle(lambda t: left(t - 0.5))).max() < 1e-7  # the stand-in's rates: differences
+    assert floquet.asymmetry(_Cycle(left), 0.0).max() < 1e-7
+    with pytest.raises(TypeError, match="cycle"):
+        floquet.asymmetry(object())
+    with pytest.raises(ValueError, match="tau"):
+        floquet.asymmetry(_Cycle(left), float("nan"))
 
 
 @pytest.fixture(scope="module")
@@ -189,12 +199,12 @@ def test_a_crossing_is_classified_by_where_it_ends(a, b, partner, kind):
 
 
 def test_root_locus_reports_a_flip_that_follows_a_collision_within_one_step(model):
-    """On the shipped normative gait a complex pair near -0.955 turns real at P ~ 1059 and one
-    of the two passes -1 at ~ 1057.5 (docs/optimize.md, the band): a step of 5 N m/rad spans
+    """On the shipped normative gait a complex pair near -0.947 turns real at P ~ 1011.9 and one
+    of the two passes -1 at ~ 1010.1 (docs/optimize.md, the band): a step of 5 N m/rad spans
     both; the locus must report the flip, not drop it as the pair's lower member."""
     ref = gait.gait_from_argument(model, "normative")
     cycle = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
-    for P in (np.array([1062.0, 1057.0, 1052.0]), np.arange(1062.0, 1051.0, -1.0)):
+    for P in (np.array([1015.0, 1010.0, 1005.0]), np.arange(1015.0, 1004.0, -1.0)):
         locus = floquet.root_locus(model, cycle, p=1500.0 - P)
         flips = [e for e in locus.events if e["kind"] == "flip"]
         assert len(flips) == 1 and flips[0]["detail"] == "leaves the unit circle", locus.events
@@ -202,7 +212,7 @@ def test_root_locus_reports_a_flip_that_follows_a_collision_within_one_step(mode
         # figure 4 marks that flip as where stability is lost (it matched the detail's text)
         from flexgait.plots import locus_marks
         assert [m["stability"] for m in locus_marks(locus) if m["kind"] == "flip"] == ["lost"]
-        assert 1052.0 < flips[0]["gains"][0] < 1062.0
+        assert 1005.0 < flips[0]["gains"][0] < 1015.0
         assert not any(e["kind"] == "neimark_sacker" for e in locus.events)
 
 

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import flexgait as fg
-from flexgait import fit_gait, gait, plots
+from flexgait import fit_gait, floquet, gait, plots
 
 NORMATIVE = pathlib.Path(gait.NORMATIVE_DATA)  # shipped with the package
 
@@ -170,6 +170,11 @@ def test_return_from_papers_start(model, knee_bend):
     assert not gait.ReturnRun(ok, T, np.array([0.5, 0.3, 0.3]), np.array([0.4, 0.2, 0.15]), d).returns
     assert not gait.ReturnRun(ok, T, d, np.zeros(0), np.zeros(0)).returns  # the linearised run fell
     assert "one cycle, no verdict" in gait.ReturnRun(ok, T, np.array([0.5])).summary()
+    # near an unstable x_r a run is not back, however close it came
+    near = gait.ReturnRun(ok, T, d, np.array([0.4, 0.2, 0.15]), d, max_multiplier=1.4)
+    assert not near.returns and "x_r unstable here: max |multiplier| 1.400" in near.summary()
+    assert gait.ReturnRun(ok, T, d, np.array([0.4, 0.2, 0.15]), d, max_multiplier=0.72).returns
+    assert back.max_multiplier == pytest.approx(floquet.floquet(model, cycle, 1500.0).max_multiplier, abs=1e-3)
     falls = gait.return_from_papers_start(model, cycle, 100.0, 10.0, 5, method="euler")
     assert falls.fell and not falls.returns and falls.summary().startswith("falls at t = ")
     assert len(falls.distances) == int(falls.result.t_final // T)
@@ -177,7 +182,7 @@ def test_return_from_papers_start(model, knee_bend):
         gait.return_from_papers_start(model, cycle, 1500.0, cycles=0)
     with pytest.raises(TypeError, match="samples_per_cycle must be an integer, got float"):
         gait.return_from_papers_start(model, cycle, 1500.0, samples_per_cycle=1.5)
-    with pytest.raises(ValueError, match="linear must be True or False"):
+    with pytest.raises(TypeError, match="linear must be True or False"):
         gait.return_from_papers_start(model, cycle, 1500.0, linear=np.nan)
     with pytest.raises(TypeError, match="ReferenceCycle"):
         gait.papers_start(ref)

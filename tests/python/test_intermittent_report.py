@@ -31,7 +31,7 @@ def test_the_analogue_is_the_documented_p_and_follows_its_rule(model, cycle):
 
 
 def test_the_normative_gaits_analogue_follows_the_rule(model):
-    # the shipped normative gait (docs/optimize.md): 200 falls after 5 T (5.17), 190 before (4.64)
+    # the shipped normative gait (docs/optimize.md): 200 falls after 5 T (5.17), 190 before (4.63)
     assert it.p_analogue("normative") == 190.0
     ref = gait.gait_from_argument(model, "normative")
     cycle = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
@@ -59,6 +59,11 @@ def test_the_study_and_the_gait_measures_count_double_support_by_one_rule(model)
         orbit = gait.constraint_orbit(model, ref)
         _, _, share = study.double_support(model, gait.reference_cycle(model, ref, orbit))
         assert share == pytest.approx(measures.measure_walking(model, ref, orbit).double_support, abs=1e-3), name
+    # and the figures' grey bands turn loaded samples into intervals by the same rule as the study
+    t = np.arange(6) / 6
+    assert measures._intervals(t, [1, 1, 0, 0, 1, 1], end=1.0) == [(0.0, t[2]), (t[4], 1.0)]
+    assert measures._intervals(t, [0, 1, 0, 1, 0, 1]) == [(t[1], t[2]), (t[3], t[4]), (t[5], t[5])]
+    assert measures._intervals(t, np.zeros(6, bool)) == []
     q = np.zeros(9)
     with pytest.raises(ValueError, match="non-finite entry 0"):
         measures.feet_loaded(model, np.full(9, np.nan), q)

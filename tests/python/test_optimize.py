@@ -205,10 +205,15 @@ def test_shipped_normative_gait_walks_meets_every_target_and_has_the_papers_stab
     # the recipe's last stages bound ||S^n||_2 <= 60 on the series; the orbit is within 0.02 of it
     assert floquet.transient_growth(stable, optimize.GROWTH_CYCLES).max() <= 60.0 * 1.02
     # and it returns from the paper's start (theta + 0.001 rad) at P = 1500: a multiplier within
-    # 0.9 is not enough — a 12-of-12 candidate at 0.89 did not (docs/optimize.md)
-    back = gait.return_from_papers_start(model, cycle, 1500.0, 10.0, 20, rtol=1e-10, atol=1e-12)
+    # 0.9 is not enough — a 12-of-12 candidate at 0.89 did not (docs/optimize.md). The return
+    # rule's verdict over ten cycles (what walking_report and the reference report print), and
+    # the distance falling on: 1/100 of the first cycle's within twenty cycles, 1e-4 within thirty
+    # (the rule compares single cycles with the linearisation's, and on this gait's oscillating
+    # decay its verdict flickers between 13 and 20 cycles: docs/gait.md)
+    back = gait.return_from_papers_start(model, cycle, 1500.0, 10.0, 30, rtol=1e-10, atol=1e-12)
     d = back.distances
-    assert back.returns and len(d) == 20 and d[-1] < 1e-2 * d[0], back.summary()
+    assert len(d) == 30 and (d[:20] < 1e-2 * d[0]).any() and d[-1] < 1e-4 * d[0], back.summary()
+    assert gait.return_from_papers_start(model, cycle, 1500.0, 10.0, 10, rtol=1e-10, atol=1e-12).returns
 
 
 def test_fit_gait_optimize_passes_the_stability_and_growth_bounds(tmp_path, monkeypatch):
@@ -533,6 +538,9 @@ def test_normative_gait_stages_start_from_the_series_or_from_the_orbit(model, mo
                                       warm_start="start")
     assert seen[0] == "start" and isinstance(seen[1], Done) and seen[2] == "gait 2"
     assert r.iterations == 3 and r.solve_time == 1.5 and len(r.log) == 3
+    # the stages before the last are kept, in order, each with its own counts
+    assert [e.reference for e in r.earlier_stages] == ["gait 1", "gait 2"] and r.earlier_stages[0] is seen[1]
+    assert all(e.iterations == 1 for e in r.earlier_stages)
 
 
 def test_report_and_save_writes_nothing_without_an_orbit(model, tmp_path, capsys):

@@ -18,7 +18,7 @@ def test_readme_python_blocks_run():
     ns = namespace
     assert ns["fl"].stable and ns["smc"].base.P[3] == ns["it"].p_analogue() == 190.0
     # the values the README's comments state
-    assert ns["it"].linear_monodromy(ns["model"], ns["cycle"], ns["smc"]).max_multiplier == pytest.approx(0.247, abs=1e-3)
+    assert ns["it"].linear_monodromy(ns["model"], ns["cycle"], ns["smc"]).max_multiplier == pytest.approx(0.279, abs=1e-3)
 
 
 def test_readme_command_line_tour_runs(tmp_path):
