@@ -88,6 +88,9 @@ def main(argv=None) -> int:
                     help="--optimize: weight of the squared excess over --total-grf-max")
     ap.add_argument("--double-support", type=float, nargs=2, default=None, metavar=("SHARE", "WEIGHT"),
                     help="--optimize: target double-support share per step and its weight")
+    ap.add_argument("--fore-aft-peak", type=float, nargs=2, default=None, metavar=("BW", "WEIGHT"),
+                    help="--optimize: floor on the braking and propulsion force near the fore-aft template's "
+                         "peaks (BW) and its weight")
     ap.add_argument("--stability", type=float, default=None, metavar="HIGH",
                     help="--optimize: every non-unit multiplier of the full model at P = 1500, D = 10 (optimize.STABLE_AT_1500) within HIGH "
                          "(the issue's 0.9), a penalty inside the optimisation (docs/optimize.md)")
@@ -169,7 +172,8 @@ def _optimize(args, phase, angles, period) -> int:
                                hat_tilt_weight=args.hat_tilt_weight, max_iter=args.max_iter,
                                grf_template=optimize.typical_grf if args.grf_weight > 0 else None,
                                grf_weight=args.grf_weight, slip_weight=args.slip_weight,
-                               fore_aft_template=optimize.typical_fore_aft_grf if args.fore_aft_weight > 0 else None,
+                               fore_aft_template=optimize.typical_fore_aft_grf
+                               if args.fore_aft_weight > 0 or args.fore_aft_peak is not None else None,
                                fore_aft_weight=args.fore_aft_weight, touchdown_weight=args.touchdown_weight,
                                total_grf_max=args.total_grf_max, total_grf_weight=args.total_grf_weight,
                                liftoff_weight=args.liftoff_weight, liftoff_share=args.liftoff_share,
@@ -177,6 +181,8 @@ def _optimize(args, phase, angles, period) -> int:
                                foot_grf_weight=args.foot_grf_weight,
                                double_support=None if args.double_support is None else args.double_support[0],
                                double_support_weight=0.0 if args.double_support is None else args.double_support[1],
+                               fore_aft_peak_min=None if args.fore_aft_peak is None else args.fore_aft_peak[0],
+                               fore_aft_peak_weight=0.0 if args.fore_aft_peak is None else args.fore_aft_peak[1],
                                multiplier_bounds=None if args.stability is None else
                                [(optimize.STABLE_P, optimize.PAPER_D, None, args.stability)],
                                growth_bounds=None if args.growth is None else

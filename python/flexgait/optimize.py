@@ -73,6 +73,10 @@ UNSTABLE_P = 700.0
 GROWTH_CYCLES = 10
 # Template force (BW) above which the touchdown term wants the foot on the ground.
 _LOADED_TEMPLATE = 0.05
+# Share of the fore-aft template's braking (propulsion) extreme beyond which the peak floor
+# (fore_aft_peak_min) holds: 0.75 of typical_fore_aft_grf's 0.2 BW, 0.09 of a cycle per peak
+# (braking 0.074-0.162, propulsion 0.438-0.530).
+_PEAK_WINDOW = 0.75
 # Speed by which the Gauss-Newton route's speed-range hinge is scaled (m/s).
 _SPEED_SCALE = 1e-3
 # Width eps of the stability term's smoothed hinge s(c) = (c + sqrt(c^2 + eps^2)) / 2 (modulus):
@@ -760,6 +764,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
              source: str = "", fore_aft_template=None, fore_aft_weight: float = 0.0,
              total_grf_max: float | None = None, total_grf_weight: float = 0.0, touchdown_weight: float = 0.0,
              liftoff_weight: float = 0.0, liftoff_share: float = 1.0, foot_grf_max: float | None = None, foot_grf_weight: float = 0.0,
+             fore_aft_peak_min: float | None = None, fore_aft_peak_weight: float = 0.0,
              multiplier_bounds=None, growth_bounds=None,
              stability_weight: float = 1e4, stability_steps: int = STABILITY_STEPS,
              stability_gradient: str = STABILITY_GRADIENTS[0]) -> OptimizedGait:
@@ -793,6 +798,10 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     foot_grf_max: a cap on each foot's vertical GRF (BW), a hinge with weight ``foot_grf_weight``
         on the squared excess at the collocation times and midway (the template's humps are a
         mean-square pull, which a short push-off peak pays little for).
+    fore_aft_peak_min: a floor on the braking and propulsion force (BW) of each foot where
+        ``fore_aft_template`` is within _PEAK_WINDOW of its braking or propulsion extreme: a
+        hinge with weight ``fore_aft_peak_weight`` on the squared shortfall (the template's mean
+        square gives way to the stability terms first; this holds the peaks broad and high).
     double_support: target share of the cycle per step with both feet loaded (smooth indicator),
         with weight ``double_support_weight`` on the squared departure.
     clearance: (height m, phase_low, phase_high): left heel and toe at least ``height`` above the
@@ -890,6 +899,11 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
     _check_number(foot_grf_weight, "foot_grf_weight", 0.0, strict=False)
     if foot_grf_max is not None:
         _check_number(foot_grf_max, "foot_grf_max", 0.0)
+    _check_number(fore_aft_peak_weight, "fore_aft_peak_weight", 0.0, strict=False)
+    if fore_aft_peak_min is not None:
+        _check_number(fore_aft_peak_min, "fore_aft_peak_min", 0.0)
+        if fore_aft_peak_weight > 0 and fore_aft_template is None:
+            raise ValueError("fore_aft_peak_min needs fore_aft_template: the term holds the force where the template peaks")
     if double_support is not None:
         _check_number(double_support, "double_support", 0.0, strict=False)
         if double_support >= 0.5:
@@ -932,6 +946,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
                   source=source, fore_aft_template=fore_aft_template, fore_aft_weight=fore_aft_weight,
                   total_grf_max=total_grf_max, total_grf_weight=total_grf_weight, touchdown_weight=touchdown_weight,
                   liftoff_weight=liftoff_weight, liftoff_share=liftoff_share, foot_grf_max=foot_grf_max, foot_grf_weight=foot_grf_weight,
+                  fore_aft_peak_min=fore_aft_peak_min, fore_aft_peak_weight=fore_aft_peak_weight,
                   multiplier_bounds=multiplier_bounds, growth_bounds=growth_bounds,
                   stability_weight=stability_weight, stability_steps=stability_steps,
                   stability_gradient=stability_gradient)
@@ -960,6 +975,7 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         double_support is not None and double_support_weight > 0) or (
         fore_aft_weight > 0 and fore_aft_template is not None) or (total_grf_max is not None and total_grf_weight > 0) or (
         foot_grf_max is not None and foot_grf_weight > 0) or (
+        fore_aft_peak_min is not None and fore_aft_peak_weight > 0 and fore_aft_template is not None) or (
         (touchdown_weight > 0 or liftoff_weight > 0) and grf_template is not None)
     # U and the contact quantities at the collocation times and midway between them: eq. (2.8)
     # holds exactly at the first, and its squared residual at the second is a penalty
@@ -1067,6 +1083,15 @@ def optimize(model, target: JointReference, *, period: float | None = None, weig
         for foot in range(2):
             r_nl.append(np.sqrt(foot_grf_weight / (2 * Mt))
                         * ca.fmax(0, Fy_all[:, 2 * foot] + Fy_all[:, 2 * foot + 1] - foot_grf_max))
+    if fore_aft_peak_min is not None and fore_aft_peak_weight > 0 and fore_aft_template is not None:
+        for foot, templ in enumerate(template_values(fore_aft_template, "fore_aft_template")):
+            Fx_foot = Fx_all[:, 2 * foot] + Fx_all[:, 2 * foot + 1]
+            for sign in (-1.0, 1.0):  # braking, propulsion
+                extreme = max(float((sign * templ).max()), 0.0)
+                near = np.flatnonzero(sign * templ >= _PEAK_WINDOW * extreme) if extreme > 0 else []
+                if len(near):
+                    r_nl.append(np.sqrt(fore_aft_peak_weight / (2 * Mt))
+                                * ca.fmax(0, fore_aft_peak_min - sign * Fx_foot[near]))
     if slip_weight > 0:
         # force-weighted slip speed of each point, a least-squares residual (a loaded point
         # sliding at 0.01 m/s under 1 BW costs slip_weight)

@@ -234,6 +234,13 @@ def test_fit_gait_optimize_passes_the_stability_and_growth_bounds(tmp_path, monk
                        "-o", str(tmp_path / "g.json")])
     assert seen["multiplier_bounds"] == [(optimize.STABLE_P, optimize.PAPER_D, None, 0.85)]
     assert seen["growth_bounds"] == [(optimize.STABLE_P, optimize.PAPER_D, optimize.GROWTH_CYCLES, 40.0)]
+    assert seen["fore_aft_peak_min"] is None and seen["fore_aft_peak_weight"] == 0.0
+    seen.clear()
+    with pytest.raises(Stop):  # the peak floor brings the fore-aft template (its windows) even at weight 0
+        fit_gait.main([str(NORMATIVE), "--normative", "--optimize", "--fore-aft-peak", "0.12", "1e4",
+                       "-o", str(tmp_path / "g.json")])
+    assert seen["fore_aft_peak_min"] == 0.12 and seen["fore_aft_peak_weight"] == 1e4
+    assert seen["fore_aft_template"] is optimize.typical_fore_aft_grf
     seen.clear()
     with pytest.raises(Stop):
         fit_gait.main([str(NORMATIVE), "--normative", "--optimize", "-o", str(tmp_path / "g.json")])
@@ -503,6 +510,43 @@ def test_foot_grf_cap_is_the_mean_squared_excess_of_each_foot(model):
     assert feet.min() > cap
     expected = 2.0 * np.mean(np.maximum(0.0, feet - cap) ** 2)
     assert capped.objective - base.objective == pytest.approx(expected, rel=1e-9)
+
+
+def test_fore_aft_peak_floor_is_the_mean_squared_shortfall_near_the_templates_peaks(model):
+    # as the cap above: the objective's increase with no step taken is each foot's braking
+    # (propulsion) shortfall from the floor where the template is within _PEAK_WINDOW of its
+    # braking (propulsion) extreme, squared, over both feet and the 2M times; knee bends push
+    # neither way, so the shortfall is the floor itself there
+    kb = gait.knee_bend_reference(model)
+    kw = dict(warm_start=kb, order=6, hat_order=8, max_iter=0, find_orbit=False)
+    base = optimize.optimize(model, kb, **kw)
+    floor, weight = 0.12, 3.0
+    held = optimize.optimize(model, kb, fore_aft_template=optimize.typical_fore_aft_grf, fore_aft_peak_min=floor,
+                             fore_aft_peak_weight=weight, **kw)
+    np.testing.assert_array_equal(held.coefficients, base.coefficients)
+    basis = optimize._Basis(kb.period, 6, 8)
+    M = 2 * 8 + 1
+    tc = np.arange(M) * (kb.period / M)
+    t = np.concatenate([tc, tc + 0.5 * kb.period / M])
+    A, Ad, _ = basis.matrices(t)
+    p = base.coefficients
+    F = np.array([_core.contact_forces(model, A[i] @ p, Ad[i] @ p)[:, 0] for i in range(len(A))]) / model.body_weight
+    total = 0.0
+    for foot, shift in ((0, 0.0), (1, 0.5)):
+        templ = optimize.typical_fore_aft_grf(np.mod(t / kb.period - shift, 1.0))
+        fx = F[:, 2 * foot] + F[:, 2 * foot + 1]
+        for sign in (-1.0, 1.0):
+            near = sign * templ >= optimize._PEAK_WINDOW * 0.2
+            assert 1 <= near.sum() < len(t) / 4  # a window around each peak, not the stance
+            total += np.sum(np.maximum(0.0, floor - sign * fx[near]) ** 2)
+    assert held.objective - base.objective == pytest.approx(weight * total / (2 * len(t)), rel=1e-9)
+    assert total > 0
+    with pytest.raises(ValueError, match="fore_aft_peak_min needs fore_aft_template"):
+        optimize.optimize(model, kb, fore_aft_peak_min=0.1, fore_aft_peak_weight=1.0, **kw)
+    for bad, match in ((dict(fore_aft_peak_min=0.0), "fore_aft_peak_min"), (dict(fore_aft_peak_min=np.nan), "fore_aft_peak_min"),
+                       (dict(fore_aft_peak_min=0.1, fore_aft_peak_weight=-1.0), "fore_aft_peak_weight")):
+        with pytest.raises(ValueError, match=match):
+            optimize.optimize(model, kb, fore_aft_template=optimize.typical_fore_aft_grf, **bad, **kw)
 
 
 def test_typical_fore_aft_grf_brakes_then_propels_with_one_crossing():
