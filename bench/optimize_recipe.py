@@ -22,19 +22,6 @@ import flexgait as fg
 from flexgait import floquet, gait, measures, optimize
 
 
-def stages(gradient: str, iterations: int) -> tuple:
-    # the stability gradient matters only where a stage has stability terms
-    out = []
-    for j, st in enumerate(optimize.NORMATIVE_STAGES):
-        st = dict(st)
-        if "stability_gradient" in st:
-            st["stability_gradient"] = gradient
-        if j >= 7:
-            st["max_iter"] = iterations
-        out.append(st)
-    return tuple(out)
-
-
 def measure_stage(model, stage) -> str:
     if stage.orbit is None or not stage.orbit.converged:
         return "no converged orbit"
@@ -48,11 +35,10 @@ def measure_stage(model, stage) -> str:
 
 
 def main(argv=None) -> int:
-    last = optimize.NORMATIVE_STAGES[-1]
     ap = argparse.ArgumentParser(prog="bench/optimize_recipe.py", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--gradient", choices=optimize.STABILITY_GRADIENTS, default=last["stability_gradient"],
+    ap.add_argument("--gradient", choices=optimize.STABILITY_GRADIENTS, default=optimize._RECIPE_GRADIENT,
                     help="the stability terms' gradient (default: the recipe's, %(default)s)")
-    ap.add_argument("--iterations", type=int, default=last["max_iter"],
+    ap.add_argument("--iterations", type=int, default=optimize._LAST_ITERATIONS,
                     help="iteration limit of stages 8 and 9 (default: the recipe's, %(default)s)")
     ap.add_argument("-o", "--output", help="write the gait file here")
     ap.add_argument("--measure-stages", action="store_true",
@@ -63,7 +49,8 @@ def main(argv=None) -> int:
         ap.error(f"--iterations must be >= 1, got {args.iterations}")
     model = fg.make_model()
     t0 = time.perf_counter()
-    r, phase, angles = optimize.normative_gait(model, gait.NORMATIVE_DATA, stages(args.gradient, args.iterations))
+    r, phase, angles = optimize.normative_gait(model, gait.NORMATIVE_DATA,
+                                               optimize._normative_stages(args.gradient, args.iterations))
     print(f"{time.perf_counter() - t0:.1f} s in all")
     for line in r.log:
         print(line)

@@ -32,7 +32,6 @@ _SAMPLES_PER_CYCLE = 200
 _SETTLED_STEP = 1e-4
 # settled: the steps stay below _SETTLED_STEP over at least this many final cycles
 _SETTLED_CYCLES = 3
-_KEEP = np.arange(18) != 1  # every state but x, which translates
 
 
 @dataclass
@@ -107,7 +106,7 @@ def below_edge_run(model, cycle, P, D: float = 10.0, cycles: int = 30, dtheta: f
     t_eval = np.linspace(0.0, cycles * T, cycles * n + 1)
     r = simulate(model, x0, (0.0, cycles * T), law, "cvode", t_eval=t_eval)
     strobe = np.arange(0, len(r.t), n)
-    dist = np.linalg.norm((r.x[strobe] - cycle.state(r.t[strobe]))[:, _KEEP], axis=1)
+    dist = np.linalg.norm((r.x[strobe] - cycle.state(r.t[strobe]))[:, floquet._NOT_X], axis=1)
     P_ = float(np.atleast_1d(P)[0]) if np.ndim(P) else float(P)
     out = BelowEdgeRun(P_, float(D), float(dtheta), int(cycles), "moving", None, r.message, dist)
     if r.status == "fall":
@@ -115,7 +114,7 @@ def below_edge_run(model, cycle, P, D: float = 10.0, cycles: int = 30, dtheta: f
         return out
     if r.status != "success":
         raise RuntimeError(f"below_edge_run at P = {P}: the simulation stopped: {r.message}")
-    xs = r.x[strobe][:, _KEEP]
+    xs = r.x[strobe][:, floquet._NOT_X]
     first = _settled_from(np.linalg.norm(xs[1:] - xs[:-1], axis=1), 1)
     if cycles - first + 1 < _SETTLED_CYCLES:
         first = _settled_from(np.linalg.norm(xs[2:] - xs[:-2], axis=1), 2)
@@ -127,9 +126,9 @@ def below_edge_run(model, cycle, P, D: float = 10.0, cycles: int = 30, dtheta: f
     last = slice(len(r.t) - 1 - n, len(r.t))  # the last cycle, both ends
     x, t = r.x[last], r.t[last]
     half = n // 2
-    out.offset_range = float(np.abs((x - cycle.state(t))[:, _KEEP]).max())
+    out.offset_range = float(np.abs((x - cycle.state(t))[:, floquet._NOT_X]).max())
     if floquet.symmetry_shift(cycle) is not None:
-        out.asymmetry = float(np.abs((x[half:] - x[:half + 1][:, floquet.LEG_SWAP])[:, _KEEP]).max())
+        out.asymmetry = float(np.abs((x[half:] - x[:half + 1][:, floquet.LEG_SWAP])[:, floquet._NOT_X]).max())
     hc = np.asarray(r.event_times("touchdown", point="heel_left"))
     hc = hc[hc >= t[0] - 0.25 * T]
     if len(hc):

@@ -282,6 +282,7 @@ def _track(prev: np.ndarray, new: np.ndarray) -> np.ndarray:
 # left limb (q[3:6]) trade places with the right's (q[6:9]), and likewise their rates.
 LEG_SWAP = np.array([0, 1, 2, 6, 7, 8, 3, 4, 5, 9, 10, 11, 15, 16, 17, 12, 13, 14])
 _X = 1  # the state index of the HAT's horizontal position: the flow is translation-invariant in it
+_NOT_X = np.arange(18) != _X  # every state but x: what the multipliers, growth and distances compare
 
 
 def leg_swap_matrix() -> np.ndarray:
@@ -340,9 +341,8 @@ def classify_unit_crossing(monodromy, symmetry_map, multiplier: complex = 1.0):
     Returns (kind, mu, residual), kind "pitchfork" if Re mu < 0 else "transcritical";
     residual = |G v - mu v| / |v| says how well v is an eigenvector of G (~1e-6 and below
     unless lambda is nearly degenerate). x is left out: x translates, and nothing depends on it."""
-    keep = np.arange(18) != _X
-    Phi = _matrix18(monodromy, "monodromy")[np.ix_(keep, keep)]
-    G = _matrix18(symmetry_map, "symmetry_map")[np.ix_(keep, keep)]
+    Phi = _matrix18(monodromy, "monodromy")[np.ix_(_NOT_X, _NOT_X)]
+    G = _matrix18(symmetry_map, "symmetry_map")[np.ix_(_NOT_X, _NOT_X)]
     if isinstance(multiplier, (str, bytes, bool)) or not np.isfinite(complex(_complex(multiplier))):
         raise ValueError(f"multiplier must be a finite number, got {multiplier!r}")
     w, V = np.linalg.eig(Phi)
@@ -570,7 +570,7 @@ def transient_growth(monodromy, cycles: int = 10) -> np.ndarray:
         raise ValueError(f"monodromy must have shape (..., 18, 18), got {a.shape}")
     _finite(a, "monodromy")
     cycles = _count(cycles, "cycles", 1, TRANSIENT_GROWTH_MAX_CYCLES)
-    S = np.delete(np.delete(a, 1, axis=-2), 1, axis=-1)  # x is state 1
+    S = a[..., _NOT_X, :][..., _NOT_X]
     out, A = np.empty(S.shape[:-2] + (cycles,)), S
     for n in range(cycles):
         out[..., n] = np.linalg.norm(A, 2, axis=(-2, -1))

@@ -14,6 +14,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from . import _core, _count, _fspath, _options
+from .floquet import _NOT_X
 from ._core import (PAPER_PERIOD, REFERENCE_SAMPLES, ConstraintModelLaw, FourierSeries, JointReference, OrbitOptions,
                     PeriodicOrbit, ReferenceCycle, TrackingLaw, fit_fourier, knee_bend_reference)
 
@@ -400,8 +401,7 @@ def return_from_papers_start(model, cycle: ReferenceCycle, P, D: float = _core.P
                         **simulate_options)
 
     def per_cycle(r, x_ref):
-        d = np.abs(r.x - x_ref) if len(r.t) else np.zeros((0, 18))
-        d[:, 1] = 0.0  # x may settle shifted: the unit multiplier
+        d = (np.abs(r.x - x_ref) if len(r.t) else np.zeros((0, 18)))[:, _NOT_X]  # x may settle shifted
         done = (len(r.t) - 1) // samples_per_cycle
         return np.array([d[k * samples_per_cycle:(k + 1) * samples_per_cycle + 1].max() for k in range(done)])
 

@@ -39,7 +39,7 @@ import numpy as np
 
 from . import _core, _count
 from ._core import PAPER_D, PAPER_PERIOD
-from .floquet import TRANSIENT_GROWTH_MAX_CYCLES, transient_growth
+from .floquet import _NOT_X, TRANSIENT_GROWTH_MAX_CYCLES, transient_growth
 from .gait import JOINTS, FourierSeries, JointReference, constraint_orbit, designed_gait, reference_cycle
 
 __all__ = ["OptimizedGait", "optimize", "target_from_samples", "departure_table", "gait_phase_name", "departure_lines", "typical_grf", "typical_fore_aft_grf", "normative_gait",
@@ -325,9 +325,6 @@ class _SpeedRange:
         return J
 
 
-_LEFT_OUT_X = np.arange(18) != 1  # the x translation's row and column (state 1)
-
-
 def _steps(A: np.ndarray, a: float):
     """The trapezoidal steps of dX/dt = A(t) X over the points of A (n, 18, 18), half-step a:
     M_k = L_k^-1 R_k with L_k = I - a A_{k+1}, R_k = I + a A_k; returns (M, L^-1, prefix, suffix)
@@ -387,12 +384,12 @@ def _fast_path_monodromy_and_weights(D0b, Ji, P, D, period, Qs):
 
 
 def _reduced(Phi: np.ndarray) -> np.ndarray:
-    return Phi[np.ix_(_LEFT_OUT_X, _LEFT_OUT_X)]
+    return Phi[np.ix_(_NOT_X, _NOT_X)]
 
 
 def _embed(M17: np.ndarray) -> np.ndarray:
     Q = np.zeros((18, 18), dtype=M17.dtype)
-    Q[np.ix_(_LEFT_OUT_X, _LEFT_OUT_X)] = M17
+    Q[np.ix_(_NOT_X, _NOT_X)] = M17
     return Q
 
 
@@ -407,7 +404,7 @@ def _modulus_weights(Phi: np.ndarray, which) -> list:
     for i in which:
         j = order[i]
         bv, cv = np.zeros(18, complex), np.zeros(18, complex)
-        bv[_LEFT_OUT_X], cv[_LEFT_OUT_X] = V[:, j] * (np.conj(mu[j]) / abs(mu[j])), Vinv[j]
+        bv[_NOT_X], cv[_NOT_X] = V[:, j] * (np.conj(mu[j]) / abs(mu[j])), Vinv[j]
         out.append((bv, cv))  # Q = outer(bv, cv), rank one
     return out
 
@@ -1467,37 +1464,47 @@ _REALISM_TERMS = {"speed": (1.12, 1.4), "touchdown_weight": 100.0, "fore_aft_tem
 # default: the adjoint (forward differences, the route the first shipped gait was found with,
 # take 25 min for the same nine stages: docs/optimize.md, "Time").
 _RECIPE_GRADIENT = "adjoint"
-_BAND = dict(NORMATIVE_RECIPE, max_iter=60, multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86), (1700.0, PAPER_D, None, 0.9),
-                                                              (UNSTABLE_P, PAPER_D, 1.02, None)),
-             stability_weight=1000.0, stability_gradient=_RECIPE_GRADIENT, **_REALISM_TERMS)
-# Stages 5 to 9, each from the stage before's gait (its orbit refitted), with stage 4's terms and
-# bounds: the two targets stage 4 misses, in small steps (asked for at once from stage 4, an
-# exploratory run, the humps rose to 1.56 BW and the cycle no longer returned from the paper's
-# start). 5-6: a cap on each foot's vertical GRF (1.22 BW at weight 3000, then 1.18 at 30000:
-# the template's mean square pays little for a short push-off peak); 7: the lift-off limit at
-# 0.85/c (the toe let go 3 mm deep, rising faster than 1/c: double support 6.4 %); 8: the limit
-# at 0.8/c with the double-support term (share 0.10), no slip at ten times the weight (the slower
-# lift-off slid the toe 4 mm), the bound at 1500 tightened to 0.8 and the transient growth at
-# 1500 bounded by 60 (the linear response of the twelve-target recipe of bench/optimize_realism.py
-# grew 1570-fold: docs/optimize.md); 9: no slip at 100 times (3.7 mm left).
-_TOE_OFF = dict(_BAND, foot_grf_max=1.18, foot_grf_weight=30000.0, liftoff_weight=1000.0, from_orbit=True)
-_DOUBLE_SUPPORT = dict(_TOE_OFF, liftoff_share=0.8, slip_weight=100.0, double_support=0.10, double_support_weight=100.0,
-                       multiplier_bounds=((STABLE_P, PAPER_D, None, 0.8), (1700.0, PAPER_D, None, 0.9),
-                                          (UNSTABLE_P, PAPER_D, 1.02, None)),
-                       growth_bounds=((STABLE_P, PAPER_D, GROWTH_CYCLES, 60.0),))
 # Stages 8-9 need more than 60 iterations with the adjoint gradient (at 60 they stop on a gait
 # missing propulsion and slip that does not return from the paper's start: docs/optimize.md).
 _LAST_ITERATIONS = 150
-NORMATIVE_STAGES = (NORMATIVE_RECIPE,
-                    dict(NORMATIVE_RECIPE, max_iter=60, **_REALISM_TERMS),
-                    dict(NORMATIVE_RECIPE, max_iter=80, multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86),),
-                         stability_weight=1000.0, stability_gradient=_RECIPE_GRADIENT, **_REALISM_TERMS),
-                    _BAND,
-                    dict(_BAND, foot_grf_max=1.22, foot_grf_weight=3000.0, from_orbit=True),
-                    dict(_BAND, foot_grf_max=1.18, foot_grf_weight=30000.0, from_orbit=True),
-                    dict(_TOE_OFF, liftoff_share=0.85),
-                    dict(_DOUBLE_SUPPORT, max_iter=_LAST_ITERATIONS),
-                    dict(_DOUBLE_SUPPORT, slip_weight=1000.0, max_iter=_LAST_ITERATIONS))
+
+
+def _normative_stages(gradient: str = _RECIPE_GRADIENT, last_iterations: int = _LAST_ITERATIONS) -> tuple:
+    """The nine stages of the normative recipe with the stability terms' gradient ``gradient``
+    and stages 8-9 allowed ``last_iterations``: the defaults are NORMATIVE_STAGES;
+    ("differences", 60) the recipe the gait shipped before was found with
+    (bench/optimize_recipe.py)."""
+    band = dict(NORMATIVE_RECIPE, max_iter=60, multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86), (1700.0, PAPER_D, None, 0.9),
+                                                                 (UNSTABLE_P, PAPER_D, 1.02, None)),
+                stability_weight=1000.0, stability_gradient=gradient, **_REALISM_TERMS)
+    # Stages 5 to 9, each from the stage before's gait (its orbit refitted), with stage 4's terms and
+    # bounds: the two targets stage 4 misses, in small steps (asked for at once from stage 4, an
+    # exploratory run, the humps rose to 1.56 BW and the cycle no longer returned from the paper's
+    # start). 5-6: a cap on each foot's vertical GRF (1.22 BW at weight 3000, then 1.18 at 30000:
+    # the template's mean square pays little for a short push-off peak); 7: the lift-off limit at
+    # 0.85/c (the toe let go 3 mm deep, rising faster than 1/c: double support 6.4 %); 8: the limit
+    # at 0.8/c with the double-support term (share 0.10), no slip at ten times the weight (the slower
+    # lift-off slid the toe 4 mm), the bound at 1500 tightened to 0.8 and the transient growth at
+    # 1500 bounded by 60 (the linear response of the twelve-target recipe of bench/optimize_realism.py
+    # grew 1570-fold: docs/optimize.md); 9: no slip at 100 times (3.7 mm left).
+    toe_off = dict(band, foot_grf_max=1.18, foot_grf_weight=30000.0, liftoff_weight=1000.0, from_orbit=True)
+    double_support = dict(toe_off, liftoff_share=0.8, slip_weight=100.0, double_support=0.10, double_support_weight=100.0,
+                          multiplier_bounds=((STABLE_P, PAPER_D, None, 0.8), (1700.0, PAPER_D, None, 0.9),
+                                             (UNSTABLE_P, PAPER_D, 1.02, None)),
+                          growth_bounds=((STABLE_P, PAPER_D, GROWTH_CYCLES, 60.0),))
+    return (NORMATIVE_RECIPE,
+            dict(NORMATIVE_RECIPE, max_iter=60, **_REALISM_TERMS),
+            dict(NORMATIVE_RECIPE, max_iter=80, multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86),),
+                 stability_weight=1000.0, stability_gradient=gradient, **_REALISM_TERMS),
+            band,
+            dict(band, foot_grf_max=1.22, foot_grf_weight=3000.0, from_orbit=True),
+            dict(band, foot_grf_max=1.18, foot_grf_weight=30000.0, from_orbit=True),
+            dict(toe_off, liftoff_share=0.85),
+            dict(double_support, max_iter=last_iterations),
+            dict(double_support, slip_weight=1000.0, max_iter=last_iterations))
+
+
+NORMATIVE_STAGES = _normative_stages()
 
 
 def normative_gait(model, path, stages=NORMATIVE_STAGES, **changes):
