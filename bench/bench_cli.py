@@ -26,7 +26,7 @@ import numpy as np
 import flexgait as fg
 from flexgait import floquet, gait
 
-CMD = [sys.executable, "-m", "flexgait.cli"]
+CMD = [sys.executable, "-m", "flexgait"]
 
 
 def _command(args) -> float:

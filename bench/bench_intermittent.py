@@ -26,6 +26,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 import flexgait as fg
+from flexgait import protocol
 from flexgait import gait
 from flexgait import intermittent as it
 
@@ -42,13 +43,13 @@ def main(argv=None) -> int:
     a = ap.parse_args(argv)
     model = fg.make_model()
     cycle = gait.reference_cycle(model, gait.default_gait())
-    T, P = cycle.period, it.p_analogue()
-    phi = it.PAPER_SETTINGS["phi_on"] + np.linspace(0.0, 1.0, 20, endpoint=False)
+    T, P = cycle.period, protocol.p_analogue()
+    phi = protocol.PAPER_SETTINGS["phi_on"] + np.linspace(0.0, 1.0, 20, endpoint=False)
     w = np.linspace(0.01 * T, 0.15 * T, 20)
     cells = [(p, ww) for p in phi for ww in w]
     n = max(1, min(a.cells, len(cells)))
     pick = [cells[i] for i in np.linspace(0, len(cells) - 1, n).round().astype(int)]
-    print(f"P = {P:g} (flexgait.intermittent.p_analogue), D = 10, paper's P+ D+; {a.workers} workers; CVODE")
+    print(f"P = {P:g} (flexgait.protocol.p_analogue), D = 10, paper's P+ D+; {a.workers} workers; CVODE")
 
     ratios, wm_time = [], 0.0
     for name in ("SMC", "LCC"):
@@ -68,7 +69,7 @@ def main(argv=None) -> int:
           f"{100 * np.mean(np.array(ratios) >= 1):.0f} % of the cells run walked every cycle); "
           f"target <= {TARGET_MAP_S:.0f} s: {'met' if full <= TARGET_MAP_S else 'NOT met'}")
 
-    grid = fg._core.variational_grid(model, cycle, 0.0, it.VARIATIONAL_GRID_STEPS)
+    grid = fg._core.variational_grid(model, cycle, 0.0, floquet.VARIATIONAL_GRID_STEPS)
     times, maps = [], {}
     for _ in range(a.repeat):
         t1 = time.perf_counter()

@@ -147,7 +147,7 @@ def report(model, ref, orbit, normative) -> None:
     m = measures.measure_walking(model, ref, orbit, normative)
     for line in m.lines():
         print("   " + line)
-    print("   the issue's realism targets (flexgait.measures.REALISM_TARGETS):")
+    print("   the issue's realism targets (flexgait.gait.measures.REALISM_TARGETS):")
     for line in measures.realism_lines(m):
         print("     " + line)
     cycle = gait.reference_cycle(model, ref, orbit)

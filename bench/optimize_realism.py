@@ -15,7 +15,9 @@ import argparse
 import time
 
 import flexgait as fg
-from flexgait import gait, optimize
+from flexgait import experiments
+from flexgait import gait
+from flexgait.design import optimize
 
 # stability_gradient: the shipped recipe's (forward differences), the route these stages were run with
 _TERMS = dict(optimize._REALISM_TERMS, liftoff_weight=1000.0, total_grf_max=1.3, foot_grf_max=1.2,
@@ -56,7 +58,7 @@ def main(argv=None) -> int:
         return 1
     for name, ref in (("this recipe's gait", r.reference), ("the shipped normative gait", gait.load_gait(gait.NORMATIVE_GAIT))):
         cycle = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
-        d = gait.return_from_papers_start(model, cycle, optimize.STABLE_P, optimize.PAPER_D, args.cycles,
+        d = experiments.return_from_papers_start(model, cycle, optimize.STABLE_P, optimize.PAPER_D, args.cycles,
                                           linear=False, rtol=1e-10, atol=1e-12).distances
         print(f"   {name}, P = {optimize.STABLE_P:g} from the paper's start: max |x - x_r| per cycle (x excluded) "
               + " ".join(f"{v:.2g}" for v in d))

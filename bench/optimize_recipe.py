@@ -19,6 +19,7 @@ import time
 import numpy as np
 
 import flexgait as fg
+from flexgait import experiments
 from flexgait import floquet, gait, measures, optimize
 
 
@@ -60,7 +61,7 @@ def main(argv=None) -> int:
     code = optimize.report_and_save(model, r, gait.NORMATIVE_DATA, args.output)
     # the shipped gait's test also asks for 1/100 of the first cycle's distance within 20 cycles
     cycle = gait.reference_cycle(model, r.reference, r.orbit)
-    run = gait.return_from_papers_start(model, cycle, optimize.STABLE_P, cycles=30)
+    run = experiments.return_from_papers_start(model, cycle, optimize.STABLE_P, cycles=30)
     d = np.asarray(run.distances)
     print(f"from the paper's start, 30 cycles: {d[0]:.3g} -> {d[9]:.3g} (10) -> {d[19]:.3g} (20) -> {d[29]:.3g} (30); "
           f"1/100 of the first within 20 cycles: {'yes' if (d[:20] < d[0] / 100).any() else 'no'}")

@@ -26,7 +26,8 @@ import json
 import time
 
 import flexgait as fg
-from flexgait import gait, optimize
+from flexgait import gait
+from flexgait.design import optimize
 
 
 def main(argv=None) -> int:

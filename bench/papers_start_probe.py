@@ -15,9 +15,10 @@ docs/optimize.md, "Transient growth and the basin", quotes its output.
 import argparse
 
 import flexgait as fg
+from flexgait import experiments, protocol
 from flexgait import floquet, gait, optimize
 
-TILTS = (1e-7, 1e-5, 1e-4, 3e-4, gait.PAPERS_START_TILT)
+TILTS = (1e-7, 1e-5, 1e-4, 3e-4, protocol.PAPERS_START_TILT)
 
 
 def main(argv=None) -> int:
@@ -35,7 +36,7 @@ def main(argv=None) -> int:
         print(f"{name}: P = {args.P:g}, D = {optimize.PAPER_D:g}: max |multiplier| {fl.max_multiplier:.3f}; "
               f"||S^n||_2, n = 1..{args.cycles}: " + " ".join(f"{g:.3g}" for g in growth))
         for tilt in TILTS:
-            back = gait.return_from_papers_start(model, cycle, args.P, optimize.PAPER_D, args.cycles, tilt=tilt,
+            back = experiments.return_from_papers_start(model, cycle, args.P, optimize.PAPER_D, args.cycles, tilt=tilt,
                                                  linear=False, rtol=1e-10, atol=1e-12)
             tail = f" (falls at t = {back.result.t_final:.2f} s)" if back.fell else ""
             print(f"   tilt {tilt:.0e} rad: max |x - x_r| / tilt per cycle "

@@ -10,7 +10,7 @@ bash scripts/setup.sh
 python3 -m pip install -q --disable-pip-version-check --no-build-isolation .
 args=("$@")
 [ ${#args[@]} -eq 0 ] && args=(--quick)
-flexgait_cmd=(python3 -m flexgait.cli)
+flexgait_cmd=(python3 -m flexgait)
 command -v flexgait >/dev/null 2>&1 && flexgait_cmd=(flexgait)
 # FLEXGAIT_GIT_COMMIT: the installed package cannot see the checkout it was built from
 FLEXGAIT_GIT_COMMIT=$(git rev-parse HEAD 2>/dev/null || echo unknown) "${flexgait_cmd[@]}" reproduce "${args[@]}" --out reproduction/

@@ -398,6 +398,15 @@ PYBIND11_MODULE(_core, mod) {
       .def_property_readonly("period", &PythonLaw::period, "gait period T for cycle indices [s] (0: none)");
   bind_law<PythonLaw>(mod);
 
+  // One name per quantity (MuJoCo's rule): the core's own names, the same in C++, Python and the docs.
+  py::list coordinates, states, contacts;
+  for (int i = 0; i < kNq; ++i) coordinates.append(coordinate_name(i));
+  for (int i = 0; i < kNx; ++i) states.append(detail::state_name(i));
+  for (int i = 0; i < kNumContacts; ++i) contacts.append(contact_name(i));
+  mod.attr("COORDINATES") = py::tuple(coordinates);
+  mod.attr("STATES") = py::tuple(states);
+  mod.attr("JOINTS") = py::tuple(coordinates)[py::slice(3, kNq, 1)];
+  mod.attr("CONTACT_POINTS") = py::tuple(contacts);
   mod.attr("PAPER_PERIOD") = kPaperPeriod;
   mod.attr("PAPER_D") = kPaperD;
   mod.attr("VARIATIONAL_GRID_STEPS") = kVariationalGridSteps;

@@ -27,10 +27,11 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 import flexgait as fg
+from flexgait import experiments, protocol
 from flexgait import floquet, gait
 from flexgait import intermittent as it
 
-MODULES = (fg, gait, floquet, it)
+MODULES = (fg, gait, protocol, floquet, it, experiments)
 # Examples per entry and whether they are the same on every run (FLEXGAIT_FUZZ_PROFILE): the
 # normal suite is reproducible; the long profile draws new examples each time.
 PROFILES = {"default": (6, True), "long": (60, False)}
@@ -84,8 +85,8 @@ class Fixture:
         self.smap = floquet.stability_map(self.model, self.cyc, [1500.0], [1500.0], [700.0, 1500.0], grid=self.grid)
         self.locus = floquet.root_locus(self.model, self.cyc, p=[0.0, 100.0], grid=self.grid)
         self.result = fg.simulate(self.model, self.stand, (0.0, 0.002), self.pd, dt=1e-3)
-        self.checks = gait.GaitChecks(self.orbit, self.cyc, 0.0, 0.0)
-        self.back = gait.ReturnRun(self.result, self.cyc.period, np.array([1e-3, 1e-4]))
+        self.checks = experiments.GaitChecks(self.orbit, self.cyc, 0.0, 0.0)
+        self.back = protocol.ReturnRun(self.result, self.cyc.period, np.array([1e-3, 1e-4]))
         self.series = self.ref.joints[0]
         self.params = fg.Parameters()
         self.files = {}
@@ -98,9 +99,11 @@ class Fixture:
                                                  for i in range(20)),
                            "short.csv": "phase,knee_left_deg\n0.0\n0.5,3\n",
                            "normative.csv": "percent_cycle,hip_flexion_mean_deg,knee_flexion_mean_deg,"
-                                            "ankle_dorsiflexion_mean_deg,pelvic_tilt_anterior_mean_deg\n"
+                                            "ankle_dorsiflexion_mean_deg,pelvic_tilt_anterior_mean_deg,"
+                                            "hip_flexion_sd_deg,knee_flexion_sd_deg,ankle_dorsiflexion_sd_deg,"
+                                            "pelvic_tilt_anterior_sd_deg\n"
                                             + "".join(f"{5 * i},{20 * math.cos(i / 3)},{30 + 20 * math.sin(i / 3)},"
-                                                      f"{5 * math.sin(i / 2)},10\n" for i in range(21))}.items():
+                                                      f"{5 * math.sin(i / 2)},10,1,2,3,0.5\n" for i in range(21))}.items():
             path = os.path.join(self.tmp, name)
             with open(path, "w") as fh:
                 fh.write(text)
@@ -351,6 +354,8 @@ def gait_entries():
             "period": Arg("num", None)}),
         "flexgait.gait.read_normative_csv": Entry(fn(gait.read_normative_csv), {
             "path": Arg("path", lambda f: f.files["normative.csv"], names=("file", "column", "samples", "line"))}),
+        "flexgait.gait.read_normative_sd": Entry(fn(gait.read_normative_sd), {
+            "path": Arg("path", lambda f: f.files["normative.csv"], names=("file", "column", "samples", "line"))}),
         "flexgait.gait.load_gait": Entry(fn(gait.load_gait), {
             "path": Arg("path", lambda f: f.files["gait.json"], names=("file", "JSON", "period", "joints"))}),
         "flexgait.gait.default_gait": Entry(fn(gait.default_gait), {}),
@@ -369,16 +374,16 @@ def gait_entries():
             "options": Arg("obj", lambda f: gait.OrbitOptions(transient_cycles=0, max_newton_iterations=1, rtol=1e-6,
                                                               atol=1e-8))},
             examples=3, legit_runtime=True),
-        "flexgait.gait.GaitChecks": Exempt("a plain record of check_reference's results"),
-        "flexgait.gait.GaitChecks.lines": Entry(method(lambda f: f.checks, "lines"), {}),
-        "flexgait.gait.check_reference": Entry(fn(gait.check_reference), {
+        "flexgait.experiments.GaitChecks": Exempt("a plain record of check_reference's results"),
+        "flexgait.experiments.GaitChecks.lines": Entry(method(lambda f: f.checks, "lines"), {}),
+        "flexgait.experiments.check_reference": Entry(fn(experiments.check_reference), {
             "model": M, "cycle": CYC, "orbit": Arg("obj", lambda f: f.orbit), "gains": Arg("seq", (1500.0,)),
             "cycles": Arg("int", 1), "methods": Arg("seq", ("cvode",))}, examples=2, legit_runtime=True),
-        "flexgait.gait.papers_start": Entry(fn(gait.papers_start), {"cycle": CYC, "phi0": Arg("num", 0.25),
+        "flexgait.protocol.papers_start": Entry(fn(protocol.papers_start), {"cycle": CYC, "phi0": Arg("num", 0.25),
                                                                     "tilt": Arg("num", 0.002)}),
-        "flexgait.gait.ReturnRun": Exempt("a plain record of return_from_papers_start's run"),
-        "flexgait.gait.ReturnRun.summary": Entry(method(lambda f: f.back, "summary"), {}),
-        "flexgait.gait.return_from_papers_start": Entry(fn(gait.return_from_papers_start), {
+        "flexgait.protocol.ReturnRun": Exempt("a plain record of return_from_papers_start's run"),
+        "flexgait.protocol.ReturnRun.summary": Entry(method(lambda f: f.back, "summary"), {}),
+        "flexgait.experiments.return_from_papers_start": Entry(fn(experiments.return_from_papers_start), {
             "model": M, "cycle": CYC, "P": GAINS, "D": DGAINS, "cycles": Arg("int", 1), "method": Arg("str", "euler"),
             "samples_per_cycle": Arg("int", 10), "tilt": Arg("num", 1e-4), "linear": Arg("bool", True)},
             examples=2, legit_runtime=True),
@@ -481,15 +486,19 @@ def intermittent_entries():
         "flexgait.intermittent.IntermittentRun": Exempt("a plain record of run's results"),
         "flexgait.intermittent.run": Entry(fn(it.run), {
             "model": M, "cycle": CYC, "law": Arg("obj", lambda f: f.lcc, names=("law",)), "cycles": Arg("int", 1),
-            "method": Arg("str", "cvode"), "perturbation": Arg("arr", np.r_[0.001, np.zeros(17)], (18,)),
+            "method": Arg("str", "cvode"), "x0": Arg("arr", lambda f: f.x0 + np.r_[0.001, np.zeros(17)],
+                                                     (18,)),
             "samples_per_cycle": Arg("int", 20)}, examples=3, legit_runtime=True),
+        "flexgait.intermittent.make_law": Entry(fn(it.make_law), {
+            "name": Arg("str", "LCC", names=("controller", "LCC", "SMC", "PD")), "model": M, "cycle": CYC,
+            "P": Arg("gains", 200.0), "D": DGAINS, "settings": Arg("obj", None, names=("settings",))}),
         "flexgait.intermittent.WindowMap": Exempt("a plain record of window_map's results"),
-        "flexgait.intermittent.AnalogueScan": Exempt("a plain record of scan_p_analogue's results"),
-        "flexgait.intermittent.AnalogueScan.lines": Entry(method(
-            lambda f: it.AnalogueScan(np.array([200.0]), np.array([6.6]), np.array([4.7]), 15, 5, 200.0),
+        "flexgait.experiments.AnalogueScan": Exempt("a plain record of scan_p_analogue's results"),
+        "flexgait.experiments.AnalogueScan.lines": Entry(method(
+            lambda f: experiments.AnalogueScan(np.array([200.0]), np.array([6.6]), np.array([4.7]), 15, 5, 200.0),
             "lines"), {}),
-        "flexgait.intermittent.p_analogue": Entry(fn(it.p_analogue), {"gait": Arg("str", "default", names=("gait",))}),
-        "flexgait.intermittent.scan_p_analogue": Entry(fn(it.scan_p_analogue), {
+        "flexgait.protocol.p_analogue": Entry(fn(protocol.p_analogue), {"gait": Arg("str", "default", names=("gait",))}),
+        "flexgait.experiments.scan_p_analogue": Entry(fn(experiments.scan_p_analogue), {
             "model": M, "cycle": CYC, "P": Arg("seq", [150.0]), "within": Arg("int", 5), "cycles": Arg("int", 5),
             "D": DGAINS, "workers": Arg("int", 1)}, examples=2, legit_runtime=True),
         "flexgait.intermittent.WindowMap.min_stabilizing_w": Entry(method(lambda f: f.wmap, "min_stabilizing_w"), {
@@ -512,7 +521,8 @@ def all_entries():
     return {**flexgait_entries(), **gait_entries(), **floquet_entries(), **intermittent_entries()}
 
 
-BATCHES = ("flexgait.", "flexgait.gait.", "flexgait.floquet.", "flexgait.intermittent.")
+BATCHES = ("flexgait.", "flexgait.gait.", "flexgait.protocol.", "flexgait.floquet.", "flexgait.intermittent.",
+           "flexgait.experiments.")
 
 
 def batch_of(name: str) -> int:

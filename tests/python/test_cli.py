@@ -13,13 +13,14 @@ import numpy as np
 import pytest
 
 import flexgait as fg
-from flexgait import floquet, gait, results, sweeps
+from flexgait import floquet, gait, results
+from flexgait.results import sweeps
 from flexgait.cli import study
 
 from conftest import default_sigint
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
-CMD = [sys.executable, "-m", "flexgait.cli"]
+CMD = [sys.executable, "-m", "flexgait"]
 
 
 def flexgait(*args, cwd=None, timeout=300):
@@ -36,7 +37,7 @@ def cycle():
 # --- configuration ------------------------------------------------------------------------------
 
 def test_defaults_come_from_the_library():
-    from flexgait.intermittent import PAPER_SETTINGS
+    from flexgait.protocol import PAPER_SETTINGS
 
     c = study.defaults()
     assert c["gains"]["D"] == fg.PAPER_D
@@ -237,7 +238,8 @@ def test_store_refuses_another_study(tmp_path):
 
 def test_claims_are_read_from_the_files(cycle, tmp_path):
     """The table's numbers follow the file: change a multiplier in floquet.nc, the row changes."""
-    from flexgait.cli import experiments, report
+    from flexgait import report
+    from flexgait.cli import experiments
 
     config = study.resolve(None, ["floquet.steps=400"])
     res = {"floquet": experiments.floquet_at(config, {"P1500": 1500.0, "P700": 700.0})}
@@ -278,7 +280,7 @@ def test_examples_studies_run_at_a_tiny_size(tmp_path):
 
 
 def test_docs_list_every_study_key_and_preset():
-    from flexgait.cli.reproduce import PRESET_DOCS, PRESETS
+    from flexgait.cli.presets import PRESET_DOCS, PRESETS
 
     assert study.markdown_table() in (ROOT / "docs" / "cli" / "README.md").read_text()
     page = (ROOT / "docs" / "cli" / "reproduce.md").read_text()

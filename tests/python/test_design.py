@@ -1,5 +1,5 @@
 """The ground-frame gait design (flexgait.design), its command (flexgait.design_command), the
-walking measures (flexgait.measures), and the shipped designed gait (the default until the
+walking measures (flexgait.gait.measures), and the shipped designed gait (the default until the
 optimised one, docs/optimize.md): every criterion of its acceptance (docs/designed_gait.md) checked
 on the file itself."""
 
@@ -12,9 +12,10 @@ import numpy as np
 import pytest
 
 import flexgait as fg
-from flexgait import design as D
-from flexgait import design_command, gait
-from flexgait.measures import measure_walking
+from flexgait.design import ground_frame as D
+from flexgait import gait
+from flexgait.cli.commands import design_gait as design_command
+from flexgait.gait.measures import measure_walking
 from flexgait.floquet import analyze_monodromy, monodromy_affine, variational_grid
 
 NORMATIVE = pathlib.Path(__file__).resolve().parents[2].parent / "shared" / "data" / "normative-sagittal-gait.csv"
@@ -139,18 +140,18 @@ def test_design_command_names_the_bad_key_and_value(capsys, args, message):
 
 def test_python_m_flexgait_design_runs_the_command():
     """scripts/main.sh and the docs call ``python -m flexgait.design``."""
-    r = subprocess.run([sys.executable, "-m", "flexgait.design", "--set", "order=abc"], capture_output=True,
+    r = subprocess.run([sys.executable, "-m", "flexgait", "design-gait", "--set", "order=abc"], capture_output=True,
                        text=True, timeout=120)
     assert r.returncode == 2, r.stderr
     assert r.stderr.strip() == "error: --set order=abc: order must be an integer, got 'abc'"
-    r = subprocess.run([sys.executable, "-m", "flexgait.design", "--help"], capture_output=True, text=True,
+    r = subprocess.run([sys.executable, "-m", "flexgait", "design-gait", "--help"], capture_output=True, text=True,
                        timeout=120)
     assert r.returncode == 0 and "usage: python -m flexgait.design" in r.stdout and "--set KEY=VALUE" in r.stdout
 
 
 def test_measures_do_not_depend_on_the_designer():
-    """flexgait.measures measures any gait: importing it must not load the designer."""
-    code = ("import sys, flexgait.measures; "
+    """flexgait.gait.measures measures any gait: importing it must not load the designer."""
+    code = ("import sys, flexgait.gait.measures; "
             "bad = [m for m in ('flexgait.design', 'flexgait.design_command') if m in sys.modules]; "
             "print(bad); sys.exit(1 if bad else 0)")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)

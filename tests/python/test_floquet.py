@@ -195,7 +195,7 @@ def walking(model):
     (0.95 - 0.1j, 1.03 + 0j, 1.05 + 0j, None),
     (-0.9 + 0j, -1.1 + 0j, None, "flip"), (0.9 + 0j, 1.1 + 0j, None, "unit")])
 def test_a_crossing_is_classified_by_where_it_ends(a, b, partner, kind):
-    assert floquet._crossing_kind(a, b, partner) == kind
+    assert floquet.locus._crossing_kind(a, b, partner) == kind
 
 
 def test_root_locus_reports_a_flip_that_follows_a_collision_within_one_step(model):

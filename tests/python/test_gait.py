@@ -9,7 +9,9 @@ import numpy as np
 import pytest
 
 import flexgait as fg
-from flexgait import fit_gait, floquet, gait, plots
+from flexgait import experiments, protocol
+from flexgait import floquet, gait, plots
+from flexgait.cli.commands import fit_gait
 
 NORMATIVE = pathlib.Path(gait.NORMATIVE_DATA)  # shipped with the package
 
@@ -125,7 +127,7 @@ def test_knee_bend_orbit_and_reference_checks(model, knee_bend):
     mult = np.abs(orbit.multipliers)
     assert np.sum(np.abs(orbit.multipliers - 1) < 1e-6) == 1
     assert np.sort(mult)[-2] < 0.95  # stable apart from the unit multiplier
-    checks = gait.check_reference(model, cycle, orbit, gains=(1500.0,), cycles=3, methods=("cvode",))
+    checks = experiments.check_reference(model, cycle, orbit, gains=(1500.0,), cycles=3, methods=("cvode",))
     assert checks.max_hat_feedforward_rel < 1e-6
     assert checks.max_residual_rel < 1e-4  # the unactuated HAT: the table round-off of eq. (2.8)
     assert checks.on_cycle_deviation[1500.0] < 1e-6
@@ -137,10 +139,10 @@ def test_return_from_papers_start(model, knee_bend):
     # the paper's experiment in one place: per-cycle distances from x_r of the run from theta +
     # 0.001 rad, against the same run simulated and measured here; a fall is named as one
     ref, orbit, cycle = knee_bend
-    x0 = gait.papers_start(cycle)
-    assert x0[0] - cycle.state(0.0)[0] == gait.PAPERS_START_TILT and np.array_equal(x0[1:], cycle.state(0.0)[1:])
-    assert np.allclose(gait.papers_start(cycle, 0.3)[1:], cycle.state(0.0, 0.3)[1:])
-    back = gait.return_from_papers_start(model, cycle, 1500.0, 10.0, 3, samples_per_cycle=50)
+    x0 = protocol.papers_start(cycle)
+    assert x0[0] - cycle.state(0.0)[0] == protocol.PAPERS_START_TILT and np.array_equal(x0[1:], cycle.state(0.0)[1:])
+    assert np.allclose(protocol.papers_start(cycle, 0.3)[1:], cycle.state(0.0, 0.3)[1:])
+    back = experiments.return_from_papers_start(model, cycle, 1500.0, 10.0, 3, samples_per_cycle=50)
     T = cycle.period
     r = fg.simulate(model, x0, (0.0, 3 * T), gait.TrackingLaw(model, cycle, 1500.0, 10.0), "cvode",
                     t_eval=np.linspace(0.0, 3 * T, 151))
@@ -150,7 +152,7 @@ def test_return_from_papers_start(model, knee_bend):
     assert back.returns and not back.fell and "returns to x_r" in back.summary()
     # the linearised run: the same start 1000 times closer, its distances from the run started on
     # x_r scaled back up; and this run's from that one
-    small = fg.simulate(model, gait.papers_start(cycle, tilt=gait.PAPERS_START_TILT * 1e-3), (0.0, 3 * T),
+    small = fg.simulate(model, protocol.papers_start(cycle, tilt=protocol.PAPERS_START_TILT * 1e-3), (0.0, 3 * T),
                         gait.TrackingLaw(model, cycle, 1500.0, 10.0), "cvode", t_eval=np.linspace(0.0, 3 * T, 151))
     on = fg.simulate(model, cycle.state(0.0), (0.0, 3 * T), gait.TrackingLaw(model, cycle, 1500.0, 10.0), "cvode",
                      t_eval=np.linspace(0.0, 3 * T, 151))
@@ -158,38 +160,41 @@ def test_return_from_papers_start(model, knee_bend):
     assert np.allclose(back.linear, [d[k * 50:(k + 1) * 50 + 1].max() for k in range(3)], rtol=1e-9, atol=1e-12)
     d = np.delete(np.abs(r.x - on.x), 1, axis=1).max(axis=1)
     assert np.allclose(back.from_on_cycle, [d[k * 50:(k + 1) * 50 + 1].max() for k in range(3)], rtol=1e-9, atol=1e-15)
-    assert gait.return_from_papers_start(model, cycle, 1500.0, 10.0, 3, samples_per_cycle=50, linear=False).linear is None
+    assert experiments.return_from_papers_start(model, cycle, 1500.0, 10.0, 3, samples_per_cycle=50, linear=False).linear is None
     # the verdict: halving is not returning while the linearisation has decayed far more
     ok = types.SimpleNamespace(status="success", wall_time=0.0)
     d = np.array([0.5, 0.3, 0.22])
-    assert not gait.ReturnRun(ok, T, d, np.array([0.4, 0.05, 0.0033]), d).returns
-    assert gait.ReturnRun(ok, T, d, np.array([0.4, 0.2, 0.15]), d).returns
+    assert not protocol.ReturnRun(ok, T, d, np.array([0.4, 0.05, 0.0033]), d).returns
+    assert protocol.ReturnRun(ok, T, d, np.array([0.4, 0.2, 0.15]), d).returns
     # measured from the integrator's own run on x_r, a run 0.22 from x_r can be back on that
-    assert gait.ReturnRun(ok, T, d, np.array([0.4, 0.05, 0.0033]), np.array([0.5, 0.01, 0.005])).returns
-    assert gait.ReturnRun(ok, T, d).returns  # no linearised run: the share alone
-    assert not gait.ReturnRun(ok, T, np.array([0.5, 0.3, 0.3]), np.array([0.4, 0.2, 0.15]), d).returns
-    assert not gait.ReturnRun(ok, T, d, np.zeros(0), np.zeros(0)).returns  # the linearised run fell
-    assert "one cycle, no verdict" in gait.ReturnRun(ok, T, np.array([0.5])).summary()
+    assert protocol.ReturnRun(ok, T, d, np.array([0.4, 0.05, 0.0033]), np.array([0.5, 0.01, 0.005])).returns
+    assert protocol.ReturnRun(ok, T, d).returns  # no linearised run: the share alone
+    assert not protocol.ReturnRun(ok, T, np.array([0.5, 0.3, 0.3]), np.array([0.4, 0.2, 0.15]), d).returns
+    assert not protocol.ReturnRun(ok, T, d, np.zeros(0), np.zeros(0)).returns  # the linearised run fell
+    assert "one cycle, no verdict" in protocol.ReturnRun(ok, T, np.array([0.5])).summary()
     # near an unstable x_r a run is not back, however close it came
-    near = gait.ReturnRun(ok, T, d, np.array([0.4, 0.2, 0.15]), d, max_multiplier=1.4)
+    near = protocol.ReturnRun(ok, T, d, np.array([0.4, 0.2, 0.15]), d, max_multiplier=1.4)
     assert not near.returns and "x_r unstable here: max |multiplier| 1.400" in near.summary()
-    assert gait.ReturnRun(ok, T, d, np.array([0.4, 0.2, 0.15]), d, max_multiplier=0.72).returns
+    assert protocol.ReturnRun(ok, T, d, np.array([0.4, 0.2, 0.15]), d, max_multiplier=0.72).returns
     assert back.max_multiplier == pytest.approx(floquet.floquet(model, cycle, 1500.0).max_multiplier, abs=1e-3)
-    falls = gait.return_from_papers_start(model, cycle, 100.0, 10.0, 5, method="euler")
+    falls = experiments.return_from_papers_start(model, cycle, 100.0, 10.0, 5, method="euler")
     assert falls.fell and not falls.returns and falls.summary().startswith("falls at t = ")
     assert len(falls.distances) == int(falls.result.t_final // T)
     with pytest.raises(ValueError, match="cycles must be an integer >= 1, got 0"):
-        gait.return_from_papers_start(model, cycle, 1500.0, cycles=0)
+        experiments.return_from_papers_start(model, cycle, 1500.0, cycles=0)
     with pytest.raises(TypeError, match="samples_per_cycle must be an integer, got float"):
-        gait.return_from_papers_start(model, cycle, 1500.0, samples_per_cycle=1.5)
+        experiments.return_from_papers_start(model, cycle, 1500.0, samples_per_cycle=1.5)
     with pytest.raises(TypeError, match="linear must be True or False"):
-        gait.return_from_papers_start(model, cycle, 1500.0, linear=np.nan)
+        experiments.return_from_papers_start(model, cycle, 1500.0, linear=np.nan)
     with pytest.raises(TypeError, match="ReferenceCycle"):
-        gait.papers_start(ref)
-    assert gait.papers_start(cycle, tilt=-0.01)[0] == pytest.approx(cycle.state(0.0)[0] - 0.01, abs=1e-15)
-    for bad in (np.nan, np.inf, "0.1", True):
-        with pytest.raises(ValueError, match="tilt must be a finite number"):
-            gait.papers_start(cycle, tilt=bad)
+        protocol.papers_start(ref)
+    assert protocol.papers_start(cycle, tilt=-0.01)[0] == pytest.approx(cycle.state(0.0)[0] - 0.01, abs=1e-15)
+    for bad in (np.nan, np.inf):
+        with pytest.raises(ValueError, match=r"tilt \(rad\) must be finite"):
+            protocol.papers_start(cycle, tilt=bad)
+    for bad in ("0.1", True):
+        with pytest.raises(TypeError, match=r"tilt \(rad\) must be a number"):
+            protocol.papers_start(cycle, tilt=bad)
 
 
 def test_constraint_model_topples_on_the_normative_curves(model):

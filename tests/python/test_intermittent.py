@@ -5,10 +5,11 @@ import numpy as np
 import pytest
 
 import flexgait as fg
+from flexgait import protocol
 from flexgait import floquet, gait
 from flexgait import intermittent as it
 
-P_LOW = it.p_analogue("designed")  # 200: continuous PD is unstable here on the designed gait and falls in its 5th cycle
+P_LOW = protocol.p_analogue("designed")  # 200: continuous PD is unstable here on the designed gait and falls in its 5th cycle
 
 
 @pytest.fixture(scope="module")
@@ -17,7 +18,7 @@ def cycle(model):
 
 
 def _paper(model, cycle, name, P=P_LOW, **kw):
-    s = dict(it.PAPER_SETTINGS, **kw)
+    s = dict(protocol.PAPER_SETTINGS, **kw)
     if name == "LCC":
         return it.LCC(model, cycle, P, 10.0, s["P_plus"], s["D_plus"], s["phi_on"], s["w"])
     return it.SMC(model, cycle, P, 10.0, s["P_plus"], s["D_plus"], s["phi_on"], s["w"], basis=name.split("-")[1])
@@ -53,7 +54,7 @@ def test_a_short_smc_run_reproduces_its_stored_result(model, cycle):
     # stored numbers move when x_r does: CVODE's Newton coefficient 0.1 -> 0.003 (the orbit
     # search) moved x_r by ~1e-10 and these by up to 3e-10, and they were stored again.
     law = _paper(model, cycle, "SMC-phase")
-    x0 = gait.papers_start(cycle)
+    x0 = protocol.papers_start(cycle)
     r = fg.simulate(model, x0, (0, cycle.period), law, "euler", sample_dt=0)
     assert r.success and r.n_switches == 18  # 2 windows x 8 pieces: 9 boundaries each
     stored = [-2.1968153193577968e-04, 1.1227114824122819e+00, 1.3841894930061194e-01, 5.8955179059551081e-03,

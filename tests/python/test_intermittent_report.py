@@ -7,9 +7,11 @@ import numpy as np
 import pytest
 
 import flexgait as fg
-from flexgait import gait, intermittent_report, plots
+from flexgait import experiments, protocol
+from flexgait import gait, plots
+from flexgait.cli.commands import intermittent_report
 from flexgait import intermittent as it
-from flexgait import intermittent_study as study
+from flexgait.experiments import study
 
 
 @pytest.fixture(scope="module")
@@ -18,26 +20,26 @@ def cycle(model):
 
 
 def test_the_analogue_is_the_documented_p_and_follows_its_rule(model, cycle):
-    assert it.p_analogue("designed") == 200.0
-    assert it.p_analogue() == it.p_analogue("default") == it.p_analogue(None) == it.p_analogue(gait.DEFAULT_GAIT_NAME)
-    assert it.p_analogue("impact-landing") == 220.0
+    assert protocol.p_analogue("designed") == 200.0
+    assert protocol.p_analogue() == protocol.p_analogue("default") == protocol.p_analogue(None) == protocol.p_analogue(gait.DEFAULT_GAIT_NAME)
+    assert protocol.p_analogue("impact-landing") == 220.0
     with pytest.raises(ValueError, match="no documented P analogue"):
-        it.p_analogue("knee-bend")
+        protocol.p_analogue("knee-bend")
     # the rule on the two P around it: 210 falls after 5 T, 200 before
-    scan = it.scan_p_analogue(model, cycle, [210.0, 200.0], cycles=it.P_ANALOGUE_WITHIN + 1)
+    scan = experiments.scan_p_analogue(model, cycle, [210.0, 200.0], cycles=protocol.P_ANALOGUE_WITHIN + 1)
     assert scan.analogue == 200.0
-    assert scan.fall_time[0] > it.P_ANALOGUE_WITHIN > scan.fall_time[1]
+    assert scan.fall_time[0] > protocol.P_ANALOGUE_WITHIN > scan.fall_time[1]
     assert np.all(scan.max_multiplier > 1.0) and len(scan.settled) == 0
 
 
 def test_the_normative_gaits_analogue_follows_the_rule(model):
     # the shipped normative gait (docs/optimize.md): 200 falls after 5 T (5.17), 190 before (4.63)
-    assert it.p_analogue("normative") == 190.0
+    assert protocol.p_analogue("normative") == 190.0
     ref = gait.gait_from_argument(model, "normative")
     cycle = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
-    scan = it.scan_p_analogue(model, cycle, [200.0, 190.0], cycles=it.P_ANALOGUE_WITHIN + 1)
+    scan = experiments.scan_p_analogue(model, cycle, [200.0, 190.0], cycles=protocol.P_ANALOGUE_WITHIN + 1)
     assert scan.analogue == 190.0
-    assert scan.fall_time[0] > it.P_ANALOGUE_WITHIN > scan.fall_time[1]
+    assert scan.fall_time[0] > protocol.P_ANALOGUE_WITHIN > scan.fall_time[1]
 
 
 def test_impact_landing_loads_by_name_and_is_on_its_orbit(model):
@@ -52,7 +54,7 @@ def test_impact_landing_loads_by_name_and_is_on_its_orbit(model):
 def test_the_study_and_the_gait_measures_count_double_support_by_one_rule(model):
     # measures.feet_loaded: the study's double-support phases of x_r and measure_walking's share
     # on the constraint-model orbit agree on every shipped walking gait (the same motion)
-    from flexgait import measures
+    from flexgait.gait import measures
 
     for name in ("designed", "impact-landing", "normative"):
         ref = gait.gait_from_argument(model, name)
@@ -61,9 +63,9 @@ def test_the_study_and_the_gait_measures_count_double_support_by_one_rule(model)
         assert share == pytest.approx(measures.measure_walking(model, ref, orbit).double_support, abs=1e-3), name
     # and the figures' grey bands turn loaded samples into intervals by the same rule as the study
     t = np.arange(6) / 6
-    assert measures._intervals(t, [1, 1, 0, 0, 1, 1], end=1.0) == [(0.0, t[2]), (t[4], 1.0)]
-    assert measures._intervals(t, [0, 1, 0, 1, 0, 1]) == [(t[1], t[2]), (t[3], t[4]), (t[5], t[5])]
-    assert measures._intervals(t, np.zeros(6, bool)) == []
+    assert measures.mask_intervals(t, [1, 1, 0, 0, 1, 1], end=1.0) == [(0.0, t[2]), (t[4], 1.0)]
+    assert measures.mask_intervals(t, [0, 1, 0, 1, 0, 1]) == [(t[1], t[2]), (t[3], t[4]), (t[5], t[5])]
+    assert measures.mask_intervals(t, np.zeros(6, bool)) == []
     q = np.zeros(9)
     with pytest.raises(ValueError, match="non-finite entry 0"):
         measures.feet_loaded(model, np.full(9, np.nan), q)
@@ -74,12 +76,12 @@ def test_the_study_and_the_gait_measures_count_double_support_by_one_rule(model)
 
 
 def test_figure_functions_write_files(model, cycle, tmp_path):
-    plt = plots._plt()
-    tr = study.trace(model, cycle, "LCC", it.p_analogue("designed"), cycles=2, samples_per_cycle=50)
+    plt = plots.style.pyplot()
+    tr = study.trace(model, cycle, "LCC", protocol.p_analogue("designed"), cycles=2, samples_per_cycle=50)
     assert not tr.fell and tr.on.any() and tr.c.shape == (len(tr.t), 3) and tr.grf.shape == (len(tr.t), 2)
     pd = study.trace(model, cycle, "PD", 150.0, cycles=5, samples_per_cycle=50)
     assert pd.fell and pd.t[-1] <= pd.fall_time < pd.t[-1] + cycle.period / 50  # the trace ends at the fall
-    ws = study.window_study(model, cycle, it.p_analogue("designed"), phi_on=[0.003, 0.5], w=[0.05, 0.1], controllers=("LCC",),
+    ws = study.window_study(model, cycle, protocol.p_analogue("designed"), phi_on=[0.003, 0.5], w=[0.05, 0.1], controllers=("LCC",),
                             cycles=2)
     # the gait's own double support (measures.feet_loaded: docs/designed_gait.md's 9.0 %)
     assert ws.ds_share == pytest.approx(0.090, abs=0.002) and ws.map.dist["LCC"].shape == (2, 2)

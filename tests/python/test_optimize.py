@@ -12,7 +12,9 @@ import numpy as np
 import pytest
 
 import flexgait as fg
-from flexgait import _core, fit_gait, gait
+from flexgait import experiments
+from flexgait import _core, gait
+from flexgait.cli.commands import fit_gait
 
 casadi = pytest.importorskip("casadi")
 from flexgait import optimize  # noqa: E402
@@ -183,7 +185,8 @@ def test_shipped_normative_gait_walks_meets_every_target_and_has_the_papers_stab
     every realism target of issue 15, measured here; stable at P = 1500 and unstable at 700
     (D = 10), the paper's pattern, with stability inside the optimisation; the transient growth
     bounded there too; and back on x_r from the paper's start."""
-    from flexgait import floquet, measures
+    from flexgait import floquet
+    from flexgait.gait import measures
 
     ref = gait.gait_from_argument(model, "normative")
     assert ref.hat_start is not None and ref.period == fg.PAPER_PERIOD
@@ -210,10 +213,10 @@ def test_shipped_normative_gait_walks_meets_every_target_and_has_the_papers_stab
     # the distance falling on: 1/100 of the first cycle's within twenty cycles, 1e-4 within thirty
     # (the rule compares single cycles with the linearisation's, and on this gait's oscillating
     # decay its verdict flickers between 13 and 20 cycles: docs/gait.md)
-    back = gait.return_from_papers_start(model, cycle, 1500.0, 10.0, 30, rtol=1e-10, atol=1e-12)
+    back = experiments.return_from_papers_start(model, cycle, 1500.0, 10.0, 30, rtol=1e-10, atol=1e-12)
     d = back.distances
     assert len(d) == 30 and (d[:20] < 1e-2 * d[0]).any() and d[-1] < 1e-4 * d[0], back.summary()
-    assert gait.return_from_papers_start(model, cycle, 1500.0, 10.0, 10, rtol=1e-10, atol=1e-12).returns
+    assert experiments.return_from_papers_start(model, cycle, 1500.0, 10.0, 10, rtol=1e-10, atol=1e-12).returns
 
 
 def test_fit_gait_optimize_passes_the_stability_and_growth_bounds(tmp_path, monkeypatch):

@@ -14,7 +14,7 @@ import flexgait as fg
 from flexgait import floquet, gait, plots
 from flexgait import intermittent as it
 
-plt = plots._plt()
+plt = plots.style.pyplot()
 
 
 @pytest.fixture(scope="module")
@@ -99,7 +99,7 @@ def _smap(axis, rng):
     n = len(axis)
     values = rng.uniform(0.4, 1.4, (n, n, n))
     values[:, 0, :] = 2.0  # the first Pk section: no stable cell
-    return floquet.StabilityMap(axis, axis, axis, values, floquet.PAPER_D, 0.0)
+    return floquet.StabilityMap(axis, axis, axis, values, fg.PAPER_D, 0.0)
 
 
 def test_stability_map_sections_round_ticks_plain_titles_no_overlap(rng):
@@ -161,7 +161,7 @@ def test_other_figures_print_numbers_plainly(rng):
 def test_figure10_ticks_stay_on_the_grid(rng):
     phi, w = np.linspace(0.0, 0.95, 20), np.linspace(0.0114, 0.17, 20)
     wm = it.WindowMap(phi, w, ratio={"SMC": rng.uniform(0, 1, (20, 20))}, predicted={}, dist={})
-    study = types.SimpleNamespace(map=wm, ds_intervals=[(0.0, 0.1)], returns=lambda name: np.ones((20, 20), bool),
+    study = types.SimpleNamespace(map=wm, ds_intervals=[(0.0, 0.1)], ends_near=lambda name: np.ones((20, 20), bool),
                                   min_w_fraction=lambda name: 0.044)
     fig = plots.figure10_window_map(study)
     fig.canvas.draw()
@@ -268,7 +268,7 @@ def test_animate_refuses_bad_input(model, lcc_run, tmp_path, monkeypatch):
         plots.animate(model, r, tmp_path / "a.gif", progress=True)
     with pytest.raises(ValueError, match="size"):
         plots.animate(model, r, tmp_path / "a.gif", size=(10, 10))
-    monkeypatch.setattr(plots.shutil, "which", lambda name: None)
+    monkeypatch.setattr(plots.animation.shutil, "which", lambda name: None)
     with pytest.raises(ValueError, match="ffmpeg"):
         plots.animate(model, r, tmp_path / "a.mp4")
     assert not list(tmp_path.iterdir())  # refused before anything was written
@@ -345,12 +345,12 @@ def test_gaits_side_by_side(model, cycle, tmp_path):
     for bad, error in ((0, ValueError), (1, ValueError), (2.5, TypeError), (float("nan"), TypeError), (True, TypeError)):
         with pytest.raises(error, match="samples must be an integer"):
             plots.compare_gaits(model, {"default": cycle}, samples=bad)
-    plt = plots._plt()
+    plt = plots.style.pyplot()
     plt.close("all")
 
 
 def test_reference_report_compare_names_a_bad_gait(tmp_path, capsys):
-    from flexgait import reference_report
+    from flexgait.cli.commands import reference_report
 
     code = reference_report.main(["--no-euler", "--figures", str(tmp_path), "--compare", str(tmp_path / "none.json")])
     assert code == 2

@@ -16,7 +16,7 @@ def test_readme_python_blocks_run():
         exec(compile(block, str(README), "exec"), namespace)
     assert namespace["res"].status == "success"
     ns = namespace
-    assert ns["fl"].stable and ns["smc"].base.P[3] == ns["it"].p_analogue() == 190.0
+    assert ns["fl"].stable and ns["smc"].base.P[3] == ns["protocol"].p_analogue() == 190.0
     # the values the README's comments state
     assert ns["it"].linear_monodromy(ns["model"], ns["cycle"], ns["smc"]).max_multiplier == pytest.approx(0.279, abs=1e-3)
 
@@ -36,7 +36,7 @@ def test_readme_command_line_tour_runs(tmp_path):
     for line in lines:
         argv = shlex.split(line, comments=True)
         if argv[0] == "flexgait":
-            argv = ([exe] if exe else [sys.executable, "-m", "flexgait.cli"]) + argv[1:]
+            argv = ([exe] if exe else [sys.executable, "-m", "flexgait"]) + argv[1:]
         elif argv[0] == "python3":
             argv[0] = sys.executable
         r = subprocess.run(argv, cwd=tmp_path, capture_output=True, text=True, timeout=300)

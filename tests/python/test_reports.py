@@ -2,7 +2,7 @@
 
 import pathlib
 
-from flexgait import floquet_report, reference_report
+from flexgait.cli.commands import floquet_report, reference_report
 
 
 def test_reference_report(tmp_path, capsys):

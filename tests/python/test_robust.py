@@ -11,7 +11,8 @@ import numpy as np
 import pytest
 
 import flexgait as fg
-from flexgait import fit_gait, floquet, floquet_report, gait, reference_report
+from flexgait import floquet, gait
+from flexgait.cli.commands import fit_gait, floquet_report, reference_report
 
 nan, inf = float("nan"), float("inf")
 

@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 
 import flexgait as fg
+from flexgait import protocol
 from flexgait import floquet, gait
 
 from conftest import default_sigint
@@ -38,7 +39,7 @@ def test_cycle_indices_use_the_laws_period(model):
     cycle = gait.reference_cycle(model, ref)
     law = gait.TrackingLaw(model, cycle, 100.0, 10.0)
     assert law.period == 0.8
-    x0 = gait.papers_start(cycle)
+    x0 = protocol.papers_start(cycle)
     r = fg.simulate(model, x0, (0, 5), law, "cvode")
     assert r.status == "fall" and 2.4 < r.t_final < 3.2
     assert r.fall_cycle == int(np.floor(r.t_final / 0.8)) == 3  # the paper's T would say 2
@@ -241,7 +242,8 @@ def test_ctrl_c_keeps_the_finished_cells_of_a_stability_map():
 _CTRL_C_OPTIMIZE_CHILD = textwrap.dedent("""
     import numpy as np
     import flexgait as fg
-    from flexgait import gait, optimize
+    from flexgait import gait
+    from flexgait.design import optimize
     model = fg.make_model()
     kb = gait.knee_bend_reference(model)
     print("ready", flush=True)

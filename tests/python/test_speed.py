@@ -5,6 +5,7 @@ import numpy as np
 import pytest
 
 import flexgait as fg
+from flexgait import protocol
 from flexgait import _core, gait
 
 
@@ -39,7 +40,7 @@ def test_table_agrees_with_direct_evaluation_through_the_seam(model, default_cyc
 
 def test_two_walking_cycles_table_vs_direct(model, default_cycle):
     cycle = default_cycle
-    x0 = gait.papers_start(cycle)
+    x0 = protocol.papers_start(cycle)
     runs = [fg.simulate(model, x0, (0, 2 * cycle.period), gait.TrackingLaw(model, cycle, 1500.0, 10.0, table=e), "euler")
             for e in (True, False)]
     assert all(r.success for r in runs)

@@ -7,8 +7,8 @@ from __future__ import annotations
 import numpy as np
 
 from .. import results
-from .. import sweeps
-from .._cli import InputError
+from ..results import sweeps
+from .errors import InputError
 
 
 def spec(config: dict) -> dict:
@@ -39,7 +39,7 @@ def executor(config: dict, preload: bool = True) -> sweeps.Executor:
 
 def intermittent_P(config: dict):
     """The intermittent experiments' P: the gait's documented analogue of the paper's 700, or given."""
-    from ..intermittent import p_analogue
+    from ..protocol.analogue import p_analogue
 
     P = config["intermittent"]["P"]
     if P != "analogue":
@@ -58,7 +58,7 @@ def settings(config: dict) -> dict:
 
 
 def make_law(config: dict, ctx, name: str, P):
-    from ..intermittent_study import make_law as make
+    from ..intermittent.controllers import make_law as make
 
     try:
         return make(name, ctx.model, ctx.cycle, P, config["gains"]["D"], settings(config))
@@ -74,17 +74,17 @@ def integrator_options(config: dict) -> dict:
 
 def simulation(config: dict, P=None, name: str | None = None):
     """One run from x_r(0) + perturbation on theta under simulate.controller at gains.P."""
-    from ..intermittent import run
+    from ..intermittent.runs import run
+    from ..protocol.paper import papers_start
 
     ctx = context(config)
     sim = config["simulate"]
     P = config["gains"]["P"] if P is None else P
     name = name or sim["controller"]
     law = make_law(config, ctx, name, P)
-    dx = np.zeros(18)
-    dx[0] = sim["perturbation"]
+    x0 = papers_start(ctx.cycle, 0.0, sim["perturbation"])  # the paper's start, its tilt the study's
     try:
-        r = run(ctx.model, ctx.cycle, law, sim["cycles"], config["integrator"]["method"], perturbation=dx,
+        r = run(ctx.model, ctx.cycle, law, sim["cycles"], config["integrator"]["method"], x0=x0,
                 samples_per_cycle=sim["samples_per_cycle"], **integrator_options(config))
     except RuntimeError as err:
         raise InputError(f"the integrator stopped: {err}") from None
@@ -101,7 +101,7 @@ def simulation(config: dict, P=None, name: str | None = None):
 
 def floquet_at(config: dict, gain_sets: dict):
     """Multipliers at each {label: P} (variational route)."""
-    from ..floquet import floquet
+    from ..floquet.analysis import floquet
 
     ctx = context(config)
     D, phi0 = config["gains"]["D"], config["floquet"]["phi0"]
@@ -125,14 +125,14 @@ def stability_map(config: dict, folder: str, progress: bool = True):
     cells = [(f"Pa{i:04d}", (spec(config), float(p), a, a, D)) for i, p in enumerate(a)]
     done = sweeps.run_cells(sweeps.stability_map_cell, cells, store, executor(config), progress, "stability-map cells")
     values = np.stack([done[cid]["max_multiplier"] for cid, _ in cells])
-    from ..floquet import StabilityMap
+    from ..floquet.maps import StabilityMap
 
     ds = results.stability_map_dataset(StabilityMap(a, a, a, values, D, config["floquet"]["phi0"]))
     return ds, store
 
 
 def root_locus(config: dict):
-    from ..floquet import root_locus as locus
+    from ..floquet.locus import root_locus as locus
 
     ctx = context(config)
     r = config["root_locus"]
@@ -146,13 +146,13 @@ def eigenvectors(config: dict, P, phases: int):
     """Figure 5: the dominant Floquet vectors against phi0."""
     import xarray as xr
 
-    from ..floquet import eigenvector_phase_scan
+    from ..floquet.growth import eigenvector_phase_scan
 
     ctx = context(config)
     ph, vec, mult = eigenvector_phase_scan(ctx.model, ctx.cycle, P, config["gains"]["D"],
                                            np.linspace(0.0, 1.0, phases, endpoint=False),
                                            steps=config["floquet"]["steps"])
-    from .. import STATES
+    from ..core.names import STATES
 
     return xr.Dataset({"vector": (("phi0", "mode", "state"), vec),
                        "multiplier_real": (("mode",), np.real(mult)), "multiplier_imag": (("mode",), np.imag(mult))},
@@ -164,7 +164,7 @@ def coefficients(config: dict, P, cycles: int):
     """Figure 6: the error of a perturbed run on the Floquet basis."""
     import xarray as xr
 
-    from ..floquet import coefficient_traces
+    from ..floquet.growth import coefficient_traces
 
     ctx = context(config)
     t, c, strobe, fl = coefficient_traces(ctx.model, ctx.cycle, P, config["gains"]["D"], cycles=cycles)
@@ -180,7 +180,7 @@ def coefficients(config: dict, P, cycles: int):
 
 def traces(config: dict, cycles: int | None = None):
     """Figures 8-9: continuous PD and each controller from the paper's start at the low P."""
-    from ..intermittent_study import trace
+    from ..experiments.study import trace
 
     ctx = context(config)
     P = intermittent_P(config)
@@ -197,8 +197,8 @@ def traces(config: dict, cycles: int | None = None):
 
 def window_map(config: dict, folder: str, progress: bool = True):
     """Figure 10 as a resumable sweep: one cell per (controller, phi_on)."""
-    from ..intermittent import WindowMap
-    from ..intermittent_study import WindowStudy, double_support
+    from ..experiments.study import WindowStudy, double_support
+    from ..intermittent.runs import WindowMap
 
     ctx = context(config)
     wm_c, T = config["window_map"], ctx.cycle.period
@@ -228,7 +228,7 @@ def window_map(config: dict, folder: str, progress: bool = True):
 
 def gain_map(config: dict, folder: str, progress: bool = True):
     """Figure 11 as a resumable sweep: one cell per (controller, unstable gain set)."""
-    from ..intermittent_study import unstable_cells
+    from ..experiments.study import unstable_cells
 
     ctx = context(config)
     a = axis(config["gain_map"])
@@ -245,7 +245,7 @@ def gain_map(config: dict, folder: str, progress: bool = True):
     for n in names:
         rows = [done[f"{n}-{j:05d}"] for j in range(len(gs.gains))]
         gs.results[n] = ({k: np.array([np.asarray(r[k]).item() for r in rows]) for k in rows[0]} if rows else
-                         {k: np.array([]) for k in results._GAIN_FIELDS})
+                         {k: np.array([]) for k in results.GAIN_FIELDS})
     return results.gain_map_dataset(gs), store
 
 

@@ -26,12 +26,14 @@ from dataclasses import dataclass
 from typing import Any, Callable
 
 from .. import _core
-from .._cli import InputError
-
-try:
-    import tomllib
-except ModuleNotFoundError:  # Python < 3.11
-    import tomli as tomllib  # type: ignore[no-redef]
+from ..core import toml
+from ..core.toml import tomllib
+from .errors import InputError
+from ..gait.registry import NAMED_GAITS
+from ..intermittent.controllers import CONTROLLERS, LAWS
+from ..protocol.paper import (DIAGONAL, DIAGONAL_START, GAIN_BOX, PAPER_SETTINGS, STABILITY_MAP_POINTS, STABLE_P,
+                              WINDOW_GRID)
+from .presets import PRESET_DOCS
 
 
 @dataclass(frozen=True)
@@ -157,13 +159,8 @@ p_value.rule = "\"analogue\", a number or [ankle, knee, hip]"
 # --- the list ---------------------------------------------------------------------------------
 
 def _settings() -> tuple[Setting, ...]:
-    from ..gait import NAMED_GAITS
-    from ..intermittent import PAPER_SETTINGS, WINDOW_GRID as W
-    from ..intermittent_study import CONTROLLERS
-    from .reproduce import PRESET_DOCS
-
-    S = PAPER_SETTINGS
-    laws = ("PD",) + CONTROLLERS
+    S, W = PAPER_SETTINGS, WINDOW_GRID
+    laws = LAWS
     sim = _core.SimulationOptions()  # the integrator defaults live in the core's option list
     return (
         Setting("body.parameters", "", "", "body/contact parameter file (JSON or TOML); \"\": table 1 of the paper", text),
@@ -171,7 +168,7 @@ def _settings() -> tuple[Setting, ...]:
         Setting("gait.speed", 0.0, "m/s", "initial forward speed of the constraint-orbit guess", real()),
         Setting("gait.hat_samples", _core.REFERENCE_SAMPLES, "1", "knots of the HAT table per period",
                 integer(16, 1 << 20)),
-        Setting("gains.P", [1500.0] * 3, "N m/rad", "proportional gains (ankle, knee, hip)", triple()),
+        Setting("gains.P", [STABLE_P] * 3, "N m/rad", "proportional gains (ankle, knee, hip)", triple()),
         Setting("gains.D", _core.PAPER_D, "N m s/rad", "derivative gain on every joint", real(0.0)),
         Setting("integrator.method", "cvode", "", "euler (the paper's), rk4 or cvode", choice("euler", "rk4", "cvode")),
         Setting("integrator.dt", sim.dt, "s", "fixed step of euler and rk4", real(0.0, open_low=True)),
@@ -186,14 +183,14 @@ def _settings() -> tuple[Setting, ...]:
         Setting("floquet.phi0", 0.0, "1", "phase of the Poincare section", real(0.0, 1.0, open_high=True)),
         Setting("floquet.steps", _core.VARIATIONAL_GRID_STEPS, "1", "grid steps per period of the fast monodromy path",
                 integer(100, 1_000_000)),
-        Setting("stability_map.lower", 0.0, "N m/rad", "lowest P of each axis", real(0.0)),
-        Setting("stability_map.upper", 1500.0, "N m/rad", "highest P of each axis", real(0.0)),
-        Setting("stability_map.points", 16, "1", "points per axis (the paper's 16: 100 N m/rad apart on [0, 1500])",
+        Setting("stability_map.lower", GAIN_BOX[0], "N m/rad", "lowest P of each axis", real(0.0)),
+        Setting("stability_map.upper", GAIN_BOX[1], "N m/rad", "highest P of each axis", real(0.0)),
+        Setting("stability_map.points", STABILITY_MAP_POINTS, "1", "points per axis (the paper's 16: 100 N m/rad apart on [0, 1500])",
                 integer(1, 200)),
-        Setting("root_locus.start", [1500.0] * 3, "N m/rad", "gains at p = 0", numbers(3)),
-        Setting("root_locus.direction", [1.0] * 3, "1", "gains = start - p * direction", numbers(3)),
-        Setting("root_locus.p_from", -1500.0, "N m/rad", "first p", real()),
-        Setting("root_locus.p_to", 1500.0, "N m/rad", "last p", real()),
+        Setting("root_locus.start", list(DIAGONAL_START), "N m/rad", "gains at p = 0", numbers(3)),
+        Setting("root_locus.direction", list(DIAGONAL), "1", "gains = start - p * direction", numbers(3)),
+        Setting("root_locus.p_from", -STABLE_P, "N m/rad", "first p", real()),
+        Setting("root_locus.p_to", STABLE_P, "N m/rad", "last p", real()),
         Setting("root_locus.points", 301, "1", "gain sets along the line", integer(2, 100000)),
         Setting("intermittent.P", "analogue", "N m/rad",
                 "low stiffness the controllers act at; \"analogue\": the gait's analogue of the paper's 700",
@@ -210,8 +207,8 @@ def _settings() -> tuple[Setting, ...]:
         Setting("window_map.w_from", W["w_from"], "T", "shortest w, as a fraction of T", real(0.0, 0.5, open_low=True)),
         Setting("window_map.w_to", W["w_to"], "T", "longest w, as a fraction of T",
                 real(0.0, 0.5, open_low=True, open_high=True)),
-        Setting("gain_map.lower", 0.0, "N m/rad", "lowest P of each axis", real(0.0)),
-        Setting("gain_map.upper", 1500.0, "N m/rad", "highest P of each axis", real(0.0)),
+        Setting("gain_map.lower", GAIN_BOX[0], "N m/rad", "lowest P of each axis", real(0.0)),
+        Setting("gain_map.upper", GAIN_BOX[1], "N m/rad", "highest P of each axis", real(0.0)),
         Setting("gain_map.points", 8, "1", "points per axis", integer(1, 100)),
         Setting("sweep.workers", 0, "1", "local worker processes (0: every core)", integer(0, 1024)),
         Setting("sweep.scheduler", "", "", "address of a Dask scheduler to run the cells on (tcp://host:8786)", text),
@@ -274,10 +271,9 @@ def resolve(study: str | os.PathLike | None = None, overrides: list[str] = ()) -
         if not os.path.isfile(path):
             raise InputError(f"study file not found: {path!r}")
         try:
-            with open(path, "rb") as fh:
-                data = tomllib.load(fh)
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
-            raise InputError(f"{path}: not valid TOML: {err}") from None
+            data = toml.read(path)
+        except ValueError as err:
+            raise InputError(str(err)) from None
         for key, value in _flatten(data, path).items():
             given[key] = (value, path)
     for item in overrides:
@@ -320,18 +316,19 @@ def to_toml(config: dict) -> str:
         for name, v in values.items():
             s = doc.get(f"{sec}.{name}")
             note = f"  # {s.doc}" + (f" [{s.unit}]" if s and s.unit else "") if s else ""
-            lines.append(f"# {name} = (the library's default){note}" if v is None else f"{name} = {_toml(v)}{note}")
+            lines.append(f"# {name} = (the library's default){note}" if v is None else f"{name} = {toml_value(v)}{note}")
         lines.append("")
     return "\n".join(lines)
 
 
-def _toml(v) -> str:
+def toml_value(v) -> str:
+    """A value as TOML text (for --set items and the printed configuration)."""
     if isinstance(v, bool):
         return "true" if v else "false"
     if isinstance(v, str):
         return '"' + v.replace("\\", "\\\\").replace('"', '\\"') + '"'
     if isinstance(v, list):
-        return "[" + ", ".join(_toml(x) for x in v) + "]"
+        return "[" + ", ".join(toml_value(x) for x in v) + "]"
     if isinstance(v, float):
         return repr(v)
     return str(v)
@@ -343,7 +340,7 @@ def help_table(sections) -> str:
     for s in settings():
         if s.key.split(".")[0] in sections:
             unit = f" [{s.unit}]" if s.unit and s.unit != "1" else ""
-            default = "unset" if s.default is None else _toml(s.default)
+            default = "unset" if s.default is None else toml_value(s.default)
             rows.append(f"  {s.key}{unit} = {default}\n      {s.doc} ({getattr(s.check, 'rule', '')})")
     return "\n".join(rows)
 
@@ -352,7 +349,7 @@ def markdown_table() -> str:
     """Every study key as a Markdown table (docs/cli/README.md carries it; a test compares)."""
     rows = ["| key | default | unit | rule | meaning |", "|---|---|---|---|---|"]
     for s in settings():
-        default = "unset" if s.default is None else _toml(s.default)
+        default = "unset" if s.default is None else toml_value(s.default)
         rows.append(f"| `{s.key}` | `{default}` | {s.unit if s.unit not in ('', '1') else ''} | "
                     f"{getattr(s.check, 'rule', '')} | {s.doc} |")
     return "\n".join(rows)

@@ -1,0 +1,105 @@
+"""Argument checks of the Python layer: one module, one exception policy.
+
+A value of the wrong *type* (a string for a number, a float for a count, a bool anywhere but a
+flag) raises ``TypeError``; a value of the right type that breaks the rule (non-finite, out of
+range, wrong shape) raises ``ValueError``. Every message names the argument. The C++ core checks
+its own inputs the same way (std::invalid_argument becomes ValueError).
+"""
+
+from __future__ import annotations
+
+import os
+
+import numpy as np
+
+__all__ = ["file_path", "count", "number", "flag", "finite", "vector", "grid", "matrix18", "is_number"]
+
+_REAL_TYPES = (int, float, np.integer, np.floating)
+
+
+def is_number(v) -> bool:
+    """A real number that is not a bool (True is an int to Python, never a gain to us)."""
+    return isinstance(v, _REAL_TYPES) and not isinstance(v, (bool, np.bool_))
+
+
+def file_path(path, name: str = "path") -> str:
+    """os.fspath of a file path argument (str, bytes or os.PathLike) as str."""
+    if not isinstance(path, (str, bytes, os.PathLike)):
+        raise TypeError(f"{name} must be a file path, got {type(path).__name__}")
+    path = os.fspath(path)
+    return os.fsdecode(path) if isinstance(path, bytes) else path
+
+
+def count(v, name: str, low: int = 1, high: int | None = None) -> int:
+    """An integer (a count, a number of samples or workers) in [low, high], as int."""
+    if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)):
+        raise TypeError(f"{name} must be an integer, got {type(v).__name__}")
+    if v < low or (high is not None and v > high):
+        bounds = f">= {low}" if high is None else f"in [{low}, {high}]"
+        raise ValueError(f"{name} must be an integer {bounds}, got {v}")
+    return int(v)
+
+
+def number(v, name: str, low: float | None = None, high: float | None = None, *, strict: bool = False,
+           allow_none: bool = False) -> float | None:
+    """A finite real number as float, optionally >= low (> low with ``strict``) and <= high;
+    None passes when ``allow_none``."""
+    if v is None and allow_none:
+        return None
+    if not is_number(v):
+        raise TypeError(f"{name} must be a number, got {type(v).__name__}")
+    if not np.isfinite(v):
+        raise ValueError(f"{name} must be finite, got {v}")
+    if low is not None and (v <= low if strict else v < low):
+        raise ValueError(f"{name} must be {'>' if strict else '>='} {low:g}, got {v!r}")
+    if high is not None and v > high:
+        raise ValueError(f"{name} must be <= {high:g}, got {v!r}")
+    return float(v)
+
+
+def flag(v, name: str) -> bool:
+    """True or False (a NumPy bool too), nothing else."""
+    if not isinstance(v, (bool, np.bool_)):
+        raise TypeError(f"{name} must be True or False, got {type(v).__name__} {v!r}")
+    return bool(v)
+
+
+def finite(a: np.ndarray, name: str) -> np.ndarray:
+    if not np.all(np.isfinite(a)):
+        raise ValueError(f"{name} must be finite, got {a}")
+    return a
+
+
+def vector(v, name: str, size: int | None = None) -> np.ndarray:
+    """A 1-D float array (a number: one entry) of finite values, of ``size`` entries if given."""
+    if v is None or isinstance(v, (str, bytes, bool, np.bool_)):
+        raise TypeError(f"{name} must be a number or a 1-D sequence of numbers, got {type(v).__name__}")
+    try:
+        a = np.atleast_1d(np.asarray(v, dtype=float))
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a number or a 1-D sequence of numbers, got {type(v).__name__}") from None
+    if a.ndim != 1:
+        raise ValueError(f"{name} must be 1-D, got shape {a.shape}")
+    if size is not None and a.shape != (size,):
+        raise ValueError(f"{name} must have {size} entries, got shape {a.shape}")
+    if a.size == 0:
+        raise ValueError(f"{name} must not be empty")
+    return finite(a, name)
+
+
+def grid(v, name: str) -> np.ndarray:
+    """A non-empty 1-D grid of finite numbers (a sweep's axis)."""
+    if isinstance(v, (str, bytes)):
+        raise TypeError(f"{name} must be a 1-D sequence of numbers, got {type(v).__name__}")
+    return vector(v, name)
+
+
+def matrix18(m, name: str) -> np.ndarray:
+    """An (18, 18) array of finite numbers (a monodromy, a symmetry map)."""
+    try:
+        a = np.asarray(m, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be an (18, 18) array of numbers") from None
+    if a.shape != (18, 18):
+        raise ValueError(f"{name} must have shape (18, 18), got {a.shape}")
+    return finite(a, name)

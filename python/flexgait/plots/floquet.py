@@ -1,0 +1,257 @@
+"""The Floquet figures: the stability map's sections (figure 3), the root locus with its
+crossings marked (figure 4), the dominant Floquet vectors against phi0 (figure 5) and a run's
+error on the Floquet basis (figure 6)."""
+
+from __future__ import annotations
+
+import math
+import os
+
+import numpy as np
+
+from ..core.names import STATES
+from .style import fmt_number, gains_text, pyplot, round_ticks, set_round_ticks
+
+__all__ = ["stability_map_sections", "locus_marks", "root_locus_plot", "eigenvector_phase_plot",
+           "coefficient_trace_plot"]
+
+
+def _default_sections(n: int, k: int = 4) -> list[int]:
+    """Up to ``k`` indices spread over 0..n-1, both ends included."""
+    return sorted({int(round(v)) for v in np.linspace(0, n - 1, min(k, n))})
+
+
+def stability_map_sections(smap, pk_indices=None, title="figure 3: maximum Floquet multiplier over (Pa, Ph)"):
+    """Pa-Ph cross-sections of a StabilityMap at several Pk (figure 3): colour = max |lambda|
+    inside the stable region, white where unstable. Default sections: four Pk spread over the
+    grid, its ends included."""
+    plt = pyplot()
+    nk = len(smap.Pk)
+    ks = _default_sections(nk) if pk_indices is None else [int(k) for k in pk_indices]
+    for k in ks:
+        if not 0 <= k < nk:
+            raise ValueError(f"pk_indices must be in [0, {nk - 1}] (the map's Pk grid), got {k}")
+    if not ks:
+        raise ValueError("pk_indices must not be empty")
+    fig, axes = plt.subplots(1, len(ks), figsize=(2.9 * len(ks) + 1.4, 3.5), squeeze=False, sharey=True,
+                             layout="constrained")
+    mm = np.asarray(smap.max_multiplier, dtype=float)
+    vals = np.ma.masked_where(~(mm < 1.0), mm)  # NaN (not computed) counts as not stable
+    lo = min(0.5, float(np.nanmin(mm))) if np.isfinite(mm).any() else 0.5
+    im = None
+    for ax, k in zip(axes[0], ks):
+        im = ax.pcolormesh(smap.Pa, smap.Ph, vals[:, k, :].T, vmin=lo, vmax=1.0, cmap="RdYlBu_r", shading="nearest")
+        ax.set_title(f"Pk = {fmt_number(smap.Pk[k])}", fontsize=10)
+        ax.set_xlabel("Pa (N m/rad)")
+        set_round_ticks(ax, "x", smap.Pa.min(), smap.Pa.max(), 4)
+        if vals[:, k, :].mask.all():
+            ax.text(0.5, 0.5, "no stable cell", transform=ax.transAxes, ha="center", va="center", fontsize=9,
+                    color="0.4")
+    set_round_ticks(axes[0][0], "y", smap.Ph.min(), smap.Ph.max(), 5)
+    axes[0][0].set_ylabel("Ph (N m/rad)")
+    fig.colorbar(im, ax=axes[0].tolist(), label="max |multiplier|\n(white: unstable)", shrink=0.9)
+    fig.suptitle(title, fontsize=11)
+    return fig
+
+
+_EVENT_KIND = {"neimark_sacker": ("Neimark–Sacker", "s"), "transcritical": ("transcritical (+1)", "^"),
+               "pitchfork": ("pitchfork (+1)", "v"), "flip": ("flip (−1)", "P"), "collision": ("collision", "X"),
+               "stability": ("unit circle", "*")}
+
+
+def _between(p, value):
+    """Index i >= 1 with value between p[i-1] and p[i] (p monotonic either way)."""
+    lo, hi = np.minimum(p[:-1], p[1:]), np.maximum(p[:-1], p[1:])
+    hit = np.nonzero((lo - 1e-12 <= value) & (value <= hi + 1e-12))[0]
+    return int(hit[0]) + 1 if len(hit) else None
+
+
+def _crossing_of(event, a, b) -> bool:
+    """Whether the multiplier going from a to b across the unit circle makes this event's
+    crossing (another may cross in the same step of the path)."""
+    if (abs(b) > 1.0) != (event["detail"] == "leaves the unit circle"):
+        return False
+    complex_ = abs(a.imag) > 1e-6 or abs(b.imag) > 1e-6
+    if event["kind"] == "neimark_sacker":
+        return complex_
+    if event["kind"] == "flip":
+        return not complex_ and b.real < 0
+    return not complex_ and b.real > 0
+
+
+def locus_marks(locus) -> list[dict]:
+    """The events of a RootLocus as they are marked on figure 4: a complex pair's two crossings
+    become one mark; each mark has the event's p, gains, kind, detail (and mode), ``points``
+    (where in the complex plane: the crossing multipliers on the unit circle, or the pair just
+    turned real), ``stability`` ("lost" or "regained" where the largest multiplier crosses 1
+    along the path, in the order of p; else None) and ``label`` (the text on the figure). A
+    change of stability no event accounts for gets a mark of its own, kind "stability"."""
+    p = np.asarray(locus.p, dtype=float)
+    M = np.asarray(locus.multipliers)
+    others = [j for j in range(M.shape[1]) if j != locus.unit_column]
+    merged = []
+    for e in locus.events:
+        last = merged[-1] if merged else None
+        if (last is not None and last["kind"] == e["kind"] == "neimark_sacker" and last["detail"] == e["detail"]
+                and abs(float(last["p"]) - float(e["p"])) <= 1e-6 * (1.0 + abs(float(e["p"])))):
+            continue  # the conjugate of the pair just kept (result files written before root_locus listed a pair once)
+        merged.append(dict(e))
+    mm = locus.max_multiplier()
+    changes = []  # (interval index, "lost" | "regained")
+    for i in range(1, len(p)):
+        if (mm[i - 1] < 1.0) != (mm[i] < 1.0):
+            changes.append((i, "lost" if mm[i - 1] < 1.0 else "regained"))
+    out = []
+    for e in merged:
+        pe = float(e["p"])
+        i = _between(p, pe)
+        pts = []
+        if i is not None:
+            for j in others:
+                a, b = M[i - 1, j], M[i, j]
+                if e["kind"] == "collision":
+                    if abs(a.imag) > 1e-9 and abs(b.imag) <= 1e-9:
+                        pts.append(complex(b))
+                elif (abs(a) - 1.0) * (abs(b) - 1.0) < 0 and _crossing_of(e, a, b):
+                    s = (1.0 - abs(a)) / (abs(b) - abs(a))
+                    z = a + s * (b - a)
+                    pts.append(complex(z / abs(z)) if abs(z) > 0 else complex(z))
+        if e["kind"] == "neimark_sacker":  # a real matrix's multipliers cross in conjugate pairs
+            pts = pts + [np.conj(z) for z in pts if not any(abs(np.conj(z) - w) < 1e-9 for w in pts)]
+        e["points"] = np.array(pts, dtype=complex)
+        e["stability"] = None
+        for ci, what in changes:
+            want = "leaves the unit circle" if what == "lost" else "returns inside"
+            if ci == i and e["detail"] == want:
+                e["stability"] = what
+                changes.remove((ci, what))
+                break
+        # where along the path, in steps of the grid: the order of the marks with those below
+        e["_at"] = float(len(p)) if i is None else i - 1 + ((pe - p[i - 1]) / (p[i] - p[i - 1]) if p[i] != p[i - 1] else 0.0)
+        out.append(e)
+    for i, what in changes:
+        # no event of the locus explains this change (a crossing lost in the tracking): mark it anyway
+        s = (1.0 - mm[i - 1]) / (mm[i] - mm[i - 1])
+        j = max(others, key=lambda c: abs(M[i if what == "lost" else i - 1, c]))
+        z = M[i if what == "lost" else i - 1, j]
+        out.append({"p": p[i - 1] + s * (p[i] - p[i - 1]), "kind": "stability", "mode": None,
+                    "gains": locus.gains[i - 1] + s * (locus.gains[i] - locus.gains[i - 1]),
+                    "detail": "the largest multiplier crosses 1", "points": np.array([z / abs(z)], dtype=complex),
+                    "stability": what, "_at": i - 1 + s})
+    out.sort(key=lambda e: e["_at"])
+    for e in out:
+        del e["_at"]
+    for k, e in enumerate(out, 1):
+        words = _EVENT_KIND.get(e["kind"], (str(e["kind"]), "o"))[0]
+        mode = e.get("mode") or ""
+        sym = next((s for s in ("antisymmetric", "symmetric") if mode.startswith(s)), "")
+        text = f"{k}. {gains_text(e['gains'])}: " + (f"{words}, " if e["kind"] != "stability" else "") + e["detail"]
+        text += f", {sym} mode" if sym else ""
+        if e["stability"]:
+            text += f" — stability {e['stability']}"
+        e["label"] = text
+    return out
+
+
+def _path_axis(locus):
+    """(values, label) of the axis along the gain path: P itself on the diagonal, else p."""
+    g = np.asarray(locus.gains, dtype=float)
+    if np.allclose(g, g[:, :1], rtol=1e-9, atol=1e-9):
+        return g[:, 0], "P = Pa = Pk = Ph (N m/rad)"
+    return np.asarray(locus.p, dtype=float), "path parameter p"
+
+
+def root_locus_plot(locus, title="figure 4: root locus of the Floquet multipliers"):
+    """Multipliers in the complex plane along the gain path (figure 4, left): circles at the
+    start, diamonds at the end, the unit circle, and the locus's events numbered (locus_marks;
+    filled where stability is lost or regained). Right: the largest multiplier along the path
+    (log scale; green band: stable) with the same numbers. Legend below: the events in words."""
+    plt = pyplot()
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 6.2), layout="constrained", gridspec_kw={"width_ratios": [1, 1.15]})
+    th = np.linspace(0, 2 * np.pi, 400)
+    ax.plot(np.cos(th), np.sin(th), "k-", lw=0.6)
+    M = np.asarray(locus.multipliers)
+    for j in range(M.shape[1]):
+        ax.plot(M[:, j].real, M[:, j].imag, lw=0.8, color="0.55" if j == locus.unit_column else None)
+    ax.plot(M[0].real, M[0].imag, "o", mfc="none", mec="k", label=f"start: {gains_text(locus.gains[0])}")
+    ax.plot(M[-1].real, M[-1].imag, "D", mfc="none", mec="tab:red", label=f"end: {gains_text(locus.gains[-1])}")
+    marks = locus_marks(locus)
+    extent = np.abs(M[:, [j for j in range(M.shape[1]) if j != locus.unit_column]]).max()
+    lim = min(3.0, max(1.5, extent * 1.05))
+    xs, label = _path_axis(locus)
+    diagonal = label.startswith("P =")
+    mm = locus.max_multiplier()
+    ax2.semilogy(xs, mm, color="k", lw=1.0)
+    ax2.axhline(1.0, color="0.3", lw=0.6, ls="--")
+    ax2.fill_between(xs, 0, 1, where=mm < 1.0, color="tab:green", alpha=0.15, lw=0, transform=ax2.get_xaxis_transform(),
+                     label="stable")
+    for k, e in enumerate(marks, 1):
+        kind_marker = _EVENT_KIND.get(e["kind"], ("", "o"))[1]
+        strong = e["stability"] is not None
+        color = "tab:red" if e["stability"] == "lost" else ("tab:green" if strong else "tab:purple")
+        z = e["points"]
+        line, = ax.plot(z.real, z.imag, kind_marker, ms=9 if strong else 6, mec=color, mfc=color if strong else "none",
+                        mew=1.4, label=e["label"], zorder=5)
+        line.set_gid(f"locus-event-{k}")
+        if len(z):
+            top = z[np.argmax(z.imag)]
+            # events often sit together (at +1, say): their numbers go round the marker by turns
+            off = ((5, 4), (5, -11), (-11, 4), (-11, -11))[(k - 1) % 4]
+            ax.annotate(str(k), (top.real, top.imag), xytext=off, textcoords="offset points", fontsize=8, color=color)
+        xe = float(e["gains"][0]) if diagonal else float(e["p"])
+        ax2.axvline(xe, color=color, lw=1.2 if strong else 0.6, ls="-" if strong else ":")
+        ax2.annotate(str(k), (xe, 1.0), xycoords=("data", "axes fraction"), xytext=(2, -10 - 9 * ((k - 1) % 3)),
+                     textcoords="offset points", fontsize=8, color=color)
+    ax.set_xlim(-lim, lim)
+    ax.set_ylim(-lim, lim)
+    ax.set_aspect("equal")
+    ax.set_xlabel("Re λ")
+    ax.set_ylabel("Im λ")
+    ax2.set_xlabel(label)
+    ax2.set_ylabel("max |λ| (unit multiplier of x excluded)")
+    if xs[0] > xs[-1]:
+        ax2.invert_xaxis()  # the path runs from left to right, as on the complex-plane panel
+    set_round_ticks(ax2, "x", xs.min(), xs.max(), 7)
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", fontsize=7.5, ncols=1 if len(labels) <= 10 else 2,
+               frameon=False)
+    fig.suptitle(title, fontsize=11)
+    return fig
+
+
+def eigenvector_phase_plot(phases, vectors, title="figure 5: dominant Floquet vectors against φ0"):
+    """Components of the dominant real-basis vectors against the initial phase (figure 5)."""
+    plt = pyplot()
+    phases = np.asarray(phases, dtype=float)
+    n = vectors.shape[1]
+    fig, axes = plt.subplots(1, n, figsize=(2.6 * n + 2.0, 4.6), squeeze=False, sharey=True, layout="constrained")
+    step = phases[1] - phases[0] if len(phases) > 1 else 1.0
+    im = None
+    for k, ax in enumerate(axes[0]):
+        im = ax.imshow(vectors[:, k, :].T, aspect="auto", origin="lower", cmap="coolwarm", vmin=-1, vmax=1,
+                       extent=(phases[0], phases[-1] + step, -0.5, 17.5), interpolation="nearest")
+        ax.set_xlabel("φ0 (cycles)")
+        ax.set_title(f"mode {k + 1}", fontsize=10)
+        set_round_ticks(ax, "x", phases[0], phases[-1] + step, 5)
+    axes[0][0].set_yticks(range(18), STATES, fontsize=6.5)
+    fig.colorbar(im, ax=axes[0].tolist(), label="component", shrink=0.9)
+    fig.suptitle(title, fontsize=11)
+    return fig
+
+
+def coefficient_trace_plot(t, c, strobe, n_modes=3, title="figure 6: error on the Floquet basis"):
+    """c-coefficients of a perturbed run with the stroboscopic samples every T (figure 6)."""
+    plt = pyplot()
+    fig, axes = plt.subplots(n_modes, 1, figsize=(7, 1.9 * n_modes + 0.6), sharex=True, layout="constrained",
+                             squeeze=False)
+    axes = axes[:, 0]
+    for k, ax in enumerate(axes):
+        ax.plot(t, c[:, k], lw=0.8, color="k", label="c(t)")
+        ax.plot(t[strobe], c[strobe, k], "o", color="tab:red", ms=4, label="t = kT")
+        ax.set_ylabel(f"c{k + 1}")
+    axes[0].legend(fontsize=8, loc="best")
+    axes[-1].set_xlabel("t (s)")
+    axes[0].set_title(title)
+    return fig
+
+
