@@ -2,7 +2,7 @@
 # The main job: set up, install the package, then reproduce the paper on the default model and
 # gait with `flexgait reproduce --quick` (coarse grids, CVODE; within 3 minutes on 2 cores):
 # figures 2-6 and 8-11, the result files (NetCDF) they are drawn from, and the report of
-# CLAIMS.md items 1-7 (reproduction/report.md and report.html). Extra arguments go to the
+# the paper's claims 1-7 (docs/claims.md) (reproduction/report.md and report.html). Extra arguments go to the
 # command, e.g. `bash scripts/main.sh --full` for the paper's grid sizes.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -30,7 +30,7 @@ __version__ = _core.__version__
 __all__ = list(_core_all) + ["load", "__version__"]
 
 _SUBPACKAGES = ("core", "gait", "protocol", "floquet", "intermittent", "experiments", "design", "results", "plots",
-                "cli")
+                "report", "cli")
 
 
 def load(path):

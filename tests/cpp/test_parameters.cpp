@@ -26,7 +26,7 @@ TEST_CASE("defaults are the paper's table 1", "[parameters]") {
   CHECK(p.inertia_hat == 1.09933);
   CHECK(p.gravity == 9.8);
   const Model m(p);
-  // Table 1 masses sum to 62.0 kg (CLAIMS.md).
+  // Table 1 masses sum to 62.0 kg (the paper's table 1).
   CHECK(m.total_mass() == Approx(62.0).epsilon(1e-12));
 }
 

@@ -63,7 +63,7 @@ def write_report(folder: str, res: dict, figures: list[str], header: dict, anima
           f"workers, {header.get('created', '')}.", "",
           "Every number below is read from the result files in `results/` (reload one with `flexgait.load(path)`; "
           "`flexgait report " + "results/` redraws the figures and this table from them).", "",
-          "## CLAIMS.md, item by item", "",
+          "## The paper's claims (docs/claims.md), item by item", "",
           "| # | claim | paper | ours | holds | why (where it does not) |", "|---|---|---|---|---|---|"]
     for r in rows:
         md.append(f"| {r['item']} | {_md_cell(r['claim'])} | {_md_cell(r['paper'])} | {_md_cell(r['ours'])} | "
