@@ -1,10 +1,13 @@
 """Floquet analysis from Python: both monodromy routes, the unit multiplier, classification."""
 
+import dataclasses
+import json
+
 import numpy as np
 import pytest
 
 import flexgait as fg
-from flexgait import floquet, gait
+from flexgait import floquet, gait, results
 
 
 @pytest.fixture(scope="module")
@@ -62,8 +65,8 @@ def test_fast_path_map_and_locus(model, cycle, tmp_path):
     mm = locus.max_multiplier()
     assert mm[0] < 1 and mm[-1] > 1
     assert np.abs(np.abs(locus.multipliers[:, locus.unit_column]) - 1).max() < 1e-6
-    lost = [e for e in locus.events if e["detail"] == "leaves the unit circle"]
-    assert lost and 0 < lost[0]["p"] < 1500
+    lost = [e for e in locus.events if e.direction == "out"]
+    assert lost and 0 < lost[0].p < 1500
     from flexgait import plots
 
     for fig in (plots.stability_map_sections(smap), plots.root_locus_plot(locus)):
@@ -206,30 +209,47 @@ def test_root_locus_reports_a_flip_that_follows_a_collision_within_one_step(mode
     cycle = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
     for P in (np.array([1015.0, 1010.0, 1005.0]), np.arange(1015.0, 1004.0, -1.0)):
         locus = floquet.root_locus(model, cycle, p=1500.0 - P)
-        flips = [e for e in locus.events if e["kind"] == "flip"]
-        assert len(flips) == 1 and flips[0]["detail"] == "leaves the unit circle", locus.events
-        assert flips[0].get("collided", False) == (len(P) == 3)  # the step of 5 spans the collision too
-        # figure 4 marks that flip as where stability is lost (it matched the detail's text)
+        flips = [e for e in locus.events if e.kind == "flip"]
+        assert len(flips) == 1 and flips[0].direction == "out", locus.events
+        assert flips[0].collided == (len(P) == 3)  # the step of 5 spans the collision too
+        assert flips[0].multiplier == -1.0 and flips[0].describe() == "flip, leaves the unit circle"
+        # figure 4 marks that flip, at -1, as where stability is lost (by its direction; a
+        # flip that collided first has its mark too)
         from flexgait.plots import locus_marks
-        assert [m["stability"] for m in locus_marks(locus) if m["kind"] == "flip"] == ["lost"]
-        assert 1005.0 < flips[0]["gains"][0] < 1015.0
-        assert not any(e["kind"] == "neimark_sacker" for e in locus.events)
+        marks = [m for m in locus_marks(locus) if m["kind"] == "flip"]
+        assert [m["stability"] for m in marks] == ["lost"] and list(marks[0]["points"]) == [-1.0]
+        assert 1005.0 < flips[0].gains[0] < 1015.0
+        assert not any(e.kind == "neimark_sacker" for e in locus.events)
 
 
-def test_designed_gait_loses_stability_by_a_symmetric_transcritical_crossing(model, walking):
+@pytest.fixture(scope="module")
+def walking_locus(model, walking):
+    cycle, grid = walking
+    return floquet.root_locus(model, cycle, p=np.linspace(0.0, 1200.0, 121), grid=grid)
+
+
+def test_designed_gait_loses_stability_by_a_symmetric_transcritical_crossing(model, walking, walking_locus):
     """From P = 1500 down to 300 (D = 10) the one real +1 crossing, near P = 336, has a mode
     that the leg swap + half-period shift maps to itself (mu = +1 of S Phi_{T/2}): the cycles
     that branch off x_r are left-right symmetric, the crossing transcritical, not a
     symmetry-breaking pitchfork. The designed gait is symmetric with shift T/2."""
     cycle, grid = walking
     assert floquet.symmetry_shift(cycle) == pytest.approx(cycle.period / 2)
-    locus = floquet.root_locus(model, cycle, p=np.linspace(0.0, 1200.0, 121), grid=grid)
-    real = [e for e in locus.events if e["kind"] in ("transcritical", "pitchfork")]
-    assert len(real) == 1 and "fold" not in {e["kind"] for e in locus.events}
+    locus = walking_locus
+    real = [e for e in locus.events if e.kind in floquet.UNIT_KINDS]
+    assert len(real) == 1 and {e.kind for e in locus.events} <= set(floquet.EVENT_KINDS)
     e = real[0]
-    assert e["gains"][0] == pytest.approx(336.0, abs=5.0) and e["detail"] == "leaves the unit circle"
-    assert e["kind"] == "transcritical" and e["parity"].real > 1.0  # past the crossing: mu = sqrt(lambda) > 1
-    assert e["mode"].startswith("symmetric mode (leg swap + half-period shift")
+    assert e.gains[0] == pytest.approx(336.0, abs=5.0) and e.direction == "out" and e.multiplier == 1.0
+    assert e.kind == "transcritical" and e.parity.real > 1.0  # past the crossing: mu = sqrt(lambda) > 1
+    assert e.mode == "symmetric" and e.symmetry_phase == 0.5 and e.residual < 1e-8
+    # the mode is classified at the first sample past the crossing, on the multiplier tracked there
+    i = e.samples[1]
+    assert e.samples == (i - 1, i) and locus.gains[i - 1, 0] > e.gains[0] > locus.gains[i, 0]
+    assert e.past_gains == tuple(locus.gains[i]) and e.past_multiplier in locus.multipliers[i]
+    # mu^2 = lambda, to the agreement of the half-period map (CVODES) with the fast path
+    assert e.parity.real == pytest.approx(np.sqrt(e.past_multiplier.real), rel=1e-4)
+    assert e.mode_text().startswith("symmetric mode (leg swap + half-period shift: mu = +")
+    assert e.describe() == "transcritical, leaves the unit circle; " + e.mode_text()
     # the structure classify_unit_crossing relies on: Phi_T = (S Phi_{T/2})^2 on the cycle
     law = gait.TrackingLaw(model, cycle, 330.0, 10.0)
     half, _ = floquet.monodromy(model, law, cycle.state(0.0), 0.0, cycle.period / 2)
@@ -237,6 +257,63 @@ def test_designed_gait_loses_stability_by_a_symmetric_transcritical_crossing(mod
     G = S @ half
     assert np.abs(G @ G - full).max() < 1e-5 * np.abs(full).max()
     assert np.abs(half[:, X] - np.eye(18)[X]).max() < 1e-9  # a shift in x stays a shift
+
+
+def _as_written_before(e):
+    """The dict the version before LocusEvent wrote for an event (its words in English)."""
+    d = {"p": e.p, "gains": list(e.gains), "kind": e.kind, "detail": e.detail()}
+    if e.collided:
+        d["collided"] = True
+    if e.kind in floquet.UNIT_KINDS:
+        d["parity"] = None if e.parity is None else [e.parity.real, e.parity.imag]
+        d["mode"] = e.mode_text()
+    return d
+
+
+def test_a_result_file_keeps_every_field_of_the_events(walking_locus, tmp_path):
+    locus = walking_locus
+    assert {e.kind for e in locus.events} == {"collision", "transcritical"}  # a partner, a parity: every field set
+    path = results.save(results.root_locus_dataset(locus, 10.0), tmp_path / "l.nc")
+    back = results.root_locus_from(fg.load(path))
+    assert back.events == locus.events  # every field, exactly
+    for a, b in zip(back.events, locus.events):
+        for f in dataclasses.fields(a):
+            assert type(getattr(a, f.name)) is type(getattr(b, f.name)), f.name
+    np.testing.assert_array_equal(back.multipliers, locus.multipliers)
+    # a file of the version before (dicts with English words): its events found again in its
+    # multipliers, each +1 crossing keeping the classification the file holds
+    ds = fg.load(path)
+    ds.attrs["events"] = json.dumps([_as_written_before(e) for e in locus.events])
+    old = results.root_locus_from(results.load(results.save(ds, tmp_path / "old.nc")))
+    assert len(old.events) == len(locus.events)
+    for a, b in zip(old.events, locus.events):
+        assert dataclasses.replace(a, residual=b.residual) == b  # the residual was kept to 2 digits
+        assert a.residual == pytest.approx(b.residual, rel=0.05, abs=0) if b.residual else a.residual is None
+    # one whose events do not match its multipliers is refused, naming the file
+    ds.attrs["events"] = json.dumps([_as_written_before(e) for e in locus.events if e.kind == "collision"])
+    bad = str(results.save(ds, tmp_path / "stale.nc"))
+    with pytest.raises(ValueError, match=f"{bad}: its root-locus events, written by an older flexgait, do not match"):
+        results.root_locus_from(fg.load(bad))
+    ds.attrs["events"] = json.dumps([{"p": 1.0, "colour": "red"}])
+    with pytest.raises(ValueError, match="a root-locus event this flexgait cannot read"):
+        results.root_locus_from(fg.load(results.save(ds, tmp_path / "odd.nc")))
+
+
+def test_an_event_is_a_record_read_by_the_old_keys_with_a_warning(walking_locus):
+    e = next(e for e in walking_locus.events if e.kind == "transcritical")
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        e.kind = "pitchfork"
+    # the keys of the dicts root_locus returned before, for callers not yet moved to the fields
+    assert "mode" in e and "detail" in e and "collided" not in e and "direction" not in e
+    with pytest.warns(DeprecationWarning, match="LocusEvent"):
+        assert e["detail"] == "leaves the unit circle" and e["mode"] == e.mode_text()
+    with pytest.warns(DeprecationWarning), pytest.raises(KeyError):
+        e["collided"]
+    with pytest.raises(TypeError):
+        iter(e)
+    c = next(e for e in walking_locus.events if e.kind == "collision")
+    assert c.direction is None and c.mode_text() is None and c.multiplier.imag == 0 and c.partner.imag == 0
+    assert c.describe() == f"collision, complex pair turns real near {c.multiplier.real:+.3f}"
 
 
 def test_transient_growth_of_a_jordan_block():

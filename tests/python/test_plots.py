@@ -61,13 +61,10 @@ def test_root_locus_legend_is_plain_and_events_are_marked(locus):
     legend = [t.get_text() for t in fig.legends[0].get_texts()]
     assert "start: P = 3000" in legend and "end: P = 200" in legend
     marks = plots.locus_marks(locus)
-    # a complex pair's two crossings are one mark; every other event has its own
-    def key(e):
-        return round(float(e["p"]), 6), e["kind"], e["detail"]
-
-    assert sorted({key(e) for e in locus.events}) == sorted(key(m) for m in marks)
+    # every event has one mark (a complex pair's two crossings are one event), in the order of p
+    assert [m["event"] for m in marks] == locus.events
     # root_locus lists a complex pair's crossing once (its upper member), not once per member
-    ns = [key(e) for e in locus.events if e["kind"] == "neimark_sacker"]
+    ns = [(round(e.p, 6), e.direction) for e in locus.events if e.kind == "neimark_sacker"]
     assert ns and len(ns) == len(set(ns)) == len([m for m in marks if m["kind"] == "neimark_sacker"])
     assert {m["kind"] for m in marks} >= {"neimark_sacker", "transcritical", "collision"}
     assert {m["stability"] for m in marks} == {"lost", "regained", None}
@@ -77,22 +74,53 @@ def test_root_locus_legend_is_plain_and_events_are_marked(locus):
         a = artists[f"locus-event-{k}"]
         assert a.get_label() == m["label"] and m["label"] in legend
         assert len(a.get_xdata()) == len(m["points"]) > 0
+        e = m["event"]
+        assert m["points"][0] == e.multiplier  # where root_locus placed the event, not placed again
         if m["kind"] == "neimark_sacker":  # both multipliers of the pair, on the unit circle
             z = np.sort_complex(m["points"])
             assert len(z) == 2 and abs(z[0] - np.conj(z[1])) < 1e-9 and np.allclose(np.abs(z), 1.0)
-        elif m["kind"] == "collision":  # the pair just turned real
-            assert np.all(m["points"].imag == 0)
-        else:
-            assert np.allclose(m["points"], 1.0, atol=1e-9)
+            assert e.multiplier.imag > 0 and e.samples[1] == e.samples[0] + 1
+        elif m["kind"] == "collision":  # the pair just turned real: both its members
+            assert len(m["points"]) == 2 and np.all(m["points"].imag == 0) and m["points"][1] == e.partner
+        else:  # a real multiplier through +1
+            assert list(m["points"]) == [1.0] and m["kind"] in floquet.UNIT_KINDS
     # stability is lost where the largest multiplier first exceeds 1 after the stable stretch
     mm = locus.max_multiplier()
     i = next(i for i in range(1, len(mm)) if mm[i - 1] < 1.0 <= mm[i])
     P_hi, P_lo = locus.gains[i - 1, 0], locus.gains[i, 0]
     lost = [m for m in marks if m["stability"] == "lost"]
     assert len(lost) == 1 and P_lo <= lost[0]["gains"][0] <= P_hi
+    assert lost[0]["direction"] == lost[0]["event"].direction == "out"
     assert lost[0]["label"].endswith("stability lost") and "leaves the unit circle" in lost[0]["label"]
     assert f"P = {plots.fmt_number(lost[0]['gains'][0])}:" in lost[0]["label"]
     plt.close(fig)
+
+
+def test_marks_and_the_claimed_loss_read_fields_not_words(locus, monkeypatch):
+    """Where figure 4 places its marks, which one is the loss of stability, and the loss claim
+    2 reports come from the events' fields: with the words of every event changed they are the
+    same (a consumer that matched "leaves the unit circle" would lose them)."""
+    from flexgait import results
+    from flexgait.report import claims
+
+    def row(rows):
+        return next(r for r in rows if r["item"] == 2)
+
+    before = plots.locus_marks(locus)
+    claim = row(claims.claim_rows({"root_locus": results.root_locus_dataset(locus, fg.PAPER_D)}))
+    for name in ("describe", "detail", "mode_text"):
+        monkeypatch.setattr(floquet.LocusEvent, name, lambda self: "words changed")
+    after = plots.locus_marks(locus)
+    assert [(m["p"], m["kind"], m["stability"]) for m in after] == [(m["p"], m["kind"], m["stability"]) for m in before]
+    for a, b in zip(after, before):
+        np.testing.assert_array_equal(a["points"], b["points"])
+    assert [m["stability"] for m in after].count("lost") == 1
+    changed = row(claims.claim_rows({"root_locus": results.root_locus_dataset(locus, fg.PAPER_D)}))
+    loss = next(e for e in locus.events if e.p > 0 and e.direction == "out")
+    assert f"stability lost at P = {loss.gains[0]:.0f} by a {loss.kind} crossing" in claim["ours"]
+    assert f"stability lost at P = {loss.gains[0]:.0f} by a {loss.kind} crossing" in changed["ours"]
+    assert (changed["holds"], changed["why"]) == (claim["holds"], claim["why"])
+    assert "words changed" in changed["ours"]  # the words are the events' own, rendered
 
 
 def _smap(axis, rng):
@@ -251,9 +279,11 @@ def test_animate_refuses_bad_input(model, lcc_run, tmp_path, monkeypatch):
         plots.animate(model, types.SimpleNamespace(t=r.t, x=x), tmp_path / "a.gif")
     with pytest.raises(ValueError, match=r"shape \(1001, 18\)"):
         plots.animate(model, types.SimpleNamespace(t=r.t, x=r.x[:, :9]), tmp_path / "a.gif")
-    for fps in (0, -5, float("nan"), "25"):
+    for fps in (0, -5, float("nan")):
         with pytest.raises(ValueError, match="fps"):
             plots.animate(model, r, tmp_path / "a.gif", fps=fps)
+    with pytest.raises(TypeError, match="fps"):  # a wrong type is a TypeError (flexgait.core.checks)
+        plots.animate(model, r, tmp_path / "a.gif", fps="25")
     with pytest.raises(ValueError, match="speed"):
         plots.animate(model, r, tmp_path / "a.gif", speed=0)
     with pytest.raises(ValueError, match="does not exist"):
@@ -262,10 +292,12 @@ def test_animate_refuses_bad_input(model, lcc_run, tmp_path, monkeypatch):
         plots.animate(model, r, tmp_path / "a.avi")
     with pytest.raises(ValueError, match="t_range"):
         plots.animate(model, r, tmp_path / "a.gif", t_range=(0.5, 3.0))
-    with pytest.raises(ValueError, match="law"):
+    with pytest.raises(TypeError, match="law"):
         plots.animate(model, r, tmp_path / "a.gif", law=object())
-    with pytest.raises(ValueError, match="progress"):
+    with pytest.raises(TypeError, match="progress"):
         plots.animate(model, r, tmp_path / "a.gif", progress=True)
+    with pytest.raises(TypeError, match="size"):
+        plots.animate(model, r, tmp_path / "a.gif", size=(320.5, 180))
     with pytest.raises(ValueError, match="size"):
         plots.animate(model, r, tmp_path / "a.gif", size=(10, 10))
     monkeypatch.setattr(plots.animation.shutil, "which", lambda name: None)

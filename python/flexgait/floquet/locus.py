@@ -1,10 +1,12 @@
 """The root locus of figure 4: the multipliers along a line of gains, tracked by continuity,
 with every crossing of the unit circle classified (flip, Neimark-Sacker, transcritical or
-pitchfork) and every complex pair that turns real."""
+pitchfork) and every complex pair that turns real. Its events are data (LocusEvent): what they
+are travels as fields, and their words are rendered from the fields (LocusEvent.describe)."""
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+import warnings
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -15,7 +17,94 @@ from ..protocol.paper import DIAGONAL, DIAGONAL_START, STABLE_P
 from .analysis import analyze_monodromy, monodromy
 from .symmetry import classify_unit_crossing, leg_swap_matrix, symmetry_shift
 
-__all__ = ["RootLocus", "root_locus"]
+__all__ = ["LocusEvent", "RootLocus", "root_locus", "EVENT_KINDS", "UNIT_KINDS"]
+
+# What an event can be: a complex pair through the unit circle, a real multiplier through -1 or
+# through +1 (UNIT_KINDS: x_r cannot vanish, so no fold), or a complex pair turning real.
+EVENT_KINDS = ("neimark_sacker", "flip", "transcritical", "pitchfork", "collision")
+UNIT_KINDS = ("transcritical", "pitchfork")
+
+# Below this modulus a pair turning real is not an event: near the origin the multipliers of
+# strongly damped modes meet and part again at every step without a bearing on stability.
+_COLLISION_MIN_MODULUS = 0.05
+
+
+@dataclass(frozen=True)
+class LocusEvent:
+    """One event of a root locus (figure 4): a tracked multiplier crossing the unit circle, or
+    a complex pair turning real. It is classified once, here (RootLocus.find_events, then
+    root_locus for a +1 crossing's mode); the figure, the claims and the command line read its
+    fields, and describe() renders them in the words flexgait prints. Gains in N m/rad."""
+
+    # The path parameter: interpolated to where the multiplier's modulus is 1; a collision's is
+    # the first sample where the pair is real. gains: (Pa, Pk, Ph) there.
+    p: float
+    gains: tuple
+    kind: str                         # one of EVENT_KINDS
+    direction: str | None             # "out": leaves the unit circle; "in": returns inside; None for a collision
+    # A crossing: where it crosses, on the unit circle (a pair's upper member: its conjugate
+    # crosses with it; a real crossing at -1 or +1). A collision: the real multiplier the pair's
+    # upper member has become.
+    multiplier: complex
+    samples: tuple                    # (i - 1, i): the indices of RootLocus.p either side
+    partner: complex | None = None    # a collision: the pair's other member, real too (else None)
+    collided: bool = False            # a real crossing right after a complex pair turned real within the same step
+    # A +1 crossing of a cycle with the left-right symmetry (symmetry_shift): its mode's
+    # multiplier mu under the symmetry, "symmetric" (transcritical) or "antisymmetric"
+    # (pitchfork), and classify_unit_crossing's residual; all None without the symmetry.
+    parity: complex | None = None
+    mode: str | None = None
+    residual: float | None = None
+    symmetry_phase: float | None = None  # the symmetry's time shift in periods: 0 the leg swap alone, 0.5 with T/2
+    # A +1 crossing: the gains of the first sample past it and the tracked multiplier lambda
+    # there, where its mode is classified (at the interpolated gains the tracked multiplier may
+    # have jumped between branches).
+    past_gains: tuple | None = None
+    past_multiplier: complex | None = None
+
+    def detail(self) -> str:
+        """What the multiplier does, in words: "leaves the unit circle", "returns inside", or
+        for a collision "complex pair turns real near +0.123"."""
+        if self.kind == "collision":
+            return f"complex pair turns real near {self.multiplier.real:+.3f}"
+        return "leaves the unit circle" if self.direction == "out" else "returns inside"
+
+    def mode_text(self) -> str | None:
+        """A +1 crossing's mode in words (None for any other event)."""
+        if self.kind not in UNIT_KINDS:
+            return None
+        if self.mode is None:
+            return "no left-right symmetry"
+        shift = "leg swap" if self.symmetry_phase == 0.0 else "leg swap + half-period shift"
+        at = ", ".join(f"{g:g}" for g in self.past_gains)
+        return (f"{self.mode} mode ({shift}: mu = {self.parity.real:+.3f}; lambda = {self.past_multiplier.real:.3f} "
+                f"at P = ({at}); residual {self.residual:.1e})")
+
+    def describe(self) -> str:
+        """The event in words, as `flexgait root-locus` prints it: "kind, detail" and, for a +1
+        crossing, "; mode"."""
+        mode = self.mode_text()
+        return f"{self.kind}, {self.detail()}" + (f"; {mode}" if mode else "")
+
+    # Read-only access by the keys of the dicts root_locus returned before events were records,
+    # for callers not yet moved to the fields (bench/optimize_band.py); deprecated.
+    def __contains__(self, key) -> bool:
+        return key in ("p", "gains", "kind", "detail") or (key in ("mode", "parity") and self.kind in UNIT_KINDS) \
+            or (key == "collided" and self.collided)
+
+    def __getitem__(self, key):
+        warnings.warn(f"root-locus events are LocusEvent records: read event[{key!r}] as a field "
+                      "(event.kind, event.direction, ...) or in words (event.describe())", DeprecationWarning,
+                      stacklevel=2)
+        if key not in self:
+            raise KeyError(key)
+        if key == "detail":
+            return self.detail()
+        if key == "mode":
+            return self.mode_text()
+        return np.asarray(self.gains) if key == "gains" else getattr(self, key)
+
+    __iter__ = None  # not a sequence, though it has __getitem__
 
 
 @dataclass
@@ -26,12 +115,7 @@ class RootLocus:
     gains: np.ndarray         # (n, 3) (Pa, Pk, Ph) at each p
     multipliers: np.ndarray   # (n, 18) complex; column j follows one multiplier
     unit_column: int
-    # dicts: p, gains, kind ("neimark_sacker", "transcritical", "pitchfork", "flip", "collision"),
-    # detail ("leaves the unit circle" / "returns inside" for a crossing); a +1 crossing also has
-    # "parity" (its mode's multiplier under the left-right symmetry, see root_locus; None for a
-    # gait without that symmetry) and "mode" (in words); a real crossing right after a complex
-    # pair turned real within the same step has "collided": True
-    events: list
+    events: list              # LocusEvent, in the order of p
 
     def max_multiplier(self) -> np.ndarray:
         m = np.abs(self.multipliers).copy()
@@ -54,6 +138,57 @@ class RootLocus:
         P = self.gains[[lo, hi], 0]
         return float(P.min()), float(P.max())
 
+    def find_events(self) -> list:
+        """The events of the tracked multipliers by root_locus's rule (LocusEvent, in the order
+        of p): every crossing of the unit circle and every complex pair that turns real (modulus
+        above 0.05). A +1 crossing comes as "transcritical" with no mode, as for a cycle without
+        the left-right symmetry; root_locus classifies it further, which takes the model."""
+        p = np.asarray(self.p, dtype=float)
+        g = np.asarray(self.gains, dtype=float)
+        M = np.asarray(self.multipliers)
+        others = [j for j in range(M.shape[1]) if j != self.unit_column]
+        events = []
+        for i in range(1, len(p)):
+            for j in others:
+                a, b = M[i - 1, j], M[i, j]
+                if (abs(a) - 1) * (abs(b) - 1) < 0:
+                    partner = M[i, _conjugate_column(M[i - 1], a, others, j)] if _is_complex(a) else None
+                    kind = _crossing_kind(a, b, partner)
+                    if kind is not None:
+                        s = (1 - abs(a)) / (abs(b) - abs(a))
+                        events.append(_crossing_event(kind, p, g, i, s, a, b, partner is not None))
+                if abs(a.imag) > 1e-9 and abs(b.imag) <= 1e-9 and a.imag > 0 and abs(b) > _COLLISION_MIN_MODULUS:
+                    other = M[i, _conjugate_column(M[i - 1], a, others, j)]
+                    events.append(LocusEvent(float(p[i]), _gains(g[i]), "collision", None, complex(b), (i - 1, i),
+                                             partner=complex(other) if abs(other.imag) <= 1e-9 else None))
+        events.sort(key=lambda e: e.p)
+        return events
+
+
+def _gains(g) -> tuple:
+    return tuple(float(v) for v in g)
+
+
+def _conjugate_column(row: np.ndarray, a: complex, others: list, j: int) -> int:
+    """The column of ``row`` nearest a's conjugate but j itself: where the other member of a's
+    complex pair is tracked."""
+    return min(others, key=lambda k: abs(row[k] - np.conj(a)) if k != j else np.inf)
+
+
+def _crossing_event(kind: str, p, g, i: int, s: float, a: complex, b: complex, collided: bool) -> LocusEvent:
+    """The event of a tracked multiplier crossing the unit circle from ``a`` (sample i - 1) to
+    ``b`` (sample i), a fraction ``s`` of the step along (where its modulus is 1)."""
+    if kind == "neimark_sacker":
+        z = a + s * (b - a)
+        mu = complex(z / abs(z))
+    else:  # a real multiplier crosses at -1 or +1 (a pair that collided first turned real before it crossed)
+        mu = complex(-1.0 if kind == "flip" else 1.0)
+    unit = kind == "unit"
+    return LocusEvent(float(p[i - 1] + s * (p[i] - p[i - 1])), _gains(g[i - 1] + s * (g[i] - g[i - 1])),
+                      "transcritical" if unit else kind, "out" if abs(b) > 1 else "in", mu, (i - 1, i),
+                      collided=collided and kind != "neimark_sacker",
+                      past_gains=_gains(g[i]) if unit else None, past_multiplier=complex(b) if unit else None)
+
 
 def _track(prev: np.ndarray, new: np.ndarray) -> np.ndarray:
     """Order ``new`` to follow ``prev`` (greedy nearest matching)."""
@@ -70,7 +205,7 @@ def root_locus(model, cycle, start=DIAGONAL_START, direction=DIAGONAL, p=None, D
                phi0: float = 0.0, steps: int = VARIATIONAL_GRID_STEPS, grid: VariationalGrid | None = None) -> RootLocus:
     """Multipliers along gains = start - p * direction (the paper's P = 1500 - p(1, 1, 1)),
     tracked by continuity, with where stability is lost or regained and where a complex pair
-    collides into two real multipliers.
+    collides into two real multipliers (RootLocus.events: LocusEvent).
 
     Crossing kinds: a complex pair through the unit circle, "neimark_sacker" (one event per pair);
     a real multiplier
@@ -99,40 +234,15 @@ def root_locus(model, cycle, start=DIAGONAL_START, direction=DIAGONAL, p=None, D
         rest_new = np.delete(m, a.unit_index)
         row[np.arange(len(m)) != unit] = _track(rest_prev, rest_new)
         rows.append(row)
-    M = np.array(rows)
-    events = []
-    others = [j for j in range(M.shape[1]) if j != unit]
+    locus = RootLocus(p, gains, np.array(rows), unit, [])
     tau, tau_known = None, False  # the cycle's symmetry, looked up at the first +1 crossing
-    for i in range(1, len(p)):
-        for j in others:
-            a, b = M[i - 1, j], M[i, j]
-            if (abs(a) - 1) * (abs(b) - 1) < 0:
-                s = (1 - abs(a)) / (abs(b) - abs(a))
-                pc = p[i - 1] + s * (p[i] - p[i - 1])
-                gc = start - pc * direction
-                detail = "leaves the unit circle" if abs(b) > 1 else "returns inside"
-                partner = None
-                if _is_complex(a):  # where a's conjugate went
-                    k = min(others, key=lambda jj: abs(M[i - 1, jj] - np.conj(a)) if jj != j else np.inf)
-                    partner = M[i, k]
-                kind = _crossing_kind(a, b, partner)
-                if kind is None:
-                    continue
-                event = {"p": pc, "gains": gc, "kind": kind, "detail": detail}
-                if kind != "neimark_sacker" and partner is not None:
-                    event["collided"] = True  # a complex pair that turned real within the step
-                if kind == "unit":
-                    if not tau_known:
-                        tau, tau_known = symmetry_shift(cycle, phi0), True
-                    # at the sample past the crossing, where b is a multiplier (at the
-                    # interpolated gains the tracked one may have jumped between branches)
-                    event.update(_unit_crossing(model, cycle, grid, tuple(gains[i]), b, D, phi0, tau))
-                events.append(event)
-            if abs(a.imag) > 1e-9 and abs(b.imag) <= 1e-9 and a.imag > 0 and abs(b) > 0.05:
-                events.append({"p": p[i], "gains": gains[i], "kind": "collision",
-                               "detail": f"complex pair turns real near {b.real:+.3f}"})
-    events.sort(key=lambda e: e["p"])
-    return RootLocus(p, gains, M, unit, events)
+    for e in locus.find_events():
+        if e.kind in UNIT_KINDS:
+            if not tau_known:
+                tau, tau_known = symmetry_shift(cycle, phi0), True
+            e = _unit_crossing(model, cycle, grid, e, D, phi0, tau)
+        locus.events.append(e)
+    return locus
 
 
 def _is_complex(mu: complex) -> bool:
@@ -156,23 +266,19 @@ def _crossing_kind(a: complex, b: complex, partner: complex | None = None) -> st
     return "flip" if b.real < 0 else "unit"
 
 
-def _unit_crossing(model, cycle, grid, gains, multiplier, D, phi0, tau) -> dict:
-    """kind, parity and detail of the real +1 crossing of ``multiplier``, a multiplier at
-    ``gains`` (classify_unit_crossing)."""
+def _unit_crossing(model, cycle, grid, event: LocusEvent, D, phi0, tau) -> LocusEvent:
+    """The real +1 crossing ``event`` classified (classify_unit_crossing) at the first sample
+    past it: its past_multiplier is a multiplier at its past_gains."""
     if tau is None:
-        return {"kind": "transcritical", "parity": None, "mode": "no left-right symmetry"}
+        return event  # transcritical, with no mode: no left-right symmetry
     S = leg_swap_matrix()
     if tau == 0.0:
-        Phi, G = monodromy_affine(grid, gains, D), S
+        Phi, G = monodromy_affine(grid, event.past_gains, D), S
     else:
-        law = _core.TrackingLaw(model, cycle, gains, D, phi0)
+        law = _core.TrackingLaw(model, cycle, event.past_gains, D, phi0)
         half, _ = monodromy(model, law, cycle.state(0.0, phi0), 0.0, tau)
         G = S @ half
         Phi = G @ G
-    kind, mu, residual = classify_unit_crossing(Phi, G, multiplier)
-    mode = "antisymmetric" if kind == "pitchfork" else "symmetric"
-    shift = "leg swap" if tau == 0.0 else "leg swap + half-period shift"
-    at = ", ".join(f"{g:g}" for g in gains)
-    return {"kind": kind, "parity": mu,
-            "mode": f"{mode} mode ({shift}: mu = {mu.real:+.3f}; lambda = {complex(multiplier).real:.3f} at P = ({at}); "
-                    f"residual {residual:.1e})"}
+    kind, mu, residual = classify_unit_crossing(Phi, G, event.past_multiplier)
+    return replace(event, kind=kind, parity=complex(mu), mode="antisymmetric" if kind == "pitchfork" else "symmetric",
+                   residual=float(residual), symmetry_phase=float(tau / cycle.period))

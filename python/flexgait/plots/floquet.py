@@ -59,97 +59,62 @@ _EVENT_KIND = {"neimark_sacker": ("Neimark–Sacker", "s"), "transcritical": ("t
                "stability": ("unit circle", "*")}
 
 
-def _between(p, value):
-    """Index i >= 1 with value between p[i-1] and p[i] (p monotonic either way)."""
-    lo, hi = np.minimum(p[:-1], p[1:]), np.maximum(p[:-1], p[1:])
-    hit = np.nonzero((lo - 1e-12 <= value) & (value <= hi + 1e-12))[0]
-    return int(hit[0]) + 1 if len(hit) else None
-
-
-def _crossing_of(event, a, b) -> bool:
-    """Whether the multiplier going from a to b across the unit circle makes this event's
-    crossing (another may cross in the same step of the path)."""
-    if (abs(b) > 1.0) != (event["detail"] == "leaves the unit circle"):
-        return False
-    complex_ = abs(a.imag) > 1e-6 or abs(b.imag) > 1e-6
-    if event["kind"] == "neimark_sacker":
-        return complex_
-    if event["kind"] == "flip":
-        return not complex_ and b.real < 0
-    return not complex_ and b.real > 0
-
-
 def locus_marks(locus) -> list[dict]:
-    """The events of a RootLocus as they are marked on figure 4: a complex pair's two crossings
-    become one mark; each mark has the event's p, gains, kind, detail (and mode), ``points``
-    (where in the complex plane: the crossing multipliers on the unit circle, or the pair just
-    turned real), ``stability`` ("lost" or "regained" where the largest multiplier crosses 1
-    along the path, in the order of p; else None) and ``label`` (the text on the figure). A
+    """The events of a RootLocus as they are marked on figure 4, placed by their fields
+    (floquet.LocusEvent: the crossing multiplier and its direction; the classification is
+    root_locus's, not redone here). Each mark has the ``event`` (None for a mark of its own,
+    below), its p, gains, kind and direction, ``points`` (where in the complex plane: a pair's
+    two crossing multipliers on the unit circle, a real crossing's -1 or +1, a collision's two
+    real multipliers), ``stability`` ("lost" or "regained" where the largest multiplier crosses
+    1 along the path, in the order of p; else None) and ``label`` (the text on the figure). A
     change of stability no event accounts for gets a mark of its own, kind "stability"."""
     p = np.asarray(locus.p, dtype=float)
     M = np.asarray(locus.multipliers)
     others = [j for j in range(M.shape[1]) if j != locus.unit_column]
-    merged = []
-    for e in locus.events:
-        last = merged[-1] if merged else None
-        if (last is not None and last["kind"] == e["kind"] == "neimark_sacker" and last["detail"] == e["detail"]
-                and abs(float(last["p"]) - float(e["p"])) <= 1e-6 * (1.0 + abs(float(e["p"])))):
-            continue  # the conjugate of the pair just kept (result files written before root_locus listed a pair once)
-        merged.append(dict(e))
     mm = locus.max_multiplier()
     changes = []  # (interval index, "lost" | "regained")
     for i in range(1, len(p)):
         if (mm[i - 1] < 1.0) != (mm[i] < 1.0):
             changes.append((i, "lost" if mm[i - 1] < 1.0 else "regained"))
     out = []
-    for e in merged:
-        pe = float(e["p"])
-        i = _between(p, pe)
-        pts = []
-        if i is not None:
-            for j in others:
-                a, b = M[i - 1, j], M[i, j]
-                if e["kind"] == "collision":
-                    if abs(a.imag) > 1e-9 and abs(b.imag) <= 1e-9:
-                        pts.append(complex(b))
-                elif (abs(a) - 1.0) * (abs(b) - 1.0) < 0 and _crossing_of(e, a, b):
-                    s = (1.0 - abs(a)) / (abs(b) - abs(a))
-                    z = a + s * (b - a)
-                    pts.append(complex(z / abs(z)) if abs(z) > 0 else complex(z))
-        if e["kind"] == "neimark_sacker":  # a real matrix's multipliers cross in conjugate pairs
-            pts = pts + [np.conj(z) for z in pts if not any(abs(np.conj(z) - w) < 1e-9 for w in pts)]
-        e["points"] = np.array(pts, dtype=complex)
-        e["stability"] = None
+    for e in locus.events:
+        i = e.samples[1]
+        pts = [e.multiplier]
+        if e.kind == "neimark_sacker":  # a real matrix's multipliers cross in conjugate pairs
+            pts.append(e.multiplier.conjugate())
+        elif e.partner is not None:
+            pts.append(e.partner)
+        mark = {"event": e, "p": e.p, "gains": np.asarray(e.gains), "kind": e.kind, "direction": e.direction,
+                "points": np.array(pts, dtype=complex), "stability": None}
         for ci, what in changes:
-            want = "leaves the unit circle" if what == "lost" else "returns inside"
-            if ci == i and e["detail"] == want:
-                e["stability"] = what
+            if ci == i and e.direction == ("out" if what == "lost" else "in"):
+                mark["stability"] = what
                 changes.remove((ci, what))
                 break
         # where along the path, in steps of the grid: the order of the marks with those below
-        e["_at"] = float(len(p)) if i is None else i - 1 + ((pe - p[i - 1]) / (p[i] - p[i - 1]) if p[i] != p[i - 1] else 0.0)
-        out.append(e)
+        mark["_at"] = i - 1 + ((e.p - p[i - 1]) / (p[i] - p[i - 1]) if p[i] != p[i - 1] else 0.0)
+        out.append(mark)
     for i, what in changes:
         # no event of the locus explains this change (a crossing lost in the tracking): mark it anyway
         s = (1.0 - mm[i - 1]) / (mm[i] - mm[i - 1])
         j = max(others, key=lambda c: abs(M[i if what == "lost" else i - 1, c]))
         z = M[i if what == "lost" else i - 1, j]
-        out.append({"p": p[i - 1] + s * (p[i] - p[i - 1]), "kind": "stability", "mode": None,
+        out.append({"event": None, "p": p[i - 1] + s * (p[i] - p[i - 1]), "kind": "stability", "direction": None,
                     "gains": locus.gains[i - 1] + s * (locus.gains[i] - locus.gains[i - 1]),
-                    "detail": "the largest multiplier crosses 1", "points": np.array([z / abs(z)], dtype=complex),
-                    "stability": what, "_at": i - 1 + s})
-    out.sort(key=lambda e: e["_at"])
-    for e in out:
-        del e["_at"]
-    for k, e in enumerate(out, 1):
-        words = _EVENT_KIND.get(e["kind"], (str(e["kind"]), "o"))[0]
-        mode = e.get("mode") or ""
-        sym = next((s for s in ("antisymmetric", "symmetric") if mode.startswith(s)), "")
-        text = f"{k}. {gains_text(e['gains'])}: " + (f"{words}, " if e["kind"] != "stability" else "") + e["detail"]
-        text += f", {sym} mode" if sym else ""
-        if e["stability"]:
-            text += f" — stability {e['stability']}"
-        e["label"] = text
+                    "points": np.array([z / abs(z)], dtype=complex), "stability": what, "_at": i - 1 + s})
+    out.sort(key=lambda m: m["_at"])
+    for k, m in enumerate(out, 1):
+        del m["_at"]
+        e = m["event"]
+        text = f"{k}. {gains_text(m['gains'])}: "
+        if e is None:
+            text += "the largest multiplier crosses 1"
+        else:
+            text += f"{_EVENT_KIND.get(e.kind, (e.kind, 'o'))[0]}, {e.detail()}"
+            text += f", {e.mode} mode" if e.mode else ""
+        if m["stability"]:
+            text += f" — stability {m['stability']}"
+        m["label"] = text
     return out
 
 

@@ -62,12 +62,12 @@ def _value_text(v) -> str:
 
 
 def figure8_smc(trace, title=None):
-    """Figure 8 (SMC) from an intermittent_study.trace of "SMC-onset" or "SMC-phase"."""
+    """Figure 8 (SMC) from an flexgait.experiments.trace of "SMC-onset" or "SMC-phase"."""
     return intermittent_trace_figure(trace, title or f"figure 8 ({trace.name})")
 
 
 def figure9_lcc(trace, title=None):
-    """Figure 9 (LCC) from an intermittent_study.trace of "LCC"."""
+    """Figure 9 (LCC) from an flexgait.experiments.trace of "LCC"."""
     return intermittent_trace_figure(trace, title or "figure 9 (LCC)")
 
 

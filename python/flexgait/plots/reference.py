@@ -130,6 +130,8 @@ def save_reference_figures(model, cycle, folder, normative=None, samples: int = 
 
 
 _GAIT_COLORS = ("tab:green", "tab:purple", "tab:orange", "tab:brown", "tab:cyan")
+# gaits one compare_gaits figure holds (a command checks its list against it before any work)
+MAX_GAITS = len(_GAIT_COLORS)
 
 
 def compare_gaits(model, cycles: dict, normative=None, samples: int = 400,
@@ -139,7 +141,7 @@ def compare_gaits(model, cycles: dict, normative=None, samples: int = 400,
     a CSV in the layout of ``gait.NORMATIVE_DATA``, which is the default; the hip's SD combines
     hip flexion's and pelvic tilt's as independent), the left foot's
     vertical and fore–aft GRF (BW) over the typical two-hump pattern of
-    ``flexgait.optimize.typical_grf`` (a template, not data) and the realism targets' bands, the
+    ``flexgait.design.optimize.typical_grf`` (a template, not data) and the realism targets' bands, the
     HAT centre of mass's height about its mean (cm), and stick pictures of each gait."""
     from ..design.optimize import typical_grf
     from ..gait.files import read_normative_csv, read_normative_sd

@@ -11,25 +11,15 @@ import numpy as np
 from typing import TYPE_CHECKING
 
 from .. import results
+from .claims_page import claim_titles
 
 if TYPE_CHECKING:
     from ..experiments.study import GainStudy, WindowStudy
 
 __all__ = ["CLAIM_TITLES", "claim_rows", "intermittent_claims", "simulation_outcome"]
 
-CLAIM_TITLES = {
-    1: "P = 1500 stable; P = 700 falls within a few steps (fig. 2, 6)",
-    2: "Root locus along 1500 - p(1,1,1): unit multiplier kept; stability lost near P = 890 by a complex pair "
-       "(Neimark-Sacker); collision near 645; one real unstable multiplier below (fig. 4)",
-    3: "Stability region: needs high Ph (> 750), Pk > 450; a thin second region near Ph = 100; most stable "
-       "near (300, 1400, 1300), not at (1500, 1500, 1500) (fig. 3)",
-    4: "At P = 700 the dominant multipliers are a complex pair outside the unit circle and a real one inside; "
-       "the vectors change continuously with phi0 except jumps at heel contact and toe-off (fig. 5)",
-    5: "SMC at P = 700, P+ = 500, D+ = 10, phi_on = 0.003, w = 0.10 s stabilizes; LCC fails (fig. 8, 9)",
-    6: "phi_on must lie in double support; min w ~3.5 % T (SMC) < ~7 % T (LCC); double support ~10 % T (fig. 10)",
-    7: "SMC stabilizes a much wider part of the unstable P space than LCC; LCC only near the stable region; "
-       "SMC's far orbits distorted (fig. 11)",
-}
+# The claims' titles are the headings of the claims page (claims.md beside this module).
+CLAIM_TITLES = claim_titles()
 
 
 def _mult(ds, label):
@@ -48,7 +38,7 @@ def simulation_outcome(ds) -> str:
 
 
 def _through(event) -> str:
-    return "-1" if event["kind"] == "flip" else "+1"
+    return "-1" if event.kind == "flip" else "+1"
 
 
 def claim_rows(res: dict) -> list[dict]:
@@ -61,7 +51,7 @@ def claim_rows(res: dict) -> list[dict]:
         lr = results.root_locus_from(loc)
         stable_band = lr.stable_band()
         # going down from P = 1500 (p > 0): the first crossing out of the unit circle
-        loss = next((e for e in lr.events if e["p"] > 0 and e["detail"] == "leaves the unit circle"), None)
+        loss = next((e for e in lr.events if e.p > 0 and e.direction == "out"), None)
     if fq is not None and "sim_P1500" in res and "sim_P700" in res:
         m15, x15 = _mult(fq, "P1500")
         m7, x7 = _mult(fq, "P700")
@@ -89,16 +79,16 @@ def claim_rows(res: dict) -> list[dict]:
         lr = results.root_locus_from(loc)
         unit = lr.multipliers[:, lr.unit_column]
         unit_err = float(np.abs(unit - 1.0).max())
-        below = [e for e in lr.events if e["p"] > 0]
-        coll = [e for e in below if e["kind"] == "collision"]
-        ev = "; ".join(f"P = {e['gains'][0]:.0f}: {e['kind'] or ''} ({e['detail']})" for e in below[:4])
+        below = [e for e in lr.events if e.p > 0]
+        coll = [e for e in below if e.kind == "collision"]
+        ev = "; ".join(f"P = {e.gains[0]:.0f}: {e.kind} ({e.detail()})" for e in below[:4])
         ours = (f"unit multiplier within {unit_err:.1e} of 1; " +
-                (f"stability lost at P = {loss['gains'][0]:.0f} by a {loss['kind']} crossing" if loss else
+                (f"stability lost at P = {loss.gains[0]:.0f} by a {loss.kind} crossing" if loss else
                  "stability not lost on the path") + (f"; events: {ev}" if ev else ""))
-        ns = loss is not None and loss["kind"] == "neimark_sacker"
+        ns = loss is not None and loss.kind == "neimark_sacker"
         holds = "yes" if ns and coll and unit_err < 1e-3 else "partly" if unit_err < 1e-3 and loss else "no"
         why = "as the paper" if holds == "yes" else (
-            (f"our cycle loses stability by one real multiplier through {_through(loss)} ({loss['kind']}), not a "
+            (f"our cycle loses stability by one real multiplier through {_through(loss)} ({loss.kind}), not a "
              "complex pair; the contact law and gait differ from the paper's" if loss and not ns else "") or
             "no collision of a complex pair on the path")
         rows[2] = dict(paper="unit multiplier; NS at ~890; collision ~645; real unstable below", ours=ours,
@@ -189,8 +179,7 @@ def intermittent_claims(traces: dict, ws: WindowStudy | None, gs: GainStudy | No
         if "SMC-onset" in smc and smc["SMC-onset"].fell:
             why.append("the paper's onset basis fails: the unstable eigenvector turns across the window "
                        "(heel-contact/toe-off jumps), so the frozen projector pushes along the wrong direction")
-        rows.append(dict(item=5, claim="SMC at the paper's settings stabilizes, LCC fails (fig. 8, 9)",
-                         paper="SMC walks, LCC falls", ours=ours,
+        rows.append(dict(item=5, claim=CLAIM_TITLES[5], paper="SMC walks, LCC falls", ours=ours,
                          holds=("yes" if holds_smc and holds_lcc else "partly" if holds_smc else "no"),
                          why="; ".join(why) or "as the paper"))
     if ws is not None:
@@ -213,8 +202,7 @@ def intermittent_claims(traces: dict, ws: WindowStudy | None, gs: GainStudy | No
         if not in_ds:
             why.append("onsets outside double support walk too (many of them on another cycle, not x_r)")
         ok = shorter(back) and in_ds
-        rows.append(dict(item=6, claim="phi_on in double support; min w SMC ~3.5 % T < LCC ~7 % T; DS ~10 % T",
-                         paper="SMC 3.5 %, LCC 7 %, DS 10 %", ours=ours,
+        rows.append(dict(item=6, claim=CLAIM_TITLES[6], paper="SMC 3.5 %, LCC 7 %, DS 10 %", ours=ours,
                          holds="yes" if ok else "partly" if shorter(back) or shorter(walk) or in_ds else "no",
                          why="; ".join(why)))
     if gs is not None:
@@ -236,8 +224,7 @@ def intermittent_claims(traces: dict, ws: WindowStudy | None, gs: GainStudy | No
         if "PD" in gs.results:
             why.append(f"continuous PD alone walks in {int(pd_walks.sum())} of these unstable cells (it settles "
                        "on another cycle), so 'no fall' overstates what a controller adds there")
-        rows.append(dict(item=7, claim="SMC stabilizes a wider part of the unstable P space than LCC; LCC only "
-                         "near the stable region; SMC's far orbits distorted", paper="SMC >> LCC",
+        rows.append(dict(item=7, claim=CLAIM_TITLES[7], paper="SMC >> LCC",
                          ours=ours, holds="yes" if wider_walk and wider_back else "partly" if wider_back or
                          wider_walk else "no", why="; ".join(why)))
     return rows

@@ -13,7 +13,7 @@ SECTIONS = ("body", "gait", "gains", "floquet", "root_locus", "output")
 def run(args, config) -> int:
     out = Output(config, args, "root-locus")
     ds = ex.root_locus(config)
-    for e in results.json_attr(ds, "events", []):
-        print(f"  P = {e['gains'][0]:7.1f}: {e['kind']}, {e['detail']}" + (f"; {e['mode']}" if "mode" in e else ""))
+    for e in results.root_locus_from(ds).events:
+        print(f"  P = {e.gains[0]:7.1f}: {e.describe()}")
     out.save(ds, "root_locus")
     return 0
