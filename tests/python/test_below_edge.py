@@ -1,11 +1,10 @@
-"""flexgait.below_edge: the full model from the paper's start just below the stability edge
-(docs/floquet.md, "Below the edge")."""
+"""flexgait.experiments.below_edge and ``flexgait below-edge``: the full model from the paper's
+start just below the stability edge (docs/floquet.md, "Below the edge")."""
 
-import numpy as np
 import pytest
 
-from flexgait import gait
-from flexgait.below_edge import below_edge_run, main
+from flexgait import cli, gait
+from flexgait.experiments import below_edge_run
 
 
 @pytest.fixture(scope="module")
@@ -31,9 +30,17 @@ def test_falls_further_below(model, cycle, capsys):
     run = below_edge_run(model, cycle, 150.0, cycles=6)
     assert run.outcome == "fall" and 3.0 < run.fall_cycle < 4.0
     assert run.distance is None and run.symmetric is None
-    assert main(["--gait", "designed", "--P", "150", "--cycles", "6"]) == 0
+    assert cli.main(["below-edge", "--set", "gait.name=designed", "--set", "below_edge.P=150",
+                     "--set", "below_edge.cycles=6"]) == 0
     assert "P = 150: falls at t = 3.41 T, in cycle 4 (HAT tilt beyond max_tilt)" in capsys.readouterr().out
-    assert main(["--cycles", "3"]) == 2
+    for setting, want in (("below_edge.cycles=3", "below_edge.cycles must be between 6"),
+                          ("below_edge.P=[300, -1]", "below_edge.P entry 1: must be >= 0"),
+                          ("gains.D=nan", "gains.D must be finite"),
+                          ("simulate.perturbation=1", "simulate.perturbation must be <= 0.5")):
+        assert cli.main(["below-edge", "--set", setting]) == 2
+        cap = capsys.readouterr()
+        assert cap.out == "" and cap.err.startswith("flexgait below-edge: error: ") and want in cap.err, cap.err
+        assert cap.err.count("\n") == 1
 
 
 def test_below_a_flip_it_settles_onto_a_period_two_cycle(model):

@@ -105,6 +105,120 @@ def test_help_states_units_and_defaults():
     assert flexgait("--help").returncode == 0
 
 
+def _subparsers():
+    """{command: its argparse parser} of the registry's parser."""
+    import argparse
+
+    from flexgait import cli
+
+    action = next(a for a in cli.parser()._actions if isinstance(a, argparse._SubParsersAction))
+    return action.choices
+
+
+def _numeric(setting) -> bool:
+    """A setting whose value is a number or numbers (not a name, a file, a switch)."""
+    v = setting.default
+    if isinstance(v, bool) or isinstance(v, str):
+        return False
+    if isinstance(v, list):
+        return any(not isinstance(x, str) for x in v) or not v and "number" in setting.check.rule
+    return True  # a number, or None: a number left to the library or a preset
+
+
+def test_every_command_states_units_in_help():
+    """--help of every registered command: each study key it reads with its unit and default,
+    a declared unit ("1" for a pure number) on every numeric key, and a unit on every flag of
+    a real number (in brackets, or the study key it stands for)."""
+    from flexgait.cli.commands import COMMANDS
+
+    parsers = _subparsers()
+    assert set(parsers) == set(COMMANDS)
+    units = {s.key: s.unit for s in study.settings()}
+    for name, command in COMMANDS.items():
+        text = parsers[name].format_help()
+        for s in study.of(command.SECTIONS or ()):
+            if _numeric(s):
+                assert s.unit, f"{s.key} declares no unit"
+            unit = f" [{s.unit}]" if s.unit and s.unit != "1" else ""
+            default = "unset" if s.default is None else study.toml_value(s.default)
+            assert f"  {s.key}{unit} = {default}\n" in text, (name, s.key)
+        for a in parsers[name]._actions:
+            if a.option_strings and a.type is float:  # an int flag is a count, unit 1 (as the keys' "1")
+                named = [k for k in units if k in (a.help or "")]
+                assert "[" in (a.help or "") or (named and all(units[k] for k in named)), \
+                    f"flexgait {name} {a.option_strings[0]}: no unit in its help {a.help!r}"
+
+
+# the flags every study command shares, each the spelling of its study key
+_STUDY_FLAGS = {"help", "set", "out", "print_config", "workers", "scheduler", "dask", "quiet", "debug"}
+
+
+def test_one_spelling_per_setting():
+    """No two commands spell one setting differently: a flag's name means one thing in every
+    command and a thing has one flag; a study command takes its settings as study keys, never
+    as flags of their own (the old --gait, --P, --dtheta, --workers of each report); every key
+    is declared once."""
+    from flexgait.cli.commands import COMMANDS
+
+    keys = [s.key for s in study.settings()]
+    assert len(keys) == len(set(keys))
+    by_dest, by_flag = {}, {}
+    for name, p in _subparsers().items():
+        own = {s.key.split(".")[1].lower() for s in study.of(COMMANDS[name].SECTIONS or ())}
+        for a in p._actions:
+            if not a.option_strings:
+                continue
+            by_dest.setdefault(a.dest, set()).add(tuple(sorted(a.option_strings)))
+            for flag in a.option_strings:
+                by_flag.setdefault(flag, set()).add(a.dest)
+            if a.dest not in _STUDY_FLAGS:
+                assert a.dest.lower() not in own, f"flexgait {name} {a.option_strings}: its study key as a flag"
+    assert all(len(v) == 1 for v in by_dest.values()), {d: v for d, v in by_dest.items() if len(v) > 1}
+    assert all(len(v) == 1 for v in by_flag.values()), {f: v for f, v in by_flag.items() if len(v) > 1}
+
+
+def test_the_registry_is_the_only_way_in():
+    """Every command module is registered and speaks the registry's interface and nothing else
+    (no main(argv) of its own; test_layout.py: no main block anywhere, python -m flexgait is the entry)."""
+    from flexgait.cli.commands import COMMANDS
+
+    folder = ROOT / "python" / "flexgait" / "cli" / "commands"
+    modules = {p.stem for p in folder.glob("*.py")} - {"__init__"}
+    assert modules == {c.__name__.rsplit(".", 1)[1] for c in COMMANDS.values()}
+    for name, c in COMMANDS.items():
+        assert isinstance(c.HELP, str) and callable(c.run) and not hasattr(c, "main"), name
+        assert c.SECTIONS is None or {s.split(".")[0] for s in c.SECTIONS} <= set(study.defaults()), name
+    assert not (ROOT / "python" / "flexgait" / "cli" / "oldargs.py").exists()  # the reports' own parser
+
+
+def test_cli_modules_import_downward():
+    """Inside cli: the command modules import cli.study, experiments, output, errors, presets and
+    the library; those import no command (no import circle)."""
+    import ast
+
+    cli_dir = ROOT / "python" / "flexgait" / "cli"
+
+    def cli_imports(path, level):
+        """The cli modules a module imports (``level``: its depth below cli)."""
+        out = set()
+        for node in ast.walk(ast.parse(path.read_text())):
+            if isinstance(node, ast.ImportFrom) and node.level == level:
+                out |= {node.module.split(".")[0]} if node.module else {a.name for a in node.names}
+        return out
+
+    for name in ("study", "experiments", "output", "errors", "presets"):
+        assert not cli_imports(cli_dir / f"{name}.py", 1) & {"commands", "__init__"}, name
+    for path in (cli_dir / "commands").glob("*.py"):
+        if path.stem != "__init__":
+            assert cli_imports(path, 2) <= {"study", "experiments", "output", "errors", "presets"}, path
+            assert not cli_imports(path, 1), path  # no command imports another
+    # and each imports first, in a fresh interpreter: no order of entry meets a half-made module
+    for name in ("study", "experiments", "output", "errors", "presets", "commands"):
+        r = subprocess.run([sys.executable, "-c", f"import flexgait.cli.{name}"], capture_output=True, text=True,
+                           timeout=120)
+        assert r.returncode == 0, (name, r.stderr)
+
+
 def test_console_script_installed():
     exe = shutil.which("flexgait", path=os.path.dirname(sys.executable))
     if exe is None:
@@ -146,7 +260,7 @@ def test_datasets_round_trip(cycle, tmp_path):
     path = results.save(results.root_locus_dataset(locus, 10.0), tmp_path / "l.nc")
     back = results.root_locus_from(fg.load(path))
     np.testing.assert_array_equal(back.multipliers, locus.multipliers)
-    assert [e["kind"] for e in back.events] == [e["kind"] for e in locus.events]
+    assert back.events == locus.events  # LocusEvent records, every field
 
 
 # --- sweeps ---------------------------------------------------------------------------------------
@@ -264,25 +378,42 @@ def test_claims_are_read_from_the_files(cycle, tmp_path):
 
 def test_examples_studies_run_at_a_tiny_size(tmp_path):
     studies = sorted((ROOT / "examples" / "studies").glob("*.toml"))
-    assert {s.stem for s in studies} >= {"simulate", "floquet", "stability_map", "root_locus", "intermittent"}
+    assert {s.stem for s in studies} >= {"simulate", "floquet", "stability_map", "root_locus", "intermittent",
+                                         "check_reference", "below_edge", "design_gait"}
     tiny = {"simulate": ["--set", "simulate.cycles=1"], "floquet": ["--set", "floquet.steps=200"],
             "stability_map": ["--set", "stability_map.points=2", "--set", "floquet.steps=200", "--workers", "1"],
             "root_locus": ["--set", "root_locus.points=5", "--set", "floquet.steps=200"],
             "intermittent": ["--set", "intermittent.cycles=1", "--set", "window_map.phi_points=1",
-                             "--set", "window_map.w_points=1", "--workers", "1"]}
+                             "--set", "window_map.w_points=1", "--workers", "1", "--experiment", "window-map"],
+            "check_reference": ["--set", "check_reference.P=1500", "--set", "compare.gaits=[]",
+                                "--set", "output.figures=false"],
+            "below_edge": ["--set", "below_edge.P=150", "--set", "below_edge.cycles=6"],
+            "design_gait": ["--set", "design.iterations=10", "--set", "design.load_passes=1",
+                            "--set", "design_gait.P=[]"]}
+    # what each writes: result files, or for the commands that print, a gait file or nothing
+    wrote = {"check_reference": [], "below_edge": [], "design_gait": ["gait.json"]}
     for s in studies:
         command = s.stem.replace("_", "-")
         assert f"flexgait {command} examples/studies/{s.name}" in s.read_text(), "the file says how to run it"
-        extra = ["--experiment", "window-map"] if s.stem == "intermittent" else []
-        r = flexgait(command, s, *tiny.get(s.stem, []), *extra, "--out", tmp_path / s.stem)
+        out = tmp_path / s.stem
+        where = ["-o", out / "gait.json"] if s.stem == "design_gait" else [] if s.stem == "below_edge" else ["--out", out]
+        out.mkdir()
+        r = flexgait(command, s, *tiny[s.stem], *where)
         assert r.returncode == 0, (s, r.stderr)
-        assert list((tmp_path / s.stem).glob("*.nc")), s
+        if s.stem in wrote:
+            assert sorted(p.name for p in out.iterdir()) == wrote[s.stem], s
+        else:
+            assert list(out.glob("*.nc")), s
 
 
 def test_docs_list_every_study_key_and_preset():
+    from flexgait.cli.commands import COMMANDS
     from flexgait.cli.presets import PRESET_DOCS, PRESETS
 
-    assert study.markdown_table() in (ROOT / "docs" / "cli" / "README.md").read_text()
+    readme = (ROOT / "docs" / "cli" / "README.md").read_text()
+    assert study.markdown_table() in readme and study.markdown_layouts() in readme
+    for name in COMMANDS:  # a page per command, linked from the table
+        assert (ROOT / "docs" / "cli" / f"{name}.md").is_file() and f"]({name}.md)" in readme, name
     page = (ROOT / "docs" / "cli" / "reproduce.md").read_text()
     for k in PRESETS["quick"]:
         assert f"| `{k}`: {PRESET_DOCS[k]} | {PRESETS['quick'][k]} | {PRESETS['full'][k]} |" in page, k

@@ -1,4 +1,4 @@
-"""The ground-frame gait design (flexgait.design), its command (flexgait.design_command), the
+"""The ground-frame gait design (flexgait.design), its command (``flexgait design-gait``), the
 walking measures (flexgait.gait.measures), and the shipped designed gait (the default until the
 optimised one, docs/optimize.md): every criterion of its acceptance (docs/designed_gait.md) checked
 on the file itself."""
@@ -12,9 +12,9 @@ import numpy as np
 import pytest
 
 import flexgait as fg
+from flexgait import cli
 from flexgait.design import ground_frame as D
 from flexgait import gait
-from flexgait.cli.commands import design_gait as design_command
 from flexgait.gait.measures import measure_walking
 from flexgait.floquet import analyze_monodromy, monodromy_affine, variational_grid
 
@@ -110,49 +110,77 @@ def test_regeneration_reproduces_the_shipped_designed_gait(designed):
 
 def test_design_command_writes_a_gait_with_its_orbit(tmp_path, capsys):
     out = tmp_path / "g.json"
-    assert design_command.main(["-o", str(out), "--floquet", "1500"]) == 0
+    assert cli.main(["design-gait", "-o", str(out), "--set", "design_gait.P=1500"]) == 0
     text = capsys.readouterr().out
-    assert "full model, P = 1500, D = 10" in text and "stable" in text
+    assert "full model, P = 1500, D = 10" in text and "stable" in text and f"wrote {out}" in text
     ref = gait.load_gait(out)
     np.testing.assert_allclose(ref.hat_start, gait.designed_gait().hat_start, atol=1e-7)
 
 
+def test_design_settings_are_gait_designs_fields():
+    """One declaration: design.<name> for every GaitDesign field, its default and unit from there."""
+    from dataclasses import fields
+
+    from flexgait.cli import study
+
+    mine = {s.key: s for s in study.settings() if s.key.startswith("design.")}
+    assert list(mine) == [f"design.{f.name}" for f in fields(D.GaitDesign)]
+    for f in fields(D.GaitDesign):
+        s = mine[f"design.{f.name}"]
+        assert s.default == f.default and s.unit == f.metadata["unit"] and s.doc == f.metadata["doc"]
+    assert D.GaitDesign(**study.defaults()["design"]) == D.GaitDesign()
+
+
+def _parameters(tmp_path, text):
+    path = tmp_path / "p.toml"
+    path.write_text(text + "\n")
+    return ["--set", f"body.parameters={path}"]
+
+
 @pytest.mark.parametrize("args, message", [
-    (["--set", "order=abc"], "--set order=abc: order must be an integer, got 'abc'"),
-    (["--set", "order=8.5"], "--set order=8.5: order must be an integer, got '8.5'"),
-    (["--set", "step_length=abc"], "--set step_length=abc: step_length must be a number, got 'abc'"),
-    (["--set", "step_length"], "--set 'step_length': expected KEY=VALUE"),
-    (["--set", "no_such_key=1"], "--set no_such_key=1: unknown GaitDesign key 'no_such_key'; known: "),
-    (["--set", "double_support=0.3"], "--set double_support=0.3: GaitDesign: need"),
-    (["--set", "step_length=0.6", "--set", "heel_off=0.55"], "--set heel_off=0.55: GaitDesign: phases must satisfy"),
-    (["--param", "contact_damping=abc"], "--param contact_damping=abc: contact_damping must be a number, got 'abc'"),
-    (["--param", "contact_dampign=3"], "--param contact_dampign=3: unknown model parameter 'contact_dampign'"),
-    (["--param", "contact_damping=-1"], "--param contact_damping=-1.0: parameter 'contact_damping' must be finite and >= 0"),
+    (["--set", "design.order=abc"], "--set: design.order must be an integer, got the string 'abc'"),
+    (["--set", "design.order=8.5"], "--set: design.order must be an integer, got 8.5"),
+    (["--set", "design.step_length=abc"], "--set: design.step_length must be a number, got the string 'abc'"),
+    (["--set", "design.step_length"], "--set 'design.step_length': expected section.key=value"),
+    (["--set", "design.no_such_key=1"], "--set: unknown study key 'design.no_such_key'"),
+    (["--set", "design.double_support=0.3"], "--set: design.double_support = 0.3: GaitDesign: need"),
+    (["--set", "design.step_length=0.6", "--set", "design.heel_off=0.55"],
+     "--set: design.heel_off = 0.55: GaitDesign: phases must satisfy"),
+    (["--set", "design_gait.P=[1500, -1]"], "--set: design_gait.P entry 1: must be >= 0, got -1"),
+    (["-o", "/nonexistent/folder/g.json"], "-o: the folder of '/nonexistent/folder/g.json' does not exist"),
+    (["--set", "compare.normative=/nonexistent.csv"], "compare.normative: file not found: '/nonexistent.csv'"),
+    ('contact_damping = "abc"', "parameter 'contact_damping' must be a number, got str"),
+    ("contact_dampign = 3", "unknown parameter 'contact_dampign'"),
+    ("contact_damping = -1", "parameter 'contact_damping' must be finite and >= 0"),
 ])
-def test_design_command_names_the_bad_key_and_value(capsys, args, message):
-    """Bad overrides stop before any design work, with exit code 2 and one line naming them."""
-    assert design_command.main(args) == 2
+def test_design_command_names_the_bad_key_and_value(tmp_path, capsys, args, message):
+    """Bad inputs stop before any design work, with exit code 2 and one line naming them."""
+    if isinstance(args, str):  # a line of a body parameter file
+        args = _parameters(tmp_path, args)
+        message = "body.parameters = '" + str(tmp_path / "p.toml") + "': " + str(tmp_path / "p.toml") + ": " + message
+    assert cli.main(["design-gait", *args]) == 2
     cap = capsys.readouterr()
     assert cap.out == ""
     lines = cap.err.splitlines()
-    assert len(lines) == 1 and lines[0].startswith("error: " + message), cap.err
+    assert len(lines) == 1 and lines[0].startswith("flexgait design-gait: error: " + message), cap.err
 
 
-def test_python_m_flexgait_design_runs_the_command():
-    """scripts/main.sh and the docs call ``python -m flexgait.design``."""
-    r = subprocess.run([sys.executable, "-m", "flexgait", "design-gait", "--set", "order=abc"], capture_output=True,
-                       text=True, timeout=120)
+def test_python_m_flexgait_design_gait_runs_the_command():
+    """scripts/main.sh and the docs call ``python -m flexgait design-gait``."""
+    r = subprocess.run([sys.executable, "-m", "flexgait", "design-gait", "--set", "design.order=abc"],
+                       capture_output=True, text=True, timeout=120)
     assert r.returncode == 2, r.stderr
-    assert r.stderr.strip() == "error: --set order=abc: order must be an integer, got 'abc'"
+    assert r.stderr.strip() == "flexgait design-gait: error: --set: design.order must be an integer, got the string 'abc'"
     r = subprocess.run([sys.executable, "-m", "flexgait", "design-gait", "--help"], capture_output=True, text=True,
                        timeout=120)
-    assert r.returncode == 0 and "usage: python -m flexgait.design" in r.stdout and "--set KEY=VALUE" in r.stdout
+    assert r.returncode == 0 and "usage: flexgait design-gait" in r.stdout and "-o OUTPUT" in r.stdout
+    assert "design.step_length [m] = 0.63" in r.stdout and "design.order = 24" in r.stdout
 
 
 def test_measures_do_not_depend_on_the_designer():
     """flexgait.gait.measures measures any gait: importing it must not load the designer."""
     code = ("import sys, flexgait.gait.measures; "
-            "bad = [m for m in ('flexgait.design', 'flexgait.design_command') if m in sys.modules]; "
+            "bad = [m for m in ('flexgait.design', 'flexgait.cli') if m in sys.modules]; "
             "print(bad); sys.exit(1 if bad else 0)")
     r = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, timeout=120)
     assert r.returncode == 0, r.stdout + r.stderr

@@ -1,4 +1,5 @@
-"""The intermittent-control report, its figures, the impact-landing gait and the P analogue."""
+"""The intermittent-control study through ``flexgait intermittent`` and ``flexgait report``, its
+figures, the impact-landing gait and the P analogue."""
 
 import os
 import re
@@ -6,11 +7,8 @@ import re
 import numpy as np
 import pytest
 
-import flexgait as fg
 from flexgait import experiments, protocol
-from flexgait import gait, plots
-from flexgait.cli.commands import intermittent_report
-from flexgait import intermittent as it
+from flexgait import cli, gait, plots
 from flexgait.experiments import study
 
 
@@ -92,20 +90,48 @@ def test_figure_functions_write_files(model, cycle, tmp_path):
         assert (tmp_path / name).stat().st_size > 1000
 
 
-def test_report_at_a_tiny_size(tmp_path, capsys):
-    args = ["--quick", "--gait", "designed", "--phi", "2", "--w", "2", "--cycles", "6", "--gain-axis", "2", "--gain-cycles", "6",
-            "--trace-cycles", "6", "--figures", str(tmp_path)]
-    assert intermittent_report.main(args) == 0
-    out = capsys.readouterr().out
+def _flexgait(capsys, *args):
+    assert cli.main([str(a) for a in args]) == 0
+    return capsys.readouterr().out
+
+
+def test_the_study_at_a_tiny_size(tmp_path, capsys):
+    """Every experiment of §5 on the designed gait at a tiny size, into one folder, and claims
+    5-7 read back from its files (what python -m flexgait.intermittent_report printed)."""
+    res = tmp_path / "results"
+    common = ["--set", "gait.name=designed", "--set", "intermittent.cycles=6", "--workers", "1", "--quiet",
+              "--out", res, "--set", "output.figures=false"]
+    out = _flexgait(capsys, "intermittent", "--experiment", "analogue", "--set", "gait.name=designed",
+                    "--set", "analogue.cycles=6", "--workers", "2")
     assert "documented P = 200" in out and "-> analogue by the rule: 200 (matches)" in out
-    assert re.search(r"SMC-onset: falls at 5\.\d\d T", out)
+    out = _flexgait(capsys, "intermittent", *common)
+    assert out.startswith("P = [200.0, 200.0, 200.0], D = 10; U_int: P+ = 500, D+ = 10, phi_on = 0.003, w = 0.1 s")
+    assert re.search(r"SMC-onset: falls at 5\.\d\d T; effort [\d.e+]+ N\^2 m\^2 s/cycle, power [\d.]+ W; linear max", out)
     assert re.search(r"SMC-phase: walks 6 cycles \(dist \d\.\de-0\d\)", out)
     assert re.search(r"LCC      : walks 6 cycles", out)
-    assert "double support of x_r 9.0 % T per step" in out  # measures.feet_loaded, the gait measure's 9.0 %
-    for item in ("[5]", "[6]", "[7]"):
-        assert item in out
-    assert re.search(r"\[5\].*\n.*\n.*SMC-phase: walks 6 cycles.*\n\s+holds: partly", out)
     assert not re.search(r"\bnan\b.*linear max", out)
+    out = _flexgait(capsys, "intermittent", *common, "--experiment", "window-map", "--set", "window_map.phi_points=2",
+                    "--set", "window_map.w_points=2")
+    assert "double support of x_r 9.0 % T per step" in out  # measures.feet_loaded, the gait measure's 9.0 %
+    assert re.search(r"SMC-phase: min stabilizing w [\d.]+ % T .* walking cells with phi_on in double support", out)
+    assert "linear prediction: " in out
+    out = _flexgait(capsys, "intermittent", *common, "--experiment", "gain-map", "--set", "gain_map.points=2")
+    assert re.search(r"\d+ cells of 2\^3 where continuous PD is unstable", out)
+    assert re.search(r"SMC-phase: walks \d+/\d+ .*; linear: ", out) and "medians over the" in out
+    out = _flexgait(capsys, "report", tmp_path)
+    text = (tmp_path / "report.md").read_text()
+    for item in (5, 6, 7):
+        assert f"\n| {item} |" in text
+    assert re.search(r"\n\| 5 \|[^\n]*SMC-phase: walks 6 cycles[^\n]*\| partly \|", text)
     for f in ("fig8_smc_onset.png", "fig8_smc_phase.png", "fig9_lcc.png", "fig10_window_map.png",
               "fig11_gain_map.png"):
-        assert os.path.getsize(tmp_path / f) > 1000
+        assert os.path.getsize(tmp_path / "figures" / f) > 1000
+
+
+def test_a_gait_of_ones_own_needs_its_analogue(tmp_path, capsys):
+    """intermittent.P = "analogue" is documented for the shipped gaits only: another gait is told
+    which command finds one, before any run."""
+    assert cli.main(["intermittent", "--set", "gait.name=knee-bend", "--out", str(tmp_path)]) == 2
+    cap = capsys.readouterr()
+    assert "intermittent.P = \"analogue\"" in cap.err and "flexgait intermittent --experiment analogue" in cap.err
+    assert cap.err.count("\n") == 1 and not list(tmp_path.glob("*.nc"))

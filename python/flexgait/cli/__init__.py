@@ -3,9 +3,10 @@
     flexgait reproduce --quick --out reproduction/      # the paper's figures and the claims table
     flexgait simulate [STUDY.toml] [--set gains.P=700]   # one run -> results/simulation.nc
     flexgait floquet | stability-map | root-locus | intermittent [STUDY.toml] [--set ...]
+    flexgait check-reference | below-edge [STUDY.toml] [--set ...]  # x_r's checks; below the edge
     flexgait report RESULTS/ [--out DIR]                 # figures and tables from result files
     flexgait animate RESULT.nc -o walk.gif               # a stick-figure animation of a simulation
-    flexgait design-gait ... | fit-gait ...              # the gait tools
+    flexgait design-gait [-o gait.json] [--set design.step_length=0.6] | fit-gait ...  # the gait tools
 
 Every study command takes a TOML study file and ``--set section.key=value`` overrides (keys,
 units and defaults: ``flexgait <command> --help``); ``--print-config`` writes the resolved
@@ -33,20 +34,17 @@ class _Parser(argparse.ArgumentParser):
 
 
 def _study_arguments(p, sections):
+    keys = {s.key for s in study.of(sections)}
     p.add_argument("study", nargs="?", help="TOML study file (sections and keys below)")
     p.add_argument("--set", action="append", default=[], metavar="KEY=VALUE",
                    help="override a study key, e.g. --set gains.P=700 (a TOML value)")
-    p.add_argument("--out", help="output folder (output.folder)")
+    if "output.folder" in keys:
+        p.add_argument("--out", help="output folder (output.folder)")
     p.add_argument("--print-config", action="store_true", help="print the resolved configuration (TOML) and exit")
-    if "sweep" in sections:
+    if "sweep.workers" in keys:
         p.add_argument("--workers", type=int, help="local worker processes (sweep.workers; 0: every core)")
         p.add_argument("--scheduler", help="run the cells on the Dask scheduler at this address (sweep.scheduler)")
         p.add_argument("--dask", choices=["local"], help="run the cells on a Dask LocalCluster (sweep.dask)")
-
-
-def _own_flags(command) -> bool:
-    """A command that parses its own flags (``main(argv)``) rather than the registry's."""
-    return hasattr(command, "main") and not hasattr(command, "run")
 
 
 def parser() -> argparse.ArgumentParser:
@@ -55,10 +53,6 @@ def parser() -> argparse.ArgumentParser:
     ap.add_argument("--version", action="version", version=f"flexgait {_version()}")
     sub = ap.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name, command in COMMANDS.items():
-        if _own_flags(command):
-            p = sub.add_parser(name, help=command.HELP, add_help=False)
-            p.add_argument("args", nargs=argparse.REMAINDER)
-            continue
         sections = command.SECTIONS
         epilog = "study keys [unit] = default:\n" + study.help_table(sections) if sections else None
         p = sub.add_parser(name, help=command.HELP, description=command.HELP,
@@ -91,8 +85,6 @@ def _config(args, sections) -> dict:
 
 def main(argv=None) -> int:
     argv = sys.argv[1:] if argv is None else list(argv)
-    if argv and argv[0] in COMMANDS and _own_flags(COMMANDS[argv[0]]):
-        return COMMANDS[argv[0]].main(argv[1:])
     ap = parser()
     args = ap.parse_args(argv)
     if args.command is None:

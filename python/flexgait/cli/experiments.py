@@ -31,6 +31,18 @@ def context(config: dict):
         raise InputError(f"gait.name = {config['gait']['name']!r}: {err}") from None
 
 
+def model(config: dict):
+    """The model of body.parameters alone (no orbit): for the checks that need one before any
+    work; InputError naming the key if the file cannot be used."""
+    from ..core import make_model
+
+    path = config["body"]["parameters"]
+    try:
+        return make_model(path or None)
+    except (FileNotFoundError, ValueError, TypeError) as err:
+        raise InputError(f"body.parameters = {path!r}: {err}") from None
+
+
 def executor(config: dict, preload: bool = True) -> sweeps.Executor:
     """The sweep's executor; its workers get this process's model and x_r (sweeps.with_context)."""
     s = config["sweep"]
@@ -49,7 +61,7 @@ def intermittent_P(config: dict):
         return [p_analogue(name)] * 3
     except ValueError:
         raise InputError(f"intermittent.P = \"analogue\" is documented only for the shipped gaits; gait "
-                         f"{name!r} needs a number (flexgait.intermittent.scan_p_analogue finds one)") from None
+                         f"{name!r} needs a number (flexgait intermittent --experiment analogue finds one)") from None
 
 
 def settings(config: dict) -> dict:

@@ -20,19 +20,28 @@ retyped. ``--set section.key=value`` takes a TOML value (``--set gains.P=700``,
 from __future__ import annotations
 
 import difflib
+import inspect
 import math
 import os
-from dataclasses import dataclass
+import textwrap
+import typing
+from dataclasses import dataclass, fields
 from typing import Any, Callable
 
 from .. import _core
 from ..core import toml
 from ..core.toml import tomllib
-from .errors import InputError
+from ..design.ground_frame import GaitDesign
+from ..experiments.analogue import scan_p_analogue
+from ..experiments.below_edge import DEFAULT_GAINS, MIN_CYCLES, below_edge_run
+from ..experiments.returns import check_reference
 from ..gait.registry import NAMED_GAITS
 from ..intermittent.controllers import CONTROLLERS, LAWS
-from ..protocol.paper import (DIAGONAL, DIAGONAL_START, GAIN_BOX, PAPER_SETTINGS, STABILITY_MAP_POINTS, STABLE_P,
-                              WINDOW_GRID)
+from ..plots.reference import MAX_GAITS
+from ..protocol.analogue import P_ANALOGUE_WITHIN
+from ..protocol.paper import (DIAGONAL, DIAGONAL_START, GAIN_BOX, PAPER_SETTINGS, PAPERS_START_TILT,
+                              STABILITY_MAP_POINTS, STABLE_P, WINDOW_GRID)
+from .errors import InputError
 from .presets import PRESET_DOCS
 
 
@@ -43,6 +52,7 @@ class Setting:
     unit: str
     doc: str
     check: Callable     # value -> normalised value, ValueError naming the rule if not
+    layout: str = ""    # a file input's accepted layouts and sign conventions (--help prints them)
 
 
 # --- rules -----------------------------------------------------------------------------------
@@ -57,7 +67,9 @@ def _number(v) -> float:
 
 
 def _kind(v) -> str:
-    return {str: "a string", bool: "a boolean", list: "a list", dict: "a table"}.get(type(v), type(v).__name__)
+    if isinstance(v, str):  # the text itself: a bare word given to --set is read as one
+        return f"the string {v if len(v) <= 40 else v[:37] + '...'!r}"
+    return {bool: "a boolean", list: "a list", dict: "a table"}.get(type(v), type(v).__name__)
 
 
 def real(low: float | None = None, high: float | None = None, open_low=False, open_high=False):
@@ -125,13 +137,53 @@ def triple(low: float = 0.0):
     return check
 
 
-def numbers(length: int | None = None):
+def numbers(length: int | None = None, low: float | None = None, empty: bool = False, single: bool = False):
+    """A list of numbers: ``length`` of them (else one or more; none too with ``empty``), each
+    >= ``low`` if given; with ``single`` a bare number too, for a list of one."""
+    one = real(low) if low is not None else _number
+
     def check(v):
-        if not isinstance(v, list) or not v or (length is not None and len(v) != length):
-            raise ValueError(f"must be a list of {length or 'one or more'} numbers, got {_kind(v)}"
+        if single and isinstance(v, (int, float)) and not isinstance(v, bool):
+            v = [v]
+        if not isinstance(v, list) or (not v and not empty) or (length is not None and len(v) != length):
+            raise ValueError(f"must be a list of {length or ('numbers' if empty else 'one or more numbers')}"
+                             + (" numbers" if length else "") + f", got {_kind(v)}"
                              + (f" of {len(v)}" if isinstance(v, list) else ""))
-        return [_number(x) for x in v]
-    check.rule = f"list of {length or 'numbers'}" + (" numbers" if length else "")
+        out = []
+        for i, x in enumerate(v):
+            try:
+                out.append(one(x))
+            except ValueError as err:
+                raise ValueError(f"entry {i}: {err}") from None
+        return out
+    check.rule = ("a number or " if single else "") \
+        + (f"list of {length} numbers" if length else "list of numbers" + ("" if empty or single else " (one or more)")) \
+        + (f" >= {low:g}" if low is not None else "")
+    return check
+
+
+def strings(most: int):
+    """A list of at most ``most`` strings, possibly none."""
+    def check(v):
+        if not isinstance(v, list) or len(v) > most or not all(isinstance(x, str) for x in v):
+            raise ValueError(f"must be a list of at most {most} strings, got {_kind(v)}"
+                             + (f" of {len(v)}" if isinstance(v, list) else ""))
+        return list(v)
+    check.rule = f"list of at most {most} strings"
+    return check
+
+
+def with_core(rule, core_check):
+    """``rule``, then the C++ core's own check of the value: the core owns that rule, so a value
+    it would refuse is refused here, before any work."""
+    def check(v):
+        v = rule(v)
+        try:
+            core_check(v)
+        except ValueError as err:
+            raise ValueError(f"is refused by the core: {err}") from None
+        return v
+    check.rule = f"{rule.rule}, as the core accepts"
     return check
 
 
@@ -156,6 +208,34 @@ def p_value(v):
 p_value.rule = "\"analogue\", a number or [ankle, knee, hip]"
 
 
+def _keyword(function, name: str):
+    """The default of a library function's keyword: where that default lives."""
+    return inspect.signature(function).parameters[name].default
+
+
+def _design_settings():
+    """``design.<name>`` for every input of GaitDesign, from its fields (default, unit and
+    meaning are declared there); GaitDesign itself checks their combinations (_cross_checks)."""
+    kinds = typing.get_type_hints(GaitDesign)
+    for f in fields(GaitDesign):
+        rule = integer(0) if kinds[f.name] is int else real()
+        yield Setting(f"design.{f.name}", f.default, f.metadata["unit"], f.metadata["doc"], rule)
+
+
+# The file inputs' layouts and sign conventions, printed under their keys by --help.
+_PARAMETER_FILE = ("JSON or TOML, one table {name: number} of body and contact parameters (names, units and rules: "
+                   "docs/model.md); a name not given keeps table 1's")
+_GAIT_FILE = ("a gait file is JSON (docs/gait.md): period (s), angle_unit (\"rad\" or \"deg\"), Fourier coefficients "
+              "a0, a, b of ankle_left, knee_left, hip_left (the right joints all or none: none is left shifted by T/2), "
+              "optional hat_start; angles are ankle dorsiflexion, knee flexion and hip flexion relative to the HAT, "
+              "positive; phase 0 = left heel contact")
+_NORMATIVE_FILE = ("CSV, one row per sample of the cycle: percent_cycle (0-100 from left heel contact) and, in degrees, "
+                   "hip_flexion_mean_deg, knee_flexion_mean_deg, ankle_dorsiflexion_mean_deg, "
+                   "pelvic_tilt_anterior_mean_deg (with compare.gaits also the *_sd_deg of each); the left limb, flexion "
+                   "and dorsiflexion positive, the hip taken relative to the HAT as hip flexion minus anterior pelvic "
+                   "tilt (flexgait.gait.NORMATIVE_DATA is in this layout)")
+
+
 # --- the list ---------------------------------------------------------------------------------
 
 def _settings() -> tuple[Setting, ...]:
@@ -163,8 +243,10 @@ def _settings() -> tuple[Setting, ...]:
     laws = LAWS
     sim = _core.SimulationOptions()  # the integrator defaults live in the core's option list
     return (
-        Setting("body.parameters", "", "", "body/contact parameter file (JSON or TOML); \"\": table 1 of the paper", text),
-        Setting("gait.name", "default", "", "a shipped gait (" + ", ".join(NAMED_GAITS) + ") or a gait file", text),
+        Setting("body.parameters", "", "", "body/contact parameter file (JSON or TOML); \"\": table 1 of the paper", text,
+                _PARAMETER_FILE),
+        Setting("gait.name", "default", "", "a shipped gait (" + ", ".join(NAMED_GAITS) + ") or a gait file", text,
+                _GAIT_FILE),
         Setting("gait.speed", 0.0, "m/s", "initial forward speed of the constraint-orbit guess", real()),
         Setting("gait.hat_samples", _core.REFERENCE_SAMPLES, "1", "knots of the HAT table per period",
                 integer(16, 1 << 20)),
@@ -177,12 +259,12 @@ def _settings() -> tuple[Setting, ...]:
         Setting("simulate.controller", "PD", "", "torque law: PD (U_ff + PD about x_r) or an intermittent one",
                 choice(*laws)),
         Setting("simulate.cycles", 10, "cycles", "gait cycles to simulate", integer(1, 100000)),
-        Setting("simulate.perturbation", 0.001, "rad", "added to theta of x_r(0) at the start (the paper's 0.001)",
+        Setting("simulate.perturbation", PAPERS_START_TILT, "rad", "added to theta of x_r(0) at the start (the paper's)",
                 real(-0.5, 0.5)),
         Setting("simulate.samples_per_cycle", 200, "1", "samples stored per cycle", integer(2, 100000)),
         Setting("floquet.phi0", 0.0, "1", "phase of the Poincare section", real(0.0, 1.0, open_high=True)),
         Setting("floquet.steps", _core.VARIATIONAL_GRID_STEPS, "1", "grid steps per period of the fast monodromy path",
-                integer(100, 1_000_000)),
+                with_core(integer(100, 1_000_000), _core._require_grid_steps)),
         Setting("stability_map.lower", GAIN_BOX[0], "N m/rad", "lowest P of each axis", real(0.0)),
         Setting("stability_map.upper", GAIN_BOX[1], "N m/rad", "highest P of each axis", real(0.0)),
         Setting("stability_map.points", STABILITY_MAP_POINTS, "1", "points per axis (the paper's 16: 100 N m/rad apart on [0, 1500])",
@@ -210,6 +292,29 @@ def _settings() -> tuple[Setting, ...]:
         Setting("gain_map.lower", GAIN_BOX[0], "N m/rad", "lowest P of each axis", real(0.0)),
         Setting("gain_map.upper", GAIN_BOX[1], "N m/rad", "highest P of each axis", real(0.0)),
         Setting("gain_map.points", 8, "1", "points per axis", integer(1, 100)),
+        Setting("analogue.P", None, "N m/rad",
+                "P on every joint of the P analogue's scan, high to low (unset: a shipped gait's documented analogue "
+                "and the P one step above it, the rule's check; any other gait scan_p_analogue's own scan)",
+                numbers(low=0.0, single=True)),
+        Setting("analogue.cycles", _keyword(scan_p_analogue, "cycles"), "cycles",
+                "cycles per run of the scan (the rule needs the first few; the settled band more)",
+                integer(P_ANALOGUE_WITHIN, 100000)),
+        Setting("check_reference.P", list(_keyword(check_reference, "gains")), "N m/rad",
+                "P on every joint of the runs started on x_r and from the paper's start", numbers(low=0.0, single=True)),
+        Setting("check_reference.methods", list(_keyword(check_reference, "methods")), "",
+                "integrators of the runs from the paper's start (euler: the paper's, the slow one)",
+                names(("euler", "rk4", "cvode"))),
+        Setting("compare.normative", "", "", "normative joint-angle curves (CSV) to draw and measure the gait "
+                "against; \"\": none", text, _NORMATIVE_FILE),
+        Setting("compare.gaits", [], "", "gaits drawn beside this one against the normative curves (compare.png)",
+                strings(MAX_GAITS - 1), "each a shipped gait's name or a gait file (as gait.name)"),
+        Setting("below_edge.P", list(DEFAULT_GAINS), "N m/rad", "P on every joint, one run each (the designed "
+                "gait's edge, where x_r loses stability, is at 336: docs/floquet.md)", numbers(low=0.0, single=True)),
+        Setting("below_edge.cycles", _keyword(below_edge_run, "cycles"), "cycles", "cycles per run (CVODE)",
+                integer(MIN_CYCLES, 100000)),
+        *_design_settings(),
+        Setting("design_gait.P", [], "N m/rad", "P on every joint at which to print the designed gait's full-model "
+                "Floquet multipliers (D = gains.D); []: none", numbers(low=0.0, empty=True, single=True)),
         Setting("sweep.workers", 0, "1", "local worker processes (0: every core)", integer(0, 1024)),
         Setting("sweep.scheduler", "", "", "address of a Dask scheduler to run the cells on (tcp://host:8786)", text),
         Setting("sweep.dask", "", "", "\"local\": a Dask LocalCluster of sweep.workers processes", choice("", "local")),
@@ -293,11 +398,34 @@ def resolve(study: str | os.PathLike | None = None, overrides: list[str] = ()) -
             raise InputError(f"{origin}: {key} {err}") from None
         sec, name = key.split(".")
         config[sec][name] = v
-    _cross_checks(config)
+    _cross_checks(config, given)
     return config
 
 
-def _cross_checks(c: dict) -> None:
+def _design_check(c: dict, given: dict) -> None:
+    """GaitDesign's own rules on the combination of design.* keys: an InputError naming the key
+    given that breaks a rule on its own (with the other keys at their defaults), else every
+    design key given, together."""
+    try:
+        GaitDesign(**c["design"])
+        return
+    except ValueError as err:
+        message = str(err)
+    mine = [k for k in given if k.startswith("design.")]
+    base = defaults()["design"]
+    alone = []
+    for key in mine:
+        try:
+            GaitDesign(**dict(base, **{key.split(".")[1]: c["design"][key.split(".")[1]]}))
+        except ValueError:
+            alone.append(key)
+    named = alone or mine
+    origins = ", ".join(dict.fromkeys(given[k][1] for k in named))
+    values = ", ".join(f"{k} = {toml_value(c['design'][k.split('.')[1]])}" for k in named)
+    raise InputError(f"{origins}: {values}{' (together)' if not alone and len(named) > 1 else ''}: {message}")
+
+
+def _cross_checks(c: dict, given: dict) -> None:
     for sec in ("stability_map", "gain_map"):
         if c[sec]["upper"] < c[sec]["lower"]:
             raise InputError(f"{sec}.upper ({c[sec]['upper']:g}) must be >= {sec}.lower ({c[sec]['lower']:g})")
@@ -305,6 +433,7 @@ def _cross_checks(c: dict) -> None:
         raise InputError("window_map.w_to must be >= window_map.w_from")
     if c["sweep"]["scheduler"] and c["sweep"]["dask"]:
         raise InputError("sweep.scheduler and sweep.dask: give one (a scheduler address, or \"local\")")
+    _design_check(c, given)
 
 
 def to_toml(config: dict) -> str:
@@ -334,14 +463,22 @@ def toml_value(v) -> str:
     return str(v)
 
 
+def of(sections) -> tuple[Setting, ...]:
+    """The settings a command reads: ``sections`` names whole sections ("gait") or single keys
+    ("gains.D") of settings()."""
+    return tuple(s for s in settings() if s.key in sections or s.key.split(".")[0] in sections)
+
+
 def help_table(sections) -> str:
-    """The keys of ``sections`` with unit, default and rule, for --help."""
+    """The keys of ``sections`` (as ``of``) with unit, default, rule and, for a file, its
+    layout, for --help."""
     rows = []
-    for s in settings():
-        if s.key.split(".")[0] in sections:
-            unit = f" [{s.unit}]" if s.unit and s.unit != "1" else ""
-            default = "unset" if s.default is None else toml_value(s.default)
-            rows.append(f"  {s.key}{unit} = {default}\n      {s.doc} ({getattr(s.check, 'rule', '')})")
+    for s in of(sections):
+        unit = f" [{s.unit}]" if s.unit and s.unit != "1" else ""
+        default = "unset" if s.default is None else toml_value(s.default)
+        rows.append(f"  {s.key}{unit} = {default}\n      {s.doc} ({getattr(s.check, 'rule', '')})"
+                    + ("\n" + textwrap.fill(s.layout, 100, initial_indent="      file: ", subsequent_indent=" " * 12)
+                       if s.layout else ""))
     return "\n".join(rows)
 
 
@@ -353,3 +490,8 @@ def markdown_table() -> str:
         rows.append(f"| `{s.key}` | `{default}` | {s.unit if s.unit not in ('', '1') else ''} | "
                     f"{getattr(s.check, 'rule', '')} | {s.doc} |")
     return "\n".join(rows)
+
+
+def markdown_layouts() -> str:
+    """The file inputs' layouts as a Markdown list (docs/cli/README.md carries it; a test compares)."""
+    return "\n".join(f"- `{s.key}`: {s.layout}" for s in settings() if s.layout)

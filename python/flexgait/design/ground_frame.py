@@ -35,7 +35,7 @@ flexgait.gait.measures; the command is ``flexgait design-gait``.
 from __future__ import annotations
 
 import json
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, field, fields
 
 import numpy as np
 
@@ -84,32 +84,38 @@ _ZMP_LIFT = 0.1
 _JUNCTION_STEP = 1e-4
 
 
+def _input(default, unit: str, doc: str):
+    """A design input with its unit and meaning: ``flexgait design-gait`` makes its settings
+    (``design.<name>``, --help, the docs table) from these, so each input is declared here only."""
+    return field(default=default, metadata={"unit": unit, "doc": doc})
+
+
 @dataclass(frozen=True)
 class GaitDesign:
     """The documented inputs of a gait design (lengths m, angles degrees, phases in cycles,
     phase 0 = left heel contact)."""
 
-    period: float = PAPER_PERIOD  # s, the paper's
-    step_length: float = 0.63  # m, heel to heel; stride = 2 steps, speed = stride / period
-    double_support: float = 0.10  # of the cycle, per step
-    heel_strike_pitch_deg: float = 20.0  # sole to ground at heel contact, toe up
-    heel_strike_pitch_rate_deg_s: float = 400.0  # of the sole coming down about the heel
-    foot_flat: float = 0.12  # phase at which the sole lands flat
-    heel_off: float = 0.40  # phase at which the heel rises
-    toe_off_pitch_deg: float = 35.0  # sole to ground at toe-off, heel up
-    toe_off_pitch_rate_deg_s: float = 400.0  # of the sole rolling over the toe at toe-off
-    swing_lift: float = 0.10  # m, peak rise of the ankle above its flat-foot height
-    swing_lift_phase: float = 0.72
-    swing_ankle_deg: float = 0.0  # ankle at mid-swing (dorsiflexion +)
-    hip_bob: float = 0.005  # m, amplitude of the hip's vertical bob (twice per cycle)
-    hip_low_phase: float = -0.02  # phase of its lowest point (and 0.5 later)
-    hat_lean_deg: float = 0.0  # forward +
-    min_stance_knee_deg: float = 8.0
-    order: int = 24  # of the fitted series (the paper's 8 ripples: docs/designed_gait.md)
-    samples: int = 1024  # per cycle, for the design and the fit
-    iterations: int = 40  # of the ZMP correction per pass
-    load_passes: int = 3  # updates of the stance points' loads from the designed motion
-    load_harmonics: int = 6  # of the total vertical force kept for those updates
+    period: float = _input(PAPER_PERIOD, "s", "gait period (the paper's)")
+    step_length: float = _input(0.63, "m", "heel to heel; stride = 2 steps, speed = stride / period")
+    double_support: float = _input(0.10, "cycle", "double support, per step")
+    heel_strike_pitch_deg: float = _input(20.0, "deg", "sole to ground at heel contact, toe up")
+    heel_strike_pitch_rate_deg_s: float = _input(400.0, "deg/s", "of the sole coming down about the heel")
+    foot_flat: float = _input(0.12, "cycle", "phase at which the sole lands flat")
+    heel_off: float = _input(0.40, "cycle", "phase at which the heel rises")
+    toe_off_pitch_deg: float = _input(35.0, "deg", "sole to ground at toe-off, heel up")
+    toe_off_pitch_rate_deg_s: float = _input(400.0, "deg/s", "of the sole rolling over the toe at toe-off")
+    swing_lift: float = _input(0.10, "m", "peak rise of the swing ankle above its flat-foot height")
+    swing_lift_phase: float = _input(0.72, "cycle", "phase of that peak")
+    swing_ankle_deg: float = _input(0.0, "deg", "ankle at mid-swing (dorsiflexion +)")
+    hip_bob: float = _input(0.005, "m", "amplitude of the hip's vertical bob (twice per cycle)")
+    hip_low_phase: float = _input(-0.02, "cycle", "phase of its lowest point (and 0.5 later)")
+    hat_lean_deg: float = _input(0.0, "deg", "HAT lean, forward +")
+    min_stance_knee_deg: float = _input(8.0, "deg", "least flexion of every stance knee")
+    order: int = _input(24, "1", "order of the fitted series (the paper's 8 ripples: docs/designed_gait.md)")
+    samples: int = _input(1024, "1", "samples per cycle, for the design and the fit")
+    iterations: int = _input(40, "1", "iterations of the ZMP correction per pass")
+    load_passes: int = _input(3, "1", "updates of the stance points' loads from the designed motion")
+    load_harmonics: int = _input(6, "1", "harmonics of the total vertical force kept for those updates")
 
     def __post_init__(self):
         for f in fields(self):

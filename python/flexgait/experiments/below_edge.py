@@ -12,16 +12,18 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._core import PAPER_D, TrackingLaw
+from ..core.checks import count, number
 from ..core.names import LEG_SWAP, NOT_X
 from ..core.simulate import simulate
 from ..floquet.symmetry import symmetry_shift
+from ..intermittent.controllers import check_cycle
 from ..protocol.distance import strobe_distance
 from ..protocol.paper import PAPERS_START_TILT, papers_start
 
-__all__ = ["BelowEdgeRun", "below_edge_run", "DEFAULT_GAINS"]
+__all__ = ["BelowEdgeRun", "below_edge_run", "DEFAULT_GAINS", "MIN_CYCLES"]
 
 # Below the designed gait's edge (P = 336; docs/floquet.md): the gait the study was made on. The
-# default gait's edge is at 1010 and PD holds it down to 230 (docs/optimize.md), so give --P.
+# default gait's edge is at 1010 and PD holds it down to 230 (docs/optimize.md), so set below_edge.P.
 DEFAULT_GAINS = (320.0, 300.0, 280.0, 250.0, 220.0, 200.0, 180.0, 150.0)
 # samples per cycle of the run: the symmetry check pairs samples half a cycle apart, so even
 _SAMPLES_PER_CYCLE = 200
@@ -30,6 +32,8 @@ _SAMPLES_PER_CYCLE = 200
 _SETTLED_STEP = 1e-4
 # settled: the steps stay below _SETTLED_STEP over at least this many final cycles
 _SETTLED_CYCLES = 3
+# fewest cycles a run can be classified in: a period-2 cycle shows only over twice _SETTLED_CYCLES
+MIN_CYCLES = 2 * _SETTLED_CYCLES
 
 
 @dataclass
@@ -96,6 +100,9 @@ class BelowEdgeRun:
 def below_edge_run(model, cycle, P, D: float = PAPER_D, cycles: int = 30, dtheta: float = PAPERS_START_TILT) -> BelowEdgeRun:
     """Simulates (CVODE) ``cycles`` periods from x_r(0) + dtheta on theta under
     TrackingLaw(model, cycle, P, D) and classifies the outcome (BelowEdgeRun)."""
+    check_cycle(cycle)
+    cycles, dtheta = count(cycles, "cycles"), number(dtheta, "dtheta (rad)")
+    D = number(D, "D (N m s/rad)", 0.0)
     T = cycle.period
     n = _SAMPLES_PER_CYCLE
     law = TrackingLaw(model, cycle, P, D)

@@ -1,12 +1,13 @@
 """The registry: every ``flexgait`` subcommand by name, in the order ``flexgait --help`` lists
-them. Each is a module with ``HELP`` (one line), ``SECTIONS`` (the study sections it reads, or
-None for a command that takes files instead), optionally ``add_arguments(parser)``, and
-``run(args, config) -> exit code``; a module with ``main(argv)`` instead parses its own flags."""
+them; a command is found here and nowhere else. Each is a module with ``HELP`` (one line),
+``SECTIONS`` (what it reads of the study settings, cli.study.settings(): whole sections such as
+"gait" or single keys such as "gains.D"; None for a command that takes files instead),
+optionally ``add_arguments(parser)``, and ``run(args, config) -> exit code``."""
 
 from __future__ import annotations
 
-from . import (animate, design_gait, fit_gait, floquet, intermittent, report, reproduce, root_locus, simulate,
-               stability_map)
+from . import (animate, below_edge, check_reference, design_gait, fit_gait, floquet, intermittent, report, reproduce,
+               root_locus, simulate, stability_map)
 
 COMMANDS = {
     "reproduce": reproduce,
@@ -15,6 +16,8 @@ COMMANDS = {
     "stability-map": stability_map,
     "root-locus": root_locus,
     "intermittent": intermittent,
+    "check-reference": check_reference,
+    "below-edge": below_edge,
     "report": report,
     "animate": animate,
     "design-gait": design_gait,

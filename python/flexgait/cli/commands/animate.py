@@ -15,7 +15,7 @@ SECTIONS = None
 def add_arguments(p) -> None:
     p.add_argument("result", help="a simulation result file (flexgait simulate)")
     p.add_argument("-o", "--output", default="animation.gif", help="GIF, or MP4 when ffmpeg is present")
-    p.add_argument("--fps", type=float, default=25.0, help="frames per second of simulated time")
+    p.add_argument("--fps", type=float, default=25.0, help="frames per second of simulated time [1/s]")
 
 
 def run(args, config) -> int:
@@ -34,14 +34,3 @@ def run(args, config) -> int:
     print(f"animation: {path}")
     return 0
 
-
-class _Windows:
-    """The on-periods of an intermittent controller as recorded in a result file (its ``on``
-    samples), in the form plots.animate reads from a law."""
-
-    def __init__(self, t, on):
-        self.t, self.on = np.asarray(t, float), np.asarray(on, float)
-
-    def in_window(self, t):
-        i = np.clip(np.searchsorted(self.t, np.asarray(t, float), side="right") - 1, 0, len(self.t) - 1)
-        return self.on[i] > 0.5

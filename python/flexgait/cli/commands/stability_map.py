@@ -25,6 +25,11 @@ def run(args, config) -> int:
     pa, pk, ph, mm = smap.most_stable() if np.isfinite(smap.max_multiplier).all() else (np.nan,) * 4
     print(f"{100 * smap.stable.mean():.1f} % stable; most stable at (Pa, Pk, Ph) = ({pa:g}, {pk:g}, {ph:g}), max |mu| "
           f"{mm:.4f}; {time.time() - t0:.1f} s")
+    # where the stable region lies: its share of each section, by the third gain
+    for plane, by, gains, axes in (("(Pa, Pk)", "Ph", smap.Ph, (0, 1)), ("(Pa, Ph)", "Pk", smap.Pk, (0, 2))):
+        share = smap.stable.mean(axis=axes)
+        print(f"  stable share of {plane} at each {by}: "
+              + ", ".join(f"{g:g}: {100 * s:.0f} %" for g, s in zip(gains, share)))
     out.save(ds, "stability_map")
     store.remove()
     return 0
