@@ -381,9 +381,10 @@ def test_gaits_side_by_side(model, cycle, tmp_path):
     plt.close("all")
 
 
-def test_reference_report_compare_names_a_bad_gait(tmp_path, capsys):
-    from flexgait.cli.commands import reference_report
+def test_check_reference_compare_names_a_bad_gait(tmp_path, capsys):
+    from flexgait import cli
 
-    code = reference_report.main(["--no-euler", "--figures", str(tmp_path), "--compare", str(tmp_path / "none.json")])
+    code = cli.main(["check-reference", "--set", 'check_reference.methods=["cvode"]', "--out", str(tmp_path),
+                     "--set", f"compare.gaits=['{tmp_path / 'none.json'}']"])
     assert code == 2
-    assert "--compare" in capsys.readouterr().err
+    assert "compare.gaits" in capsys.readouterr().err

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 
 import flexgait as fg
-from flexgait import floquet, gait
-from flexgait.cli.commands import fit_gait, floquet_report, reference_report
+from flexgait import cli, floquet, gait
+from flexgait.cli.commands import fit_gait
 
 nan, inf = float("nan"), float("inf")
 
@@ -274,29 +274,30 @@ def test_floquet_helpers_refuse_bad_shapes(setup):
         floquet.coefficient_traces(model, cyc, 1500.0, perturbation=np.zeros(3))
 
 
-@pytest.mark.parametrize("report,argv,want", [
-    (reference_report, ["--speed", "nan"], "--speed must be finite"),
-    (reference_report, ["--hat-samples", "0"], "--hat-samples: samples must be >= 16"),
-    (reference_report, ["--normative", "/nonexistent.csv"], "--normative: file not found"),
-    (reference_report, ["--figures", "/proc/flexgait/figures"], "--figures: cannot create"),
-    (floquet_report, ["--steps", "1"], "--steps: steps must be even and >= 2, got 1"),
-    (floquet_report, ["--grid", "0"], "--grid must be between 1 and 200"),
-    (floquet_report, ["--speed", "inf"], "--speed must be finite"),
-    (floquet_report, ["--figures", "/proc/flexgait/figures"], "--figures: cannot create"),
+@pytest.mark.parametrize("argv,want", [
+    (["check-reference", "--set", "gait.speed=nan"], "gait.speed must be finite"),
+    (["check-reference", "--set", "gait.hat_samples=0"], "gait.hat_samples must be between 16 and"),
+    (["check-reference", "--set", "compare.normative=/nonexistent.csv"], "compare.normative: file not found"),
+    (["check-reference", "--out", "/proc/flexgait/figures"], "output.folder: cannot create"),
+    (["floquet", "--set", "floquet.steps=1001"], "floquet.steps is refused by the core: steps must be even"),
+    (["stability-map", "--set", "stability_map.points=0"], "stability_map.points must be between 1 and 200"),
+    (["floquet", "--set", "gait.speed=inf"], "gait.speed must be finite"),
+    (["floquet", "--out", "/proc/flexgait/figures"], "output.folder: cannot create"),
 ])
-def test_report_commands_check_inputs_first(report, argv, want, capsys):
-    assert report.main(argv) == 2
+def test_study_commands_check_inputs_first(argv, want, capsys):
+    """A bad study key is refused before any work: exit 2, one line naming the command and the key."""
+    assert cli.main(argv) == 2
     err = capsys.readouterr()
-    assert err.err.startswith("error: ") and want in err.err and err.err.count("\n") == 1, err.err
-    assert "reference:" not in err.out  # nothing was computed
+    assert err.err.startswith(f"flexgait {argv[0]}: error: ") and want in err.err and err.err.count("\n") == 1, err.err
+    assert "result:" not in err.out and "P = " not in err.out  # nothing was computed
 
 
-def test_report_argparse_errors_exit_2(capsys):
+def test_study_command_argparse_errors_exit_2(capsys):
     with pytest.raises(SystemExit) as e:
-        floquet_report.main(["--grid", "x"])
+        cli.main(["stability-map", "--workers", "x"])
     assert e.value.code == 2
     err = capsys.readouterr().err
-    assert err.startswith("error: argument --grid: invalid int value") and err.count("\n") == 1
+    assert err.startswith("flexgait stability-map: error: argument --workers: invalid int value") and err.count("\n") == 1
 
 
 def test_standing_state_is_an_equilibrium(setup):
