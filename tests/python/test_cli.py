@@ -15,6 +15,7 @@ import pytest
 import flexgait as fg
 from flexgait import floquet, gait, results
 from flexgait.results import sweeps
+from flexgait import cli
 from flexgait.cli import study
 
 from conftest import default_sigint
@@ -462,3 +463,11 @@ def test_single_process_sweep_stores_each_cell_before_the_next(tmp_path):
     out = sweeps.run_cells(lambda i: {"v": np.array([i])}, [(f"c{i}", (i,)) for i in range(4)], store,
                            sweeps.Executor(1), progress=False)
     assert [int(out[f"c{i}"]["v"][0]) for i in range(4)] == [0, 1, 2, 3]
+
+
+def test_a_key_the_command_does_not_read_is_refused(capsys):
+    # below-edge takes its gains from below_edge.P: a gains.P would be silently ignored
+    assert cli.main(["below-edge", "--set", "gains.P=300", "--print-config"]) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == 1 and "gains.P" in err and "does not read" in err
+    assert cli.main(["floquet", "--set", "gains.P=300", "--print-config"]) == 0
