@@ -26,8 +26,7 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 
 import flexgait as fg
-from flexgait import protocol
-from flexgait import gait
+from flexgait import floquet, gait, protocol
 from flexgait import intermittent as it
 
 TARGET_MAP_S = 600.0
@@ -69,7 +68,7 @@ def main(argv=None) -> int:
           f"{100 * np.mean(np.array(ratios) >= 1):.0f} % of the cells run walked every cycle); "
           f"target <= {TARGET_MAP_S:.0f} s: {'met' if full <= TARGET_MAP_S else 'NOT met'}")
 
-    grid = fg._core.variational_grid(model, cycle, 0.0, floquet.VARIATIONAL_GRID_STEPS)
+    grid = floquet.variational_grid(model, cycle, 0.0, floquet.VARIATIONAL_GRID_STEPS)
     times, maps = [], {}
     for _ in range(a.repeat):
         t1 = time.perf_counter()

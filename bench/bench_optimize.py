@@ -1,4 +1,4 @@
-"""Benchmark of flexgait.optimize (docs/optimize.md): problem size, IPOPT iterations and time.
+"""Benchmark of flexgait.design.optimize (docs/optimize.md): problem size, iterations and time.
 
     PYTHONPATH=python python3 bench/bench_optimize.py [--normative CSV] [--quick]
     PYTHONPATH=python python3 bench/bench_optimize.py --measure GAIT     # the issue's targets of a gait
@@ -7,9 +7,9 @@
 Two solves, each from the designed gait as the warm start:
 1. the designed gait's own curves as the target (how far from consistent its series are at the
    optimiser's orders, and how fast a warm start converges);
-2. the normative curves (the shipped "normative" gait's nine stages, flexgait.optimize.NORMATIVE_STAGES:
+2. the normative curves (the shipped "normative" gait's nine stages, optimize.NORMATIVE_STAGES:
    about 7 min; bench/optimize_recipe.py runs them with every check of the shipped gait's test).
-Each prints the NLP size, IPOPT's status, iterations and time, the HAT residual between
+Each prints the NLP size, the solver's status, iterations and time, the HAT residual between
 collocation times, the constraint-model orbit from the result's hat_start and, for 2, the
 departure table and measure_walking. ``--quick`` runs only 1.
 """
@@ -23,7 +23,11 @@ import time
 import numpy as np
 
 import flexgait as fg
-from flexgait import _core, floquet, gait, measures, optimize
+from flexgait import _core, floquet, gait
+from flexgait.design import optimize
+from flexgait.design.optimize import stability, transcription
+from flexgait.gait import measures
+from flexgait.protocol.paper import PAPER_D, STABLE_P, UNSTABLE_P
 
 NORMATIVE = gait.NORMATIVE_DATA  # shipped with the package
 
@@ -68,7 +72,7 @@ def main(argv=None) -> int:
 
 
 def stability_cost(model, name: str, repeat: int = 5) -> None:
-    """The stability term (optimize's multiplier_bounds) on the series of a gait — its joints and
+    """The stability term (the option multiplier_bounds) on the series of a gait — its joints and
     the Fourier fit of its x_r's HAT motion at the optimiser's orders (16, 60): one evaluation (the
     moduli at P = 1500, D = 10) and one gradient (562 unknowns) by the adjoint and by forward
     differences (the peer, in the same run), medians, at several grid sizes, against the fast
@@ -79,8 +83,8 @@ def stability_cost(model, name: str, repeat: int = 5) -> None:
     t1 = time.perf_counter()
     exact = floquet.floquet(model, cycle, 1500.0).max_multiplier
     t_exact = time.perf_counter() - t1
-    basis = optimize._Basis(ref.period, 16, 60)
-    tw, qw, vw = optimize._warm_samples(model, ref, ref.period)
+    basis = optimize.Basis(ref.period, 16, 60)
+    tw, qw, vw = transcription.warm_samples(model, ref, ref.period)
     p = basis.fit(tw, qw, vw)
     p[basis.layout[1].start] = 0.0
     free = np.flatnonzero(np.arange(basis.n) != basis.layout[1].start)
@@ -89,11 +93,11 @@ def stability_cost(model, name: str, repeat: int = 5) -> None:
           f"{floquet.analyze_monodromy(floquet.monodromy_affine(floquet.variational_grid(model, cycle), 1500.0, 10.0)).max_multiplier:.4f}")
     print("stability term on the series (joints order 16, HAT order 60, 562 unknowns), 2 threads:")
     for steps in (500, 1000, 2000):
-        st = optimize._Stability(model, basis, [(np.full(3, 1500.0), 10.0, None, 0.0)], 1.0, steps, free)
+        st = stability.Stability(model, basis, [(np.full(3, STABLE_P), PAPER_D, None, 0.0)], 1.0, steps, free)
         ev = []
         for _ in range(repeat):
             t1 = time.perf_counter()
-            m = _core.multiplier_moduli(st._monodromies(p))
+            m = _core.multiplier_moduli(st.monodromies(p))
             ev.append(time.perf_counter() - t1)
         times, J = {}, {}
         for how in optimize.STABILITY_GRADIENTS:  # every modulus is near a bound of 0: all 17 rows
@@ -107,23 +111,23 @@ def stability_cost(model, name: str, repeat: int = 5) -> None:
               f"(medians of {repeat} and {max(1, repeat // 2)})")
     # as in the recipe's stages: a bound just under the largest modulus, so only the rows of the
     # leading pair are near it (the adjoint's cost grows with the rows near, the differences' not)
-    near = [(np.full(3, 1500.0), 10.0, None, float(m[0, 0, 0]) - 0.01)]
-    st = optimize._Stability(model, basis, near, 1.0, optimize.STABILITY_STEPS, free)
+    near = [(np.full(3, STABLE_P), PAPER_D, None, float(m[0, 0, 0]) - 0.01)]
+    st = stability.Stability(model, basis, near, 1.0, optimize.STABILITY_STEPS, free)
     times = {}
     for how in optimize.STABILITY_GRADIENTS:
         st.gradient = how
         times[how], _ = _gradient_times(st, p, basis.n, max(1, repeat // 2))
-    c = st._c(p)
-    print(f"   {optimize.STABILITY_STEPS} steps, bound {near[0][3]:.4f} ({int(np.sum(c > -10 * optimize._STABILITY_SMOOTHING))} "
+    c = st.constraint_values(p)
+    print(f"   {optimize.STABILITY_STEPS} steps, bound {near[0][3]:.4f} ({int(np.sum(c > -10 * stability.SMOOTHING))} "
           f"rows near it): one gradient, adjoint {np.median(times['adjoint']):.2f} s, differences "
           f"{np.median(times['differences']):.2f} s ({np.median(times['differences']) / np.median(times['adjoint']):.1f}x)")
     # the growth term beside it (growth_bounds, same gain set: the same fast paths, plus the
     # matrix powers and norms), at the default grid
-    bound = [(np.full(3, 1500.0), 10.0, None, 0.0)]
-    growth = [(np.full(3, 1500.0), 10.0, optimize.GROWTH_CYCLES, 0.0)]
-    for name, st in (("multipliers alone", optimize._Stability(model, basis, bound, 1.0, optimize.STABILITY_STEPS, free)),
+    bound = [(np.full(3, STABLE_P), PAPER_D, None, 0.0)]
+    growth = [(np.full(3, STABLE_P), PAPER_D, optimize.GROWTH_CYCLES, 0.0)]
+    for name, st in (("multipliers alone", stability.Stability(model, basis, bound, 1.0, optimize.STABILITY_STEPS, free)),
                      (f"with growth over {optimize.GROWTH_CYCLES} cycles",
-                      optimize._Stability(model, basis, bound, 1.0, optimize.STABILITY_STEPS, free, growth=growth))):
+                      stability.Stability(model, basis, bound, 1.0, optimize.STABILITY_STEPS, free, growth=growth))):
         gr, _ = _gradient_times(st, p, basis.n, max(1, repeat // 2))
         growth_text = f"; largest growth {max(g for _, g in st.report(p)[1]):.3g}" if st.growth else ""
         print(f"   {optimize.STABILITY_STEPS} steps, {name}: one gradient ({st.gradient}) {np.median(gr):.2f} s "
@@ -135,7 +139,7 @@ def _gradient_times(st, p, n: int, repeat: int) -> tuple[list, np.ndarray]:
     route), and the last gradient."""
     out = []
     for _ in range(repeat):
-        st._values = (None, None)
+        st.forget()
         t1 = time.perf_counter()
         J = st.jacobian(p, n)
         out.append(time.perf_counter() - t1)
@@ -154,7 +158,7 @@ def report(model, ref, orbit, normative) -> None:
     t = np.linspace(0.0, ref.period, 2000, endpoint=False)
     print(f"   eq. (2.8) on x_r: max |U_ff HAT rows| / BW = "
           f"{np.abs(cycle.feedforward(model, t)[:, :3]).max() / model.body_weight:.2e}")
-    for P in (1500.0, 700.0):
+    for P in (STABLE_P, UNSTABLE_P):
         t1 = time.perf_counter()
         mult = floquet.floquet(model, cycle, P).multipliers
         # the unit multiplier of the x translation is not a stability property

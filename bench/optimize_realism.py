@@ -18,11 +18,12 @@ import flexgait as fg
 from flexgait import experiments
 from flexgait import gait
 from flexgait.design import optimize
+from flexgait.protocol.paper import PAPER_D, STABLE_P, UNSTABLE_P
 
-# stability_gradient: the shipped recipe's (forward differences), the route these stages were run with
-_TERMS = dict(optimize._REALISM_TERMS, liftoff_weight=1000.0, total_grf_max=1.3, foot_grf_max=1.2,
-              foot_grf_weight=3000.0, grf_weight=1000.0, stability_gradient=optimize._RECIPE_GRADIENT)
-_INSTABILITY = (optimize.UNSTABLE_P, optimize.PAPER_D, 1.02, None)
+# stability_gradient: the shipped recipe's
+_TERMS = dict(optimize.REALISM_TERMS, liftoff_weight=1000.0, total_grf_max=1.3, foot_grf_max=1.2,
+              foot_grf_weight=3000.0, grf_weight=1000.0, stability_gradient=optimize.RECIPE_GRADIENT)
+_INSTABILITY = (UNSTABLE_P, PAPER_D, 1.02, None)
 _BASE = optimize.NORMATIVE_RECIPE
 
 
@@ -31,13 +32,13 @@ def realism_stages(liftoff_share: float = 0.7) -> tuple:
     slow_lift = dict(_TERMS, liftoff_share=liftoff_share, foot_grf_weight=10000.0)
     return (
         _BASE,
-        dict(_BASE, max_iter=60, **_TERMS),
-        dict(_BASE, max_iter=80, stability_weight=1000.0, **_TERMS,
-             multiplier_bounds=((optimize.STABLE_P, optimize.PAPER_D, None, 0.86), _INSTABILITY)),
-        dict(_BASE, max_iter=60, stability_weight=1000.0, from_orbit=True, **slow_lift,
-             multiplier_bounds=((optimize.STABLE_P, optimize.PAPER_D, None, 0.86), _INSTABILITY)),
-        dict(_BASE, max_iter=60, stability_weight=1000.0, from_orbit=True, **slow_lift,
-             multiplier_bounds=((optimize.STABLE_P, optimize.PAPER_D, None, 0.82), _INSTABILITY)),
+        _BASE.replace(max_iter=60, **_TERMS),
+        _BASE.replace(max_iter=80, stability_weight=1000.0, **_TERMS,
+                      multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86), _INSTABILITY)),
+        _BASE.replace(max_iter=60, stability_weight=1000.0, from_orbit=True, **slow_lift,
+                      multiplier_bounds=((STABLE_P, PAPER_D, None, 0.86), _INSTABILITY)),
+        _BASE.replace(max_iter=60, stability_weight=1000.0, from_orbit=True, **slow_lift,
+                      multiplier_bounds=((STABLE_P, PAPER_D, None, 0.82), _INSTABILITY)),
     )
 
 
@@ -58,9 +59,9 @@ def main(argv=None) -> int:
         return 1
     for name, ref in (("this recipe's gait", r.reference), ("the shipped normative gait", gait.load_gait(gait.NORMATIVE_GAIT))):
         cycle = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
-        d = experiments.return_from_papers_start(model, cycle, optimize.STABLE_P, optimize.PAPER_D, args.cycles,
-                                          linear=False, rtol=1e-10, atol=1e-12).distances
-        print(f"   {name}, P = {optimize.STABLE_P:g} from the paper's start: max |x - x_r| per cycle (x excluded) "
+        d = experiments.return_from_papers_start(model, cycle, STABLE_P, PAPER_D, args.cycles,
+                                                 linear=False, rtol=1e-10, atol=1e-12).distances
+        print(f"   {name}, P = {STABLE_P:g} from the paper's start: max |x - x_r| per cycle (x excluded) "
               + " ".join(f"{v:.2g}" for v in d))
     return 0
 

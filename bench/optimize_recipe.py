@@ -1,4 +1,4 @@
-"""The shipped normative recipe (flexgait.optimize.NORMATIVE_STAGES, docs/optimize.md) or a variant
+"""The shipped normative recipe (flexgait.design.optimize.NORMATIVE_STAGES, docs/optimize.md) or a variant
 of it: the stability gradient in every stage and the iteration limit of stages 8 and 9. Prints
 the time, each stage's report and the verdict on every check the shipped gait's test makes, and
 writes the gait file if given one.
@@ -20,7 +20,10 @@ import numpy as np
 
 import flexgait as fg
 from flexgait import experiments
-from flexgait import floquet, gait, measures, optimize
+from flexgait import floquet, gait
+from flexgait.design import optimize
+from flexgait.gait import measures
+from flexgait.protocol.paper import STABLE_P, UNSTABLE_P
 
 
 def measure_stage(model, stage) -> str:
@@ -29,7 +32,7 @@ def measure_stage(model, stage) -> str:
     m = measures.measure_walking(model, stage.reference, stage.orbit, gait.NORMATIVE_DATA)
     missed = [f"{target}: {value}" for target, value, met in measures.realism_checks(m) if not met]
     cycle = gait.reference_cycle(model, stage.reference, stage.orbit)
-    mu = [floquet.floquet(model, cycle, P).max_multiplier for P in (optimize.STABLE_P, 1700.0, optimize.UNSTABLE_P)]
+    mu = [floquet.floquet(model, cycle, P).max_multiplier for P in (STABLE_P, 1700.0, UNSTABLE_P)]
     return (f"{len(measures.REALISM_TARGETS) - len(missed)} of {len(measures.REALISM_TARGETS)} targets"
             + (f" (missed {'; '.join(missed)})" if missed else "")
             + f"; max |multiplier| at P = 1500, 1700, 700: {mu[0]:.3f}, {mu[1]:.3f}, {mu[2]:.3f}")
@@ -37,9 +40,9 @@ def measure_stage(model, stage) -> str:
 
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(prog="bench/optimize_recipe.py", description=__doc__.split("\n\n")[0])
-    ap.add_argument("--gradient", choices=optimize.STABILITY_GRADIENTS, default=optimize._RECIPE_GRADIENT,
+    ap.add_argument("--gradient", choices=optimize.STABILITY_GRADIENTS, default=optimize.RECIPE_GRADIENT,
                     help="the stability terms' gradient (default: the recipe's, %(default)s)")
-    ap.add_argument("--iterations", type=int, default=optimize._LAST_ITERATIONS,
+    ap.add_argument("--iterations", type=int, default=optimize.LAST_ITERATIONS,
                     help="iteration limit of stages 8 and 9 (default: the recipe's, %(default)s)")
     ap.add_argument("-o", "--output", help="write the gait file here")
     ap.add_argument("--measure-stages", action="store_true",
@@ -51,7 +54,7 @@ def main(argv=None) -> int:
     model = fg.make_model()
     t0 = time.perf_counter()
     r, phase, angles = optimize.normative_gait(model, gait.NORMATIVE_DATA,
-                                               optimize._normative_stages(args.gradient, args.iterations))
+                                               optimize.normative_stages(args.gradient, args.iterations))
     print(f"{time.perf_counter() - t0:.1f} s in all")
     for line in r.log:
         print(line)
@@ -61,7 +64,7 @@ def main(argv=None) -> int:
     code = optimize.report_and_save(model, r, gait.NORMATIVE_DATA, args.output)
     # the shipped gait's test also asks for 1/100 of the first cycle's distance within 20 cycles
     cycle = gait.reference_cycle(model, r.reference, r.orbit)
-    run = experiments.return_from_papers_start(model, cycle, optimize.STABLE_P, cycles=30)
+    run = experiments.return_from_papers_start(model, cycle, STABLE_P, cycles=30)
     d = np.asarray(run.distances)
     print(f"from the paper's start, 30 cycles: {d[0]:.3g} -> {d[9]:.3g} (10) -> {d[19]:.3g} (20) -> {d[29]:.3g} (30); "
           f"1/100 of the first within 20 cycles: {'yes' if (d[:20] < d[0] / 100).any() else 'no'}")

@@ -11,7 +11,7 @@ import pytest
 import flexgait as fg
 from flexgait import experiments, protocol
 from flexgait import floquet, gait, plots
-from flexgait.cli.commands import fit_gait
+from flexgait import cli
 
 NORMATIVE = pathlib.Path(gait.NORMATIVE_DATA)  # shipped with the package
 
@@ -49,7 +49,7 @@ def test_fit_gait_command_and_files(tmp_path):
     src = tmp_path / "lab.csv"
     src.write_text("\n".join(lines) + "\n")
     out = tmp_path / "gait.json"
-    assert fit_gait.main([str(src), "-o", str(out), "--order", "4"]) == 0
+    assert cli.main(["fit-gait", str(src), "-o", str(out), "--order", "4"]) == 0
     ref = gait.load_gait(out)
     assert ref.period == 1.135 and ref.joints[1].order == 4
     assert ref.joints[1].a0 == pytest.approx(np.radians(30), abs=1e-12)
@@ -60,7 +60,7 @@ def test_fit_gait_command_and_files(tmp_path):
         assert a.a == b.a and a.b == b.b and a.a0 == b.a0
     bad = tmp_path / "bad.csv"
     bad.write_text("percent_cycle,knee_left_deg\n0,abc\n")
-    assert fit_gait.main([str(bad), "-o", str(tmp_path / "x.json")]) == 2
+    assert cli.main(["fit-gait", str(bad), "-o", str(tmp_path / "x.json")]) == 2
     with pytest.raises(ValueError, match="non-number 'abc'"):
         gait.read_gait_csv(bad)
     with pytest.raises(FileNotFoundError):
@@ -117,7 +117,7 @@ def test_normative_curves_fit(tmp_path):
     for k, j in enumerate(("ankle_left", "knee_left", "hip_left")):
         assert np.degrees(np.sqrt(np.mean((q[:, k] - angles[j]) ** 2))) < 1.0
     out = tmp_path / "normative.json"
-    assert fit_gait.main([str(NORMATIVE), "--normative", "-o", str(out)]) == 0
+    assert cli.main(["fit-gait", str(NORMATIVE), "--normative", "-o", str(out)]) == 0
     assert gait.load_gait(out).joints[0].order == 8
 
 

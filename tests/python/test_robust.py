@@ -12,7 +12,6 @@ import pytest
 
 import flexgait as fg
 from flexgait import cli, floquet, gait
-from flexgait.cli.commands import fit_gait
 
 nan, inf = float("nan"), float("inf")
 
@@ -238,7 +237,7 @@ def test_gait_csv(tmp_path):
     with pytest.raises(ValueError, match=r"line 3, column 'hip_left_deg': missing \(the row is short\)"):
         gait.read_gait_csv(short)
     out = tmp_path / "o.json"
-    assert fit_gait.main([str(short), "-o", str(out)]) == 2
+    assert cli.main(["fit-gait", str(short), "-o", str(out)]) == 2
     # time_s: phase = t / period, the period from the argument or the closing last row.
     n = 40
     t = np.linspace(0.0, 1.2, n + 1)
@@ -252,10 +251,10 @@ def test_gait_csv(tmp_path):
     assert len(angles["knee_left"]) == n
     phase2, _ = gait.read_gait_csv(timed, period=2.4)
     np.testing.assert_allclose(phase2, t / 2.4)
-    assert fit_gait.main([str(timed), "-o", str(out)]) == 0
+    assert cli.main(["fit-gait", str(timed), "-o", str(out)]) == 0
     fitted = gait.load_gait(out)
     assert fitted.period == pytest.approx(1.2)
-    assert fit_gait.main([str(timed), "-o", str(tmp_path / "no" / "dir" / "x.json")]) == 2
+    assert cli.main(["fit-gait", str(timed), "-o", str(tmp_path / "no" / "dir" / "x.json")]) == 2
 
 
 def test_floquet_helpers_refuse_bad_shapes(setup):
