@@ -73,14 +73,6 @@ def _version() -> str:
 
 
 def _config(args, sections) -> dict:
-    # a --set key the command does not read would be silently ignored: refuse it (a study file
-    # may carry other commands' sections, so one file serves a whole study)
-    reads = {s.key for s in study.of(sections)}
-    for item in args.set:
-        key = item.partition("=")[0].strip()
-        if key in {s.key for s in study.settings()} and key not in reads:
-            raise InputError(f"--set {key}: flexgait {args.command} does not read this key (its keys: "
-                             f"flexgait {args.command} --help)")
     over = list(args.set)
     if getattr(args, "out", None):
         over.append(f"output.folder={study.toml_value(args.out)}")
@@ -88,7 +80,16 @@ def _config(args, sections) -> dict:
         v = getattr(args, flag, None)
         if v is not None:
             over.append(f"{key}={study.toml_value(v)}")
-    return study.resolve(args.study, over)
+    config = study.resolve(args.study, over)
+    # a valid --set key the command does not read would be silently ignored: refuse it (a study
+    # file may carry other commands' sections, so one file serves a whole study)
+    reads = {s.key for s in study.of(sections)}
+    for item in args.set:
+        key = item.partition("=")[0].strip()
+        if key not in reads:
+            raise InputError(f"--set {key}: flexgait {args.command} does not read this key (its keys: "
+                             f"flexgait {args.command} --help)")
+    return config
 
 
 def main(argv=None) -> int:
