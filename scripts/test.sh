@@ -30,7 +30,13 @@ cmake --build build/example
 echo "== Python: wheel into a fresh virtual environment, then pytest"
 rm -rf build/venv
 python3 -m venv build/venv
-build/venv/bin/python -m pip install -q --disable-pip-version-check ".[test]"
+build/venv/bin/python -m pip install -q --disable-pip-version-check ".[test,docs]"
 (cd /tmp && "$ROOT/build/venv/bin/python" -c "import flexgait, sys; print('import flexgait', flexgait.__version__, 'from', flexgait.__file__)")
+echo "== Python: the oldest and newest Python claimed (requires-python) can read every module (scripts/pythons.sh)"
+# seconds; the wheel and the tests on them are scripts/pythons.sh without --compile (a build each: not in CI's time)
+bash scripts/pythons.sh --compile
+echo "== Python: import layers (lint-imports: pyproject.toml [tool.importlinter], docs/architecture.md)"
+# the source tree's package, not the installed copy: grimp reads the files and imports nothing
+PYTHONPATH="$ROOT/python" build/venv/bin/lint-imports
 # two workers: the machine has two cores and most tests are single-threaded
 build/venv/bin/python -m pytest -q -p no:cacheprovider -n "$JOBS" tests/python

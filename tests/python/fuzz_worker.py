@@ -1,6 +1,7 @@
-"""The fuzz battery's worker: every public callable of flexgait, flexgait.gait,
-flexgait.floquet and flexgait.intermittent, called by Hypothesis with one argument replaced by a bad value (NaN, +-inf,
-negative, zero, a wrong shape, a wrong type, empty) and the others valid.
+"""The fuzz battery's worker: every public callable of the modules in MODULES (flexgait,
+flexgait.gait, flexgait.protocol, flexgait.floquet, flexgait.intermittent, flexgait.experiments),
+called by Hypothesis with one argument replaced by a bad value (NaN, +-inf, negative, zero, a
+wrong shape, a wrong type, empty) and the others valid.
 
 Run by tests/python/test_fuzz.py in a subprocess, one per batch, so that a crash (the process
 dying by a signal) is seen as a failure of the call that was running. The outcome of each call
@@ -182,6 +183,9 @@ class Entry:
     args: dict                   # name -> Arg
     examples: int | None = None  # override of the profile's count (expensive calls)
     legit_runtime: bool = False  # a RuntimeError is a legitimate outcome (a simulation failed)
+    # attributes (or keys; "a.b" one level down; in every item of a list) of the result whose NaN
+    # or inf is a documented value (a fall's "no distance", "no stable cell"), left out of the check
+    nonfinite: tuple = ()
 
 
 @dataclasses.dataclass
@@ -435,6 +439,11 @@ def floquet_entries():
         "flexgait.floquet.RootLocus": Exempt("a plain record of root_locus's results"),
         "flexgait.floquet.RootLocus.max_multiplier": Entry(method(lambda f: f.locus, "max_multiplier"), {}),
         "flexgait.floquet.RootLocus.stable_band": Entry(method(lambda f: f.locus, "stable_band"), {}),
+        "flexgait.floquet.RootLocus.find_events": Entry(method(lambda f: f.locus, "find_events"), {}),
+        "flexgait.floquet.LocusEvent": Exempt("a plain record of one of root_locus's events"),
+        "flexgait.floquet.LocusEvent.detail": Entry(method(_locus_event, "detail"), {}),
+        "flexgait.floquet.LocusEvent.mode_text": Entry(method(_locus_event, "mode_text"), {}),
+        "flexgait.floquet.LocusEvent.describe": Entry(method(_locus_event, "describe"), {}),
         "flexgait.floquet.root_locus": Entry(fn(floquet.root_locus), {
             "model": M, "cycle": CYC, "start": Arg("arr", np.full(3, 1500.0), (3,)),
             "direction": Arg("arr", np.ones(3), (3,)), "p": Arg("seq", [0.0, 10.0]), "D": Arg("num", 10.0),
@@ -452,6 +461,13 @@ def floquet_entries():
         "flexgait.floquet.transient_growth": Entry(fn(floquet.transient_growth), {
             "monodromy": Arg("arr", lambda f: f.phi, (18, 18)), "cycles": Arg("int", 3)}),
     }
+
+
+def _locus_event(f):
+    """A +1 crossing of a symmetric cycle, every field set (the fixture's short locus has none)."""
+    return floquet.LocusEvent(100.0, (1400.0,) * 3, "pitchfork", "out", 1.0 + 0j, (0, 1), parity=-1.02 + 0j,
+                              mode="antisymmetric", residual=1e-12, symmetry_phase=0.5, past_gains=(1400.0,) * 3,
+                              past_multiplier=1.04 + 0j)
 
 
 def _result_file(f) -> str:
@@ -517,8 +533,134 @@ def intermittent_entries():
     }
 
 
+def _once(f, key, make):
+    """f.<key>, made by make(f) on first use (fixtures only some entries need)."""
+    if key not in f.__dict__:
+        f.__dict__[key] = make(f)
+    return f.__dict__[key]
+
+
+def _states(f, dx=0.0):
+    return f.cyc.state(np.linspace(0.0, f.cyc.period, 5)) + dx
+
+
+def protocol_entries():
+    x = Arg("arr", lambda f: _states(f, 0.01), (5, 18))
+    x_ref = Arg("arr", lambda f: _states(f), (5, 18))
+    return {
+        "flexgait.protocol.deviation": Entry(fn(protocol.deviation), {"x": x, "x_ref": x_ref}),
+        "flexgait.protocol.cycle_max_distance": Entry(fn(protocol.cycle_max_distance), {
+            "x": x, "x_ref": x_ref, "samples_per_cycle": Arg("int", 2)}),
+        "flexgait.protocol.mean_distance": Entry(fn(protocol.mean_distance), {
+            "t": Arg("arr", lambda f: np.linspace(0.0, f.cyc.period, 5), (5,)), "x": x, "x_ref": x_ref,
+            "period": Arg("num", lambda f: f.cyc.period)}),
+        "flexgait.protocol.strobe_distance": Entry(fn(protocol.strobe_distance), {"x": x, "x_ref": x_ref}),
+    }
+
+
+def _trace(f):
+    return _once(f, "trace", lambda f: experiments.trace(f.model, f.cyc, "LCC", 200.0, cycles=1, samples_per_cycle=20))
+
+
+def _window_study(f):
+    return _once(f, "window_study", lambda f: experiments.window_study(
+        f.model, f.cyc, 200.0, phi_on=[0.003], w=[0.1], controllers=("LCC",), cycles=1, workers=1))
+
+
+def _gain_study(f):
+    return _once(f, "gain_study", lambda f: experiments.gain_study(
+        f.model, f.cyc, [200.0], [200.0], [200.0], controllers=("LCC",), cycles=1, workers=1))
+
+
+def study_entries():
+    lcc = Arg("str", "LCC", names=("controller", "name"))
+    axes = {"Pa": Arg("seq", [200.0]), "Pk": Arg("seq", [200.0]), "Ph": Arg("seq", [200.0])}
+    settings = Arg("obj", None, names=("settings",))
+    one = {"cycles": Arg("int", 1), "method": Arg("str", "cvode")}
+    # a run that falls has no distance (NaN, IntermittentRun.dist) and a trace that walks no fall
+    # time; a grid with no stable cell no reach (inf): documented values, not silent NaN
+    return {
+        "flexgait.experiments.BelowEdgeRun": Exempt("a plain record of below_edge_run's run"),
+        "flexgait.experiments.BelowEdgeRun.line": Entry(method(
+            lambda f: _once(f, "below_edge", lambda f: experiments.below_edge_run(f.model, f.cyc, 200.0, cycles=1)),
+            "line"), {}),
+        "flexgait.experiments.below_edge_run": Entry(fn(experiments.below_edge_run), {
+            "model": M, "cycle": CYC, "P": Arg("gains", 200.0), "D": Arg("num", 10.0), "cycles": Arg("int", 1),
+            "dtheta": Arg("num", 0.001)}, examples=4, legit_runtime=True),
+        "flexgait.experiments.double_support": Entry(fn(experiments.double_support), {
+            "model": M, "cycle": CYC, "samples": Arg("int", 50)}),
+        "flexgait.experiments.Trace": Exempt("a plain record of trace's run"),
+        "flexgait.experiments.Trace.outcome": Entry(method(_trace, "outcome"), {}),
+        "flexgait.experiments.trace": Entry(fn(experiments.trace), {
+            "model": M, "cycle": CYC, "name": lcc, "P": Arg("gains", 200.0), "D": DGAINS, "settings": settings,
+            "samples_per_cycle": Arg("int", 20), **one}, examples=4, legit_runtime=True,
+            nonfinite=("fall_time", "run.dist")),
+        "flexgait.experiments.WindowStudy": Exempt("a plain record of window_study's maps"),
+        "flexgait.experiments.WindowStudy.min_w_fraction": Entry(method(_window_study, "min_w_fraction"), {"name": lcc}),
+        "flexgait.experiments.WindowStudy.ends_near": Entry(method(_window_study, "ends_near"), {"name": lcc}),
+        "flexgait.experiments.WindowStudy.min_w_fraction_near": Entry(method(_window_study, "min_w_fraction_near"),
+                                                                      {"name": lcc}),
+        "flexgait.experiments.WindowStudy.onsets_in_double_support": Entry(method(_window_study,
+                                                                                  "onsets_in_double_support"),
+                                                                           {"name": lcc, "tol": Arg("num", 0.01)}),
+        "flexgait.experiments.WindowStudy.stabilizing_onsets": Entry(method(_window_study, "stabilizing_onsets"),
+                                                                     {"name": lcc}),
+        "flexgait.experiments.window_study": Entry(fn(experiments.window_study), {
+            "model": M, "cycle": CYC, "P": Arg("gains", 200.0), "D": DGAINS, "phi_on": Arg("seq", [0.003]),
+            "w": Arg("seq", [0.1]), "controllers": Arg("seq", ("LCC",), names=("controller",)),
+            "P_plus": Arg("gains", 500.0), "D_plus": DGAINS, "workers": Arg("int", 1), **one},
+            examples=3, legit_runtime=True, nonfinite=("map.dist",)),
+        "flexgait.experiments.GainStudy": Exempt("a plain record of gain_study's cells"),
+        "flexgait.experiments.GainStudy.stabilized": Entry(method(_gain_study, "stabilized"), {"name": lcc}),
+        "flexgait.experiments.GainStudy.ends_near": Entry(method(_gain_study, "ends_near"), {"name": lcc}),
+        "flexgait.experiments.GainStudy.dist_classes": Entry(method(_gain_study, "dist_classes"), {"name": lcc}),
+        "flexgait.experiments.unstable_cells": Entry(fn(experiments.unstable_cells), {
+            "model": M, "cycle": CYC, **axes, "D": Arg("num", 10.0), "grid": Arg("obj", lambda f: f.grid, names=("grid",)),
+            "settings": Arg("obj", {}, names=("settings",)), "cycles": Arg("int", 1)}, nonfinite=("reach",)),
+        "flexgait.experiments.gain_study": Entry(fn(experiments.gain_study), {
+            "model": M, "cycle": CYC, **axes, "D": Arg("num", 10.0),
+            "controllers": Arg("seq", ("LCC",), names=("controller",)), "settings": settings, "workers": Arg("int", 1),
+            **one}, examples=3, legit_runtime=True, nonfinite=("reach", "results.LCC.dist")),
+        "flexgait.experiments.gain_run": Entry(fn(experiments.gain_run), {
+            "model": M, "cycle": CYC, "grid": Arg("obj", lambda f: f.grid, names=("grid",)), "name": lcc,
+            "gains": Arg("gains", 200.0, names=("P",)), "D": DGAINS, "settings": Arg("obj", {}, names=("settings",)),
+            "pd_max": Arg("num", 3.9), **one}, examples=4, legit_runtime=True, nonfinite=("dist",)),
+        "flexgait.experiments.energetics": Entry(fn(experiments.energetics), {
+            "model": M, "cycle": CYC, "P": Arg("gains", 200.0), "D": DGAINS, "settings": settings,
+            "controllers": Arg("seq", ("LCC",), names=("controller",)), "high_gain": Arg("gains", 1500.0, names=("P",)),
+            **one},
+            examples=3, legit_runtime=True, nonfinite=("dist",)),
+        "flexgait.experiments.Agreement": Exempt("a plain record of agreement's counts"),
+        "flexgait.experiments.Agreement.line": Entry(method(
+            lambda f: experiments.agreement(np.array([0.5, 2.0]), np.array([True, True]), 10), "line"), {}),
+        "flexgait.experiments.agreement": Entry(fn(experiments.agreement), {
+            "predicted": Arg("arr", np.array([0.5, 2.0, np.nan]), (3,)),
+            "survived": Arg("obj", np.array([True, False, True])), "cycles": Arg("int", 10)}),
+    }
+
+
 def all_entries():
-    return {**flexgait_entries(), **gait_entries(), **floquet_entries(), **intermittent_entries()}
+    return {**flexgait_entries(), **gait_entries(), **protocol_entries(), **floquet_entries(), **intermittent_entries(),
+            **study_entries()}
+
+
+def without(value, paths):
+    """``value`` with the attributes or keys ``paths`` left out (Entry.nonfinite): a dataclass or a
+    dict as a dict, a list item by item."""
+    if not paths:
+        return value
+    if isinstance(value, list):
+        return [without(v, paths) for v in value]
+    if dataclasses.is_dataclass(value) and not isinstance(value, type):
+        value = {f.name: getattr(value, f.name) for f in dataclasses.fields(value)}
+    if not isinstance(value, dict):
+        return value
+    out = dict(value)
+    for p in paths:
+        head, _, rest = p.partition(".")
+        if head in out:
+            out[head] = without(out[head], (rest,)) if rest else None
+    return out
 
 
 BATCHES = ("flexgait.", "flexgait.gait.", "flexgait.protocol.", "flexgait.floquet.", "flexgait.intermittent.",
@@ -574,7 +716,7 @@ def check_outcome(entry: Entry, arg_name: str, arg: Arg, call):
         return
     except Exception as err:  # noqa: BLE001 - any other exception type is the failure reported
         raise AssertionError(f"unexpected {type(err).__name__}: {err}\n{traceback.format_exc()}") from None
-    bad = non_finite(result)
+    bad = non_finite(without(result, entry.nonfinite))
     if bad:
         raise AssertionError(f"returned a non-finite value: {bad}")
 
@@ -631,7 +773,7 @@ def fuzz_entry(name: str, entry: Entry, fx: Fixture, profile: tuple, log) -> str
     log.flush()
     try:
         res = entry.call(fx, **valid)
-        bad = non_finite(res)
+        bad = non_finite(without(res, entry.nonfinite))
         if bad and entry.args:
             return f"the valid call returned a non-finite value: {bad}"
     except Exception as err:  # noqa: BLE001

@@ -1,9 +1,11 @@
-"""Fuzz battery (Hypothesis): every public callable of flexgait, flexgait.gait and
-flexgait.floquet with one argument at a time replaced by NaN, +-inf, a negative number, zero, a
-wrong shape, a wrong type or an empty value. Each call must raise ValueError, TypeError or
-FileNotFoundError (RuntimeError where a simulation legitimately fails) naming the argument, or
-return finite numbers. The calls run in one subprocess per module (tests/python/fuzz_worker.py):
-a crash there, the process dying by a signal, fails the test with the call that was running.
+"""Fuzz battery (Hypothesis): every public callable of the modules in fuzz_worker.MODULES
+(flexgait, gait, protocol, floquet, intermittent, experiments) with one argument at a time
+replaced by NaN, +-inf, a negative number, zero, a wrong shape, a wrong type or an empty value.
+Each call must raise ValueError, TypeError or FileNotFoundError (RuntimeError where a simulation
+legitimately fails) naming the argument, or return finite numbers (but for the values an entry
+declares documented, Entry.nonfinite). The calls run in one subprocess per module
+(tests/python/fuzz_worker.py): a crash there, the process dying by a signal, fails the test with
+the call that was running.
 
 FLEXGAIT_FUZZ_PROFILE=long runs ten times the examples per callable (a benchmark-style run).
 """
@@ -47,7 +49,9 @@ def test_every_public_callable_has_a_fuzz_entry():
 def _run_batch(batch, tmp_path, skip=()):
     report = tmp_path / f"fuzz-{batch}.json"
     env = dict(os.environ, FLEXGAIT_FUZZ_SKIP=",".join(skip))
+    # in the test's folder: a fuzzed path such as "" or "x" makes a file in the working directory
     proc = subprocess.run([sys.executable, str(WORKER), str(batch), str(report)], env=env, capture_output=True, text=True,
+                          cwd=tmp_path,
                           timeout=900)
     return proc, report
 

@@ -12,7 +12,8 @@ import os
 
 import numpy as np
 
-__all__ = ["file_path", "count", "number", "flag", "finite", "vector", "grid", "matrix18", "is_number"]
+__all__ = ["file_path", "count", "number", "complex_number", "flag", "choice", "choices", "instance", "finite", "vector", "grid", "states",
+           "matrix18", "is_number"]
 
 _REAL_TYPES = (int, float, np.integer, np.floating)
 
@@ -57,6 +58,15 @@ def number(v, name: str, low: float | None = None, high: float | None = None, *,
     return float(v)
 
 
+def complex_number(v, name: str) -> complex:
+    """A finite real or complex number (a multiplier) as complex; not a bool, not a string."""
+    if isinstance(v, (bool, np.bool_, str, bytes)) or not isinstance(v, _REAL_TYPES + (complex, np.complexfloating)):
+        raise TypeError(f"{name} must be a number, got {type(v).__name__}")
+    if not np.isfinite(v):
+        raise ValueError(f"{name} must be finite, got {v!r}")
+    return complex(v)
+
+
 def flag(v, name: str) -> bool:
     """True or False (a NumPy bool too), nothing else."""
     if not isinstance(v, (bool, np.bool_)):
@@ -64,9 +74,53 @@ def flag(v, name: str) -> bool:
     return bool(v)
 
 
+def _alternatives(options) -> str:
+    """'a', 'b' or 'c'"""
+    words = [repr(o) for o in options]
+    return words[0] if len(words) == 1 else ", ".join(words[:-1]) + " or " + words[-1]
+
+
+def choice(v, name: str, options) -> str:
+    """One of the strings ``options`` (a method, a controller's name)."""
+    if not isinstance(v, str):
+        raise TypeError(f"{name} must be {_alternatives(options)}, got {type(v).__name__}")
+    if v not in options:
+        raise ValueError(f"{name} must be {_alternatives(options)}, got {v!r}")
+    return v
+
+
+def choices(v, name: str, options, empty: bool = False, item: str | None = None) -> tuple:
+    """A sequence of strings each one of ``options`` (the controllers of a study), as a tuple;
+    non-empty unless ``empty``. ``item``: what an entry is called in messages (default ``name``)."""
+    if isinstance(v, (str, bytes)) or not hasattr(v, "__iter__"):
+        raise TypeError(f"{name} must be a sequence of {_alternatives(options)}, got {type(v).__name__}")
+    v = tuple(v)
+    if not v and not empty:
+        raise ValueError(f"{name} must not be empty; each entry is {_alternatives(options)}")
+    out = []
+    for i, entry in enumerate(v):
+        try:
+            out.append(choice(entry, item or name, options))
+        except (TypeError, ValueError) as err:
+            raise type(err)(f"{err} (entry {i} of {name})") from None
+    return tuple(out)
+
+
+def instance(v, types, name: str, what: str):
+    """``v`` if it is an instance of ``types`` (a class or a tuple of them), described as ``what``
+    (e.g. "a flexgait.gait.ReferenceCycle") in the TypeError."""
+    if not isinstance(v, types):
+        raise TypeError(f"{name} must be {what}, got {type(v).__name__}")
+    return v
+
+
 def finite(a: np.ndarray, name: str) -> np.ndarray:
-    if not np.all(np.isfinite(a)):
-        raise ValueError(f"{name} must be finite, got {a}")
+    """``a`` (an array of numbers) if every entry is finite."""
+    ok = np.isfinite(a)
+    if not np.all(ok):
+        bad = np.size(ok) - int(np.count_nonzero(ok))
+        shown = a if np.size(a) <= 18 else f"{bad} of {np.size(a)} entries not finite, shape {np.shape(a)}"
+        raise ValueError(f"{name} must be finite, got {shown}")
     return a
 
 
@@ -92,6 +146,22 @@ def grid(v, name: str) -> np.ndarray:
     if isinstance(v, (str, bytes)):
         raise TypeError(f"{name} must be a 1-D sequence of numbers, got {type(v).__name__}")
     return vector(v, name)
+
+
+def states(v, name: str, rows: bool = False, empty: bool = False) -> np.ndarray:
+    """States of the model as a float array of finite numbers: one (18,) or N of them in rows (N, 18);
+    only rows with ``rows``; no rows at all (0, 18) only with ``empty``."""
+    if v is None or isinstance(v, (str, bytes, bool, np.bool_)):
+        raise TypeError(f"{name} must be an array of states, (18,) or (N, 18), got {type(v).__name__}")
+    try:
+        a = np.asarray(v, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be an array of states, (18,) or (N, 18), of numbers") from None
+    if a.ndim not in ((2,) if rows else (1, 2)) or a.shape[-1] != 18:
+        raise ValueError(f"{name} must have shape {'(N, 18)' if rows else '(18,) or (N, 18)'}, got {a.shape}")
+    if a.ndim == 2 and len(a) == 0 and not empty:
+        raise ValueError(f"{name} must have at least one state, got shape {a.shape}")
+    return finite(a, name)
 
 
 def matrix18(m, name: str) -> np.ndarray:

@@ -20,7 +20,7 @@ import numpy as np
 from .. import _core
 from .._core import PAPER_D, Model, Parameters, PDControl, parameter_info
 from . import toml
-from .checks import file_path
+from .checks import file_path, is_number
 
 __all__ = ["load_parameters", "make_model", "mass_matrix", "coriolis", "gravity", "ground_reaction", "contact_forces",
            "contact_points", "forward_dynamics", "inverse_dynamics", "state_derivative", "state_jacobian", "rhs",
@@ -45,7 +45,7 @@ def load_parameters(path: str | os.PathLike) -> Parameters:
 def _toml_numbers(data: Mapping[str, Any], origin: str) -> list[tuple[str, float]]:
     out = []
     for key, value in data.items():
-        if isinstance(value, bool) or not isinstance(value, (int, float)):
+        if not is_number(value):  # a value in the file, not an argument: ValueError naming the file
             kind = "a table" if isinstance(value, Mapping) else type(value).__name__
             raise ValueError(f"{origin}: parameter '{key}' must be a number, got {kind}")
         try:

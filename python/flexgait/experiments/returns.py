@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import _core
 from .._core import PAPER_D, VARIATIONAL_GRID_STEPS, PeriodicOrbit, ReferenceCycle, TrackingLaw
-from ..core.checks import count, flag, is_number
+from ..core.checks import choices, count, flag, grid, instance
 from ..core.simulate import simulate
 from ..floquet.analysis import analyze_monodromy
 from ..protocol.distance import cycle_max_distance
@@ -29,8 +29,7 @@ def return_from_papers_start(model, cycle: ReferenceCycle, P, D: float = PAPER_D
     samples a cycle; with ``linear``, the same run from a tilt 1000 times smaller too, its
     distances from the same method's run started on x_r scaled back up (the linearisation's
     answer, which ``ReturnRun.returns`` compares)."""
-    if not isinstance(cycle, ReferenceCycle):
-        raise TypeError(f"cycle must be a ReferenceCycle, got {type(cycle).__name__}")
+    instance(cycle, ReferenceCycle, "cycle", "a ReferenceCycle")
     cycles, samples_per_cycle = count(cycles, "cycles"), count(samples_per_cycle, "samples_per_cycle", 2)
     flag(linear, "linear")
     T = cycle.period
@@ -91,17 +90,11 @@ class GaitChecks:
 def check_reference(model, cycle: ReferenceCycle, orbit: PeriodicOrbit, gains=(STABLE_P, UNSTABLE_P), cycles: int = 10,
                     methods=("cvode", "euler")) -> GaitChecks:
     """Runs the machinery's checks on a reference cycle (docs/gait.md)."""
-    if not isinstance(cycle, ReferenceCycle):
-        raise TypeError(f"cycle must be a ReferenceCycle, got {type(cycle).__name__}")
-    if not isinstance(orbit, PeriodicOrbit):
-        raise TypeError(f"orbit must be a PeriodicOrbit, got {type(orbit).__name__}")
+    instance(cycle, ReferenceCycle, "cycle", "a ReferenceCycle")
+    instance(orbit, PeriodicOrbit, "orbit", "a PeriodicOrbit")
     cycles = count(cycles, "cycles")
-    if isinstance(gains, (str, bytes)) or not np.iterable(gains) or len(gains) == 0 or not all(
-            is_number(P) for P in gains):
-        raise ValueError(f"gains must be a non-empty sequence of P values (N m/rad), got {gains!r}")
-    if isinstance(methods, (str, bytes)) or not np.iterable(methods) or not all(
-            m in ("euler", "rk4", "cvode") for m in methods):
-        raise ValueError(f"methods must be a sequence of 'euler', 'rk4', 'cvode', got {methods!r}")
+    gains = [float(P) for P in grid(gains, "gains (P values, N m/rad)")]
+    methods = choices(methods, "methods", ("euler", "rk4", "cvode"), empty=True, item="method")
 
     T = cycle.period
     t = np.linspace(0.0, T, 2000, endpoint=False)

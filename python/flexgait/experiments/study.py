@@ -24,11 +24,12 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .. import _core
-from .._core import PAPER_D, VARIATIONAL_GRID_STEPS, TrackingLaw
+from .._core import PAPER_D, VARIATIONAL_GRID_STEPS
+from ..core.checks import choice, choices, count, is_number, number, vector
 from ..floquet.analysis import analyze_monodromy
 from ..floquet.maps import stability_map
 from ..gait.measures import feet_loaded, mask_intervals
-from ..intermittent.controllers import CONTROLLERS, LAWS, make_law
+from ..intermittent.controllers import CONTROLLERS, LAWS, check_cycle, check_settings, make_law
 from ..intermittent.linear import linear_monodromy
 from ..intermittent.runs import WindowMap, run, window_map
 from ..protocol.distance import DIST_CLASSES, NEAR_DISTANCE
@@ -36,6 +37,19 @@ from ..protocol.paper import PAPER_SETTINGS, STABLE_P
 
 __all__ = ["double_support", "Trace", "trace", "WindowStudy", "window_study", "GainStudy", "unstable_cells",
            "gain_study", "gain_run", "energetics", "Agreement", "agreement"]
+
+
+# the C++ SMC's refusal of a cycle with no unstable mode at the window's phases (src/intermittent.cpp)
+_REFUSED = "no unstable Floquet mode"
+
+
+def _studied(name, results: dict) -> str:
+    """``name`` if it is one of the controllers of a study's ``results``."""
+    if not isinstance(name, str):
+        raise TypeError(f"name must be a controller of the study ({', '.join(results)}), got {type(name).__name__}")
+    if name not in results:
+        raise ValueError(f"name must be a controller of the study ({', '.join(results)}), got {name!r}")
+    return name
 
 
 def _both_loaded(model, cycle, phases):
@@ -47,6 +61,8 @@ def double_support(model, cycle, samples: int = 2000):
     """The double-support phases of x_r: (mask function, intervals, share per step). ``mask(phases)``
     says whether both feet carry load on x_r at each phase (cycles); ``intervals``: (start, end)
     phases in [0, 1] (an interval through phase 0 appears as two); share: their total / 2."""
+    check_cycle(cycle)
+    samples = count(samples, "samples", 2)
     ph = np.arange(samples) / samples
     both = _both_loaded(model, cycle, ph)
     intervals = mask_intervals(ph, both, end=1.0)
@@ -103,6 +119,7 @@ def trace(model, cycle, name: str, P, D=PAPER_D, cycles: int = 10, settings: dic
           method: str = "cvode", samples_per_cycle: int = 200) -> Trace:
     """Runs ``name`` (make_law) from the paper's start for ``cycles`` cycles and collects the
     traces of figures 8 and 9."""
+    samples_per_cycle = count(samples_per_cycle, "samples_per_cycle", 2)
     law = make_law(name, model, cycle, P, D, settings)
     r = run(model, cycle, law, cycles, method, samples_per_cycle=samples_per_cycle)
     t, x = r.result.t, r.result.x
@@ -115,7 +132,7 @@ def trace(model, cycle, name: str, P, D=PAPER_D, cycles: int = 10, settings: dic
     strobe = np.arange(0, len(t), samples_per_cycle)
     _, iv, _ = double_support(model, cycle)
     fall = float(r.result.t_final) if not r.survived else float("nan")
-    s = dict(PAPER_SETTINGS, **(settings or {}))
+    s = check_settings(settings)
     return Trace(name, float(np.ravel(P)[0]), s, t, x, err, c, fl.multipliers[cols], strobe, grf, on, fall, r,
                  cycle.period, iv)
 
@@ -131,16 +148,21 @@ class WindowStudy:
     period: float
     ds_mask: object = None
 
+    def _name(self, name):
+        return _studied(name, self.map.ratio)
+
     def min_w_fraction(self, name: str) -> float:
-        """The smallest w (as a fraction of T) at which some phi_on survives every cycle."""
-        return self.map.min_stabilizing_w(name) / self.period
+        """The smallest w (as a fraction of T) at which some phi_on survives every cycle (NaN if none)."""
+        return self.map.min_stabilizing_w(self._name(name)) / self.period
 
     def ends_near(self, name: str) -> np.ndarray:
         """Cells that walk every cycle and end near x_r (dist < NEAR_DISTANCE): stabilized x_r
         itself rather than walking on another cycle."""
+        name = self._name(name)
         return (self.map.ratio[name] >= 1.0) & (np.nan_to_num(self.map.dist[name], nan=np.inf) < NEAR_DISTANCE)
 
     def min_w_fraction_near(self, name: str) -> float:
+        """The smallest w (as a fraction of T) at which some phi_on ends near x_r (NaN if none)."""
         ok = np.where(self.ends_near(name).any(axis=0))[0]
         return float(self.map.w[ok[0]] / self.period) if len(ok) else float("nan")
 
@@ -148,6 +170,8 @@ class WindowStudy:
         """(stabilizing cells whose phi_on lies in double support of x_r, or up to ``tol``
         cycles before it, all stabilizing cells). A window is applied every half cycle, so
         either double support counts."""
+        name = self._name(name)
+        tol = number(tol, "tol (cycles)", 0.0)
         ok = self.map.ratio[name] >= 1.0
         ph = self.map.phi_on
         inside = np.asarray(self.ds_mask(ph), bool) | np.asarray(self.ds_mask(ph + tol), bool)
@@ -155,7 +179,7 @@ class WindowStudy:
 
     def stabilizing_onsets(self, name: str) -> np.ndarray:
         """The phi_on at which some w walks every cycle."""
-        return self.map.phi_on[(self.map.ratio[name] >= 1.0).any(axis=1)]
+        return self.map.phi_on[(self.map.ratio[self._name(name)] >= 1.0).any(axis=1)]
 
 
 def window_study(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=CONTROLLERS, cycles: int = 100,
@@ -163,6 +187,9 @@ def window_study(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=CO
                  workers: int = 2) -> WindowStudy:
     """Figure 10 for each controller: window_map (one run per cell from the paper's single
     perturbed start, as the paper) with the linear prediction, plus the double support."""
+    check_cycle(cycle)
+    controllers = choices(controllers, "controllers", CONTROLLERS, item="controller")
+    cycles, workers = count(cycles, "cycles"), count(workers, "workers")
     out = None
     for name in controllers:
         kind, _, basis = name.partition("-")
@@ -192,17 +219,23 @@ class GainStudy:
     cycles: int
     results: dict = field(default_factory=dict)
 
+    def _column(self, name: str, key: str, dtype) -> np.ndarray:
+        """results[name][key], empty when the grid had no unstable cell to run."""
+        return np.asarray(self.results[_studied(name, self.results)].get(key, np.zeros(0, dtype)), dtype)
+
     def stabilized(self, name: str) -> np.ndarray:
         """Cells the run walks every cycle (the paper's criterion: no fall)."""
-        return self.results[name]["survived"]
+        return self._column(name, "survived", bool)
 
     def ends_near(self, name: str) -> np.ndarray:
         """Cells the run walks and ends near x_r (dist < NEAR_DISTANCE)."""
-        return self.stabilized(name) & (np.nan_to_num(self.results[name]["dist"], nan=np.inf) < NEAR_DISTANCE)
+        walked = self.stabilized(name)
+        return walked & (np.nan_to_num(self._column(name, "dist", float), nan=np.inf) < NEAR_DISTANCE)
 
     def dist_classes(self, name: str) -> tuple[int, int, int]:
         """Stabilized cells with dist < 0.05, in [0.05, 0.1), >= 0.1."""
-        d = self.results[name]["dist"][self.stabilized(name)]
+        walked = self.stabilized(name)
+        d = self._column(name, "dist", float)[walked]
         lo, hi = DIST_CLASSES
         return int((d < lo).sum()), int(((d >= lo) & (d < hi)).sum()), int((d >= hi).sum())
 
@@ -210,7 +243,8 @@ class GainStudy:
 def unstable_cells(model, cycle, Pa, Pk, Ph, D, grid, settings: dict, cycles: int) -> GainStudy:
     """The GainStudy of figure 11 before any run: the cells of the Pa x Pk x Ph grid where
     continuous PD is unstable (floquet.stability_map on ``grid``), their max multiplier and
-    their distance to the nearest stable cell."""
+    their distance to the nearest stable cell (inf if the grid has none)."""
+    settings, cycles = check_settings(settings), count(cycles, "cycles")
     smap = stability_map(model, cycle, Pa, Pk, Ph, D, grid=grid)
     G = np.array(np.meshgrid(smap.Pa, smap.Pk, smap.Ph, indexing="ij")).reshape(3, -1).T
     M = smap.max_multiplier.reshape(-1)
@@ -228,8 +262,11 @@ def gain_study(model, cycle, Pa, Pk, Ph, D=PAPER_D, controllers=("PD",) + CONTRO
     paper's start for ``cycles`` cycles, with its linear prediction. "PD" (continuous PD alone)
     is the baseline: where it walks too, x_r is unstable but the start does not fall (it settles
     on another cycle)."""
+    check_cycle(cycle)
+    controllers = choices(controllers, "controllers", LAWS, item="controller")
+    s = check_settings(settings)
+    cycles, workers = count(cycles, "cycles"), count(workers, "workers")
     grid = _core.variational_grid(model, cycle, 0.0, VARIATIONAL_GRID_STEPS)
-    s = dict(PAPER_SETTINGS, **(settings or {}))
     out = unstable_cells(model, cycle, Pa, Pk, Ph, D, grid, s, cycles)
 
     def one(args):
@@ -238,7 +275,7 @@ def gain_study(model, cycle, Pa, Pk, Ph, D=PAPER_D, controllers=("PD",) + CONTRO
         return gain_run(model, cycle, grid, name, g, D, s, cycles, method, pd_max)
 
     for name in controllers:
-        with ThreadPoolExecutor(max_workers=max(1, int(workers))) as pool:
+        with ThreadPoolExecutor(max_workers=workers) as pool:
             rows = list(pool.map(one, [(name, g) for g in out.gains]))
         out.results[name] = {k: np.array([row[k] for row in rows]) for k in rows[0]} if rows else {}
     return out
@@ -248,10 +285,23 @@ def gain_run(model, cycle, grid, name: str, gains, D, settings: dict, cycles: in
              pd_max: float = float("nan")) -> dict:
     """One cell of figure 11: controller ``name`` (make_law) at ``gains`` from the paper's start,
     with its linear prediction (continuous PD: ``pd_max``, its max multiplier): survived,
-    n_fall, dist, effort, power, predicted, refused, solver_stopped (see GainStudy)."""
+    n_fall, dist, effort, power, predicted, refused, solver_stopped (see GainStudy); ``pd_max``
+    NaN: not known."""
+    check_cycle(cycle)
+    choice(name, "name", LAWS)
+    settings, cycles = check_settings(settings), count(cycles, "cycles")
+    vector(gains, "gains (P)")  # types and finiteness here; sizes and signs: the law's, as "P"
+    if grid is not None and not isinstance(grid, _core.VariationalGrid):
+        raise TypeError(f"grid must be a flexgait.floquet.VariationalGrid or None, got {type(grid).__name__}")
+    if not is_number(pd_max):
+        raise TypeError(f"pd_max must be a number (NaN: not known), got {type(pd_max).__name__}")
+    if pd_max < 0:
+        raise ValueError(f"pd_max must be a multiplier's modulus, >= 0 (NaN: not known), got {pd_max!r}")
     try:
         law = make_law(name, model, cycle, gains, D, settings)
-    except ValueError:
+    except ValueError as err:
+        if not (name.startswith("SMC") and _REFUSED in str(err)):
+            raise
         return dict(survived=False, n_fall=-1, dist=np.nan, effort=np.nan, power=np.nan, predicted=np.nan,
                     refused=True, solver_stopped=False)
     pred = linear_monodromy(model, cycle, law, grid=grid).max_multiplier if name != "PD" else float(pd_max)
@@ -269,6 +319,11 @@ def energetics(model, cycle, P, D=PAPER_D, cycles: int = 20, settings: dict | No
     """For continuous PD at ``high_gain`` and at ``P`` and for each controller at ``P``, one run
     from the paper's start: whether it survives ``cycles``, int ||U_fb + U_int||^2 dt per cycle
     (effort, N^2 m^2 s) and the mean joint power (W) (IntermittentRun)."""
+    check_cycle(cycle)
+    controllers = choices(controllers, "controllers", LAWS, empty=True, item="controller")
+    cycles = count(cycles, "cycles")
+    vector(high_gain, "high_gain (P of the high-gain PD)")  # types and finiteness; sizes and signs: the law's
+    check_settings(settings)
     rows = []
     for name, gains in [("PD", high_gain), ("PD", P)] + [(c, P) for c in controllers]:
         r = run(model, cycle, make_law(name, model, cycle, gains, D, settings), cycles, method, samples_per_cycle=100)
@@ -305,8 +360,22 @@ class Agreement:
 def agreement(predicted, survived, cycles: int) -> Agreement:
     """Agreement of predicted max multipliers with the runs' return to x_r (``survived``: bool
     arrays of one shape; NaN predictions, e.g. refused cells, are left out)."""
-    p = np.asarray(predicted, float).ravel()
-    s = np.asarray(survived, bool).ravel()
+    what = "predicted must be an array of max multipliers (NaN: none)"
+    if predicted is None or isinstance(predicted, (str, bytes, bool, np.bool_)):
+        raise TypeError(f"{what}, got {type(predicted).__name__}")
+    try:
+        p = np.asarray(predicted, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(f"{what}, got {type(predicted).__name__}") from None
+    s = np.asarray(survived)
+    if s.dtype != bool:
+        raise TypeError(f"survived must be an array of bools, got {type(survived).__name__} of {s.dtype}")
+    if p.shape != s.shape:
+        raise ValueError(f"predicted {p.shape} and survived {s.shape} must have one shape")
+    if np.any(p < 0):
+        raise ValueError("predicted must be max multipliers, >= 0 (NaN: none)")
+    cycles = count(cycles, "cycles")
+    p, s = p.ravel(), s.ravel()
     keep = np.isfinite(p)
     p, s = p[keep], s[keep]
     ps = p < 1.0

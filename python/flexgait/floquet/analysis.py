@@ -8,7 +8,7 @@ import numpy as np
 
 from .. import _core
 from .._core import PAPER_D, MonodromyOptions, impedance_split
-from ..core.checks import finite, vector
+from ..core.checks import number, vector
 from ..core.options import with_options
 
 __all__ = ["monodromy", "FloquetAnalysis", "analyze_monodromy", "floquet", "impedance_split"]
@@ -33,11 +33,9 @@ class FloquetAnalysis:
     def __init__(self, monodromy, P=None, D=None, phi0: float | None = None, info: dict | None = None):
         self._core = _core.analyze_monodromy(monodromy)  # checks shape and finiteness
         self.monodromy = np.array(monodromy, dtype=float)
-        self.P = None if P is None else finite(vector(P, "P", 9), "P")
-        self.D = None if D is None else finite(vector(D, "D", 9), "D")
-        if phi0 is not None and not (isinstance(phi0, (int, float, np.floating, np.integer)) and not isinstance(phi0, bool)
-                                     and np.isfinite(phi0)):
-            raise ValueError(f"phi0 must be a finite number or None, got {phi0!r}")
+        self.P = None if P is None else vector(P, "P", 9)
+        self.D = None if D is None else vector(D, "D", 9)
+        phi0 = number(phi0, "phi0", allow_none=True)
         if info is not None and not isinstance(info, dict):
             raise TypeError(f"info must be a dict or None, got {type(info).__name__}")
         self.phi0 = phi0

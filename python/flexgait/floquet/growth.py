@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import _core
 from .._core import PAPER_D, VARIATIONAL_GRID_STEPS, monodromy_affine, variational_grid
-from ..core.checks import count, finite, vector
+from ..core.checks import count, finite, instance, vector
 from ..core.names import NOT_X
 from ..core.simulate import simulate
 from ..protocol.paper import papers_start
@@ -85,6 +85,7 @@ def coefficient_traces(model, cycle, P, D=PAPER_D, perturbation=None, cycles: in
     (figure 6): simulates from x_r(0) + perturbation (default: theta + 0.001 rad, the paper's
     §4), returns (t, c (len(t), 18), stroboscopic indices every T, the Floquet object)."""
     cycles = count(cycles, "cycles", 1)
+    instance(cycle, _core.ReferenceCycle, "cycle", "a flexgait.gait.ReferenceCycle")
     x0 = papers_start(cycle) if perturbation is None else cycle.state(0.0) + vector(perturbation, "perturbation", 18)
     fl = floquet(model, cycle, P, D)
     law = _core.TrackingLaw(model, cycle, P, D, 0.0)

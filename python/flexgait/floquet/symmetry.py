@@ -6,17 +6,10 @@ from __future__ import annotations
 
 import numpy as np
 
-from ..core.checks import count, matrix18, number
+from ..core.checks import complex_number, count, matrix18, number
 from ..core.names import LEG_SWAP, NOT_X, X_INDEX
 
 __all__ = ["LEG_SWAP", "leg_swap_matrix", "symmetry_shift", "asymmetry", "classify_unit_crossing"]
-
-
-def _complex(v):
-    try:
-        return complex(v)
-    except (TypeError, ValueError):
-        raise TypeError(f"multiplier must be a number, got {type(v).__name__}") from None
 
 
 def leg_swap_matrix() -> np.ndarray:
@@ -33,8 +26,7 @@ def symmetry_shift(cycle, phi0: float = 0.0, samples: int = 64, tol: float = 1e-
         raise TypeError(f"cycle must be a ReferenceCycle (with period and state), got {type(cycle).__name__}")
     number(phi0, "phi0")
     samples = count(samples, "samples", 1, 100000)
-    if not (number(tol, "tol") > 0):
-        raise ValueError(f"tol must be > 0, got {tol!r}")
+    tol = number(tol, "tol", 0.0, strict=True)
     for tau in (0.5 * cycle.period, 0.0):
         if asymmetry(cycle, tau, phi0, samples).max() <= tol:
             return tau
@@ -77,8 +69,7 @@ def classify_unit_crossing(monodromy, symmetry_map, multiplier: complex = 1.0):
     unless lambda is nearly degenerate). x is left out: x translates, and nothing depends on it."""
     Phi = matrix18(monodromy, "monodromy")[np.ix_(NOT_X, NOT_X)]
     G = matrix18(symmetry_map, "symmetry_map")[np.ix_(NOT_X, NOT_X)]
-    if isinstance(multiplier, (str, bytes, bool)) or not np.isfinite(complex(_complex(multiplier))):
-        raise ValueError(f"multiplier must be a finite number, got {multiplier!r}")
+    multiplier = complex_number(multiplier, "multiplier")
     w, V = np.linalg.eig(Phi)
     v = V[:, np.argmin(np.abs(w - multiplier))]
     Gv = G @ v

@@ -13,7 +13,7 @@ import numpy as np
 from .. import _core
 from .._core import (JOINTS, PAPER_PERIOD, REFERENCE_SAMPLES, JointReference, OrbitOptions, PeriodicOrbit,
                      ReferenceCycle, fit_fourier)
-from ..core.checks import number
+from ..core.checks import number, vector
 from ..core.options import with_options
 
 __all__ = ["fit_reference", "constraint_orbit", "reference_cycle"]
@@ -26,10 +26,7 @@ def fit_reference(phase: np.ndarray, angles: dict[str, np.ndarray], period: floa
     (the right limb is then the left one half a period later) or all six."""
     if not isinstance(angles, dict):
         raise TypeError(f"angles must be a dict of joint name -> samples (rad), got {type(angles).__name__}")
-    try:
-        phase = np.asarray(phase, float)
-    except (TypeError, ValueError):
-        raise TypeError(f"phase must be an array of numbers, got {type(phase).__name__}") from None
+    phase = vector(phase, "phase")
     period = number(period, "period (s)", 0.0, strict=True)
     t = phase * period
     given = [j for j in JOINTS if j in angles]
@@ -43,10 +40,7 @@ def fit_reference(phase: np.ndarray, angles: dict[str, np.ndarray], period: floa
         raise ValueError("give the three left-limb joints, or all six")
     series = []
     for j in given:
-        try:
-            y = np.asarray(angles[j], float)
-        except (TypeError, ValueError):
-            raise TypeError(f"angles['{j}'] must be an array of numbers") from None
+        y = vector(angles[j], f"angles['{j}']")
         if y.shape != phase.shape:
             raise ValueError(f"angles['{j}'] has shape {y.shape}, phase {phase.shape}: one angle per phase")
         series.append(fit_fourier(t, y, period, order))

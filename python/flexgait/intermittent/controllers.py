@@ -13,9 +13,11 @@ from __future__ import annotations
 
 from .. import _core
 from .._core import PAPER_D, VARIATIONAL_GRID_STEPS, IntermittentLaw, TrackingLaw
+from ..core.checks import choice, instance
 from ..protocol.paper import PAPER_SETTINGS
 
-__all__ = ["CONTROLLERS", "LAWS", "SMC", "LCC", "IntermittentLaw", "make_law", "check_cycle", "check_law", "phi0_of"]
+__all__ = ["CONTROLLERS", "LAWS", "SMC", "LCC", "IntermittentLaw", "make_law", "check_cycle", "check_law", "check_settings",
+           "phi0_of"]
 
 # The intermittent controllers compared in §5: the paper's SMC (its Floquet basis frozen at the
 # window's onset, eq. 5.1), SMC with the basis following the phase inside the window, and LCC;
@@ -25,8 +27,7 @@ LAWS = ("PD",) + CONTROLLERS
 
 
 def check_cycle(cycle):
-    if not isinstance(cycle, _core.ReferenceCycle):
-        raise TypeError(f"cycle must be a flexgait.gait.ReferenceCycle, got {type(cycle).__name__}")
+    instance(cycle, _core.ReferenceCycle, "cycle", "a flexgait.gait.ReferenceCycle")
 
 
 def check_law(law):
@@ -55,21 +56,24 @@ def LCC(model, cycle, P, D, P_plus, D_plus, phi_on: float, w: float, phi0: float
     return IntermittentLaw(model, TrackingLaw(model, cycle, P, D, phi0), "limit_cycle", P_plus, D_plus, phi_on, w)
 
 
-def make_law(name: str, model, cycle, P, D=PAPER_D, settings: dict | None = None):
-    """The torque law ``name`` (CONTROLLERS or "PD") at gains P, D with the window settings
-    (PAPER_SETTINGS overridden by ``settings``: P_plus, D_plus, phi_on, w)."""
-    if not isinstance(name, str):
-        raise TypeError(f"name must be one of {', '.join(LAWS)}, got {type(name).__name__}")
+def check_settings(settings) -> dict:
+    """PAPER_SETTINGS overridden by ``settings`` (None, or a dict of some of P_plus, D_plus, phi_on, w;
+    their values are checked by the law that takes them)."""
     if settings is not None and not isinstance(settings, dict):
         raise TypeError(f"settings must be a dict of P_plus, D_plus, phi_on, w or None, got {type(settings).__name__}")
     unknown = set(settings or {}) - set(PAPER_SETTINGS)
     if unknown:
-        raise ValueError(f"settings: unknown key(s) {sorted(unknown)}; keys are {', '.join(PAPER_SETTINGS)}")
-    s = dict(PAPER_SETTINGS, **(settings or {}))
+        raise ValueError(f"settings: unknown key(s) {sorted(map(str, unknown))}; keys are {', '.join(PAPER_SETTINGS)}")
+    return dict(PAPER_SETTINGS, **(settings or {}))
+
+
+def make_law(name: str, model, cycle, P, D=PAPER_D, settings: dict | None = None):
+    """The torque law ``name`` (CONTROLLERS or "PD") at gains P, D with the window settings
+    (PAPER_SETTINGS overridden by ``settings``: P_plus, D_plus, phi_on, w)."""
+    choice(name, "controller (name)", LAWS)
+    s = check_settings(settings)
     if name == "PD":
         return TrackingLaw(model, cycle, P, D)
     if name == "LCC":
         return LCC(model, cycle, P, D, s["P_plus"], s["D_plus"], s["phi_on"], s["w"])
-    if name in ("SMC-onset", "SMC-phase"):
-        return SMC(model, cycle, P, D, s["P_plus"], s["D_plus"], s["phi_on"], s["w"], basis=name[4:])
-    raise ValueError(f"controller must be one of {', '.join(LAWS)}; got {name!r}")
+    return SMC(model, cycle, P, D, s["P_plus"], s["D_plus"], s["phi_on"], s["w"], basis=name[4:])

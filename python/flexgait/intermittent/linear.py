@@ -8,7 +8,8 @@ import numpy as np
 
 from .. import _core
 from .._core import PAPER_D, VARIATIONAL_GRID_STEPS, IntermittentLaw, TrackingLaw
-from ..core.checks import count
+from ..core import checks
+from ..core.checks import choice, count
 from ..floquet.analysis import FloquetAnalysis, monodromy
 from ..protocol.paper import PAPER_SETTINGS, WINDOW_GRID
 from .controllers import check_cycle
@@ -24,11 +25,10 @@ def linear_monodromy(model, cycle, law: IntermittentLaw, method: str = "fast", g
     check_cycle(cycle)
     if not isinstance(law, IntermittentLaw):
         raise TypeError(f"law must be an IntermittentLaw (SMC or LCC), got {type(law).__name__}")
+    choice(method, "method", ("fast", "variational"))
     if method == "fast":
         grid = grid if grid is not None else _core.variational_grid(model, cycle, law.base.phi0, VARIATIONAL_GRID_STEPS)
         return FloquetAnalysis(_core.monodromy_intermittent(grid, law), law.base.P, law.base.D, law.base.phi0)
-    if method != "variational":
-        raise ValueError(f"method must be 'fast' or 'variational', got {method!r}")
     x0 = cycle.state(0.0, law.base.phi0)
     Phi, info = monodromy(model, law, x0, 0.0, cycle.period, "variational", **monodromy_options)
     return FloquetAnalysis(Phi, law.base.P, law.base.D, law.base.phi0, info)
@@ -38,15 +38,10 @@ def window_axes(cycle, phi_on, w):
     """Figure 10's (phi_on, w) grid: the given axes, or WINDOW_GRID's (phi_on over the whole
     cycle, w from 0.01 T to 0.15 T)."""
     T = cycle.period
-    try:
-        phi_on = (np.linspace(0.0, 1.0, WINDOW_GRID["phi_points"], endpoint=False) if phi_on is None
-                  else np.asarray(phi_on, dtype=float))
-        w = (np.linspace(WINDOW_GRID["w_from"] * T, WINDOW_GRID["w_to"] * T, WINDOW_GRID["w_points"]) if w is None
-             else np.asarray(w, dtype=float))
-    except (TypeError, ValueError):
-        raise TypeError("phi_on and w must be 1-D sequences of numbers") from None
-    if phi_on.ndim != 1 or w.ndim != 1 or not len(phi_on) or not len(w):
-        raise ValueError("phi_on and w must be non-empty 1-D grids")
+    phi_on = (np.linspace(0.0, 1.0, WINDOW_GRID["phi_points"], endpoint=False) if phi_on is None
+              else checks.grid(phi_on, "phi_on"))
+    w = (np.linspace(WINDOW_GRID["w_from"] * T, WINDOW_GRID["w_to"] * T, WINDOW_GRID["w_points"]) if w is None
+         else checks.grid(w, "w"))
     return phi_on, w
 
 
@@ -62,8 +57,7 @@ def linear_window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controlle
     time. ``grid``: a variational grid along ``phi0`` (built if None); ``workers`` threads."""
     check_cycle(cycle)
     phi_on, w = window_axes(cycle, phi_on, w)
-    if controller not in ("SMC", "LCC"):
-        raise ValueError(f"controller must be 'SMC' or 'LCC', got {controller!r}")
+    choice(controller, "controller", ("SMC", "LCC"))
     workers = count(workers, "workers")
     base = TrackingLaw(model, cycle, P, D, phi0)
     grid = grid if grid is not None else _core.variational_grid(model, cycle, phi0, VARIATIONAL_GRID_STEPS)

@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import _core
 from .._core import PAPER_D, VARIATIONAL_GRID_STEPS
-from ..core.checks import count, vector
+from ..core.checks import choice, choices, count, flag, vector
 from ..core.simulate import simulate
 from ..protocol.distance import mean_distance
 from ..protocol.paper import PAPER_SETTINGS, papers_start
@@ -103,13 +103,9 @@ def window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=("SM
     w from 0.01 T to 0.15 T (20)."""
     check_cycle(cycle)
     phi_on, w = window_axes(cycle, phi_on, w)
-    if isinstance(controllers, str) or not hasattr(controllers, "__iter__"):
-        raise TypeError(f"controllers must be a sequence of 'SMC'/'LCC', got {controllers!r}")
-    controllers = tuple(controllers)
-    for name in controllers:
-        if name not in ("SMC", "LCC"):
-            raise ValueError(f"controller must be 'SMC' or 'LCC', got {name!r}")
-    workers = count(workers, "workers")
+    controllers = choices(controllers, "controllers", ("SMC", "LCC"), item="controller")
+    cycles, workers = count(cycles, "cycles"), count(workers, "workers")
+    flag(predict, "predict")
     grid = _core.variational_grid(model, cycle, 0.0, VARIATIONAL_GRID_STEPS) if predict else None
     out = WindowMap(phi_on, w, settings={"P": P, "D": D, "P_plus": P_plus, "D_plus": D_plus, "cycles": cycles,
                                          "basis": basis, "method": method})
@@ -121,7 +117,7 @@ def window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controllers=("SM
             return window_run(model, cycle, name if name == "LCC" else f"SMC-{basis}", P, D, P_plus, D_plus, cell[0],
                               cell[1], cycles, method)
 
-        with ThreadPoolExecutor(max_workers=max(1, int(workers))) as pool:
+        with ThreadPoolExecutor(max_workers=workers) as pool:
             res = list(pool.map(one, cells))
         shape = (len(phi_on), len(w))
         out.ratio[name] = np.array([a for a, _ in res]).reshape(shape)
@@ -137,10 +133,8 @@ def window_run(model, cycle, controller: str, P, D, P_plus, D_plus, phi_on: floa
     """One run of figure 10: (N_fall / cycles, dist) of ``controller`` ("LCC", "SMC-onset",
     "SMC-phase") from the paper's start; a run the integrator gives up on (deep in a fall) does
     not walk. Its linear prediction: linear_window_map."""
-    if not isinstance(controller, str):
-        raise TypeError(f"controller must be one of {', '.join(CONTROLLERS)}, got {type(controller).__name__}")
-    if controller not in CONTROLLERS:
-        raise ValueError(f"controller must be one of {', '.join(CONTROLLERS)}, got {controller!r}")
+    choice(controller, "controller", CONTROLLERS)
+    cycles = count(cycles, "cycles")
     law = make_law(controller, model, cycle, P, D, {"P_plus": P_plus, "D_plus": D_plus, "phi_on": phi_on, "w": w})
     try:
         r = run(model, cycle, law, cycles, method, samples_per_cycle=20)

@@ -12,7 +12,7 @@ import subprocess
 from dataclasses import dataclass
 
 from .. import _core
-from ..core.checks import count
+from ..core.checks import count, file_path, number, vector
 from .style import GRF_COLOR, LIMB, LIMB_COLOR, fmt_number, limb_chain, pyplot
 
 __all__ = ["Animation", "animate"]
@@ -39,26 +39,18 @@ class Animation:
 _MAX_FRAMES = 20000
 
 
-def _positive(v, name: str) -> float:
-    if isinstance(v, (bool, str, bytes)) or not isinstance(v, (int, float, np.integer, np.floating)):
-        raise ValueError(f"{name} must be a positive number, got {v!r}")
-    if not (math.isfinite(v) and v > 0):
-        raise ValueError(f"{name} must be a positive finite number, got {v!r}")
-    return float(v)
-
-
 def _samples(result):
     """(t, x) of a SimulationResult, an IntermittentRun (its .result) or anything with t and x."""
     if hasattr(result, "result") and not hasattr(result, "x"):
         result = result.result
     if not (hasattr(result, "t") and hasattr(result, "x")):
-        raise ValueError(f"result must be a SimulationResult (flexgait.simulate) or an IntermittentRun, got "
-                         f"{type(result).__name__}")
+        raise TypeError(f"result must be a SimulationResult (flexgait.simulate) or an IntermittentRun, got "
+                        f"{type(result).__name__}")
     try:
         t = np.asarray(result.t, dtype=float)
         x = np.asarray(result.x, dtype=float)
     except (TypeError, ValueError):
-        raise ValueError("result: t and x must be arrays of numbers") from None
+        raise TypeError("result: t and x must be arrays of numbers") from None
     if t.ndim != 1 or len(t) == 0:
         raise ValueError(f"result has no samples (t has shape {t.shape})")
     if x.shape != (len(t), 18):
@@ -75,12 +67,7 @@ def _samples(result):
 
 def _output(path):
     """(path, kind "gif" | "mp4", ffmpeg executable or None), checked before any frame is drawn."""
-    try:
-        path = os.fspath(path)
-    except TypeError:
-        raise ValueError(f"path must be a file path, got {type(path).__name__}") from None
-    if isinstance(path, bytes):
-        path = os.fsdecode(path)
+    path = file_path(path, "path")
     suffix = os.path.splitext(path)[1].lower()
     if suffix not in (".gif", ".mp4"):
         raise ValueError(f"path {path!r}: the animation is written as .gif (Pillow) or .mp4 (ffmpeg); got suffix "
@@ -118,41 +105,38 @@ def animate(model, result, path, *, fps: float = 25.0, law=None, speed: float = 
     sides by one: H.264 wants even ones). ``progress``: None or a callable, called as
     progress(frames done, frames) after each frame (a progress bar). Returns an Animation.
 
-    A bad argument (empty result, non-finite states, fps or speed not > 0, a path not .gif or
-    .mp4, .mp4 without ffmpeg, a folder that does not exist or cannot be written) is a
-    ValueError naming it, raised before any frame is drawn."""
+    A bad argument is an error naming it, raised before any frame is drawn: a TypeError for one
+    of the wrong type (a string for fps, a law without in_window), a ValueError for a bad value
+    (empty result, non-finite states, fps or speed not > 0, a path not .gif or .mp4, .mp4 without
+    ffmpeg, a folder that does not exist or cannot be written)."""
     from matplotlib.backends.backend_agg import FigureCanvasAgg
     from matplotlib.collections import LineCollection
     from matplotlib.figure import Figure
     from matplotlib.patches import FancyArrowPatch, Rectangle
 
     t_all, x_all = _samples(result)
-    fps = _positive(fps, "fps")
-    speed = _positive(speed, "speed")
+    fps = number(fps, "fps", 0.0, strict=True)
+    speed = number(speed, "speed", 0.0, strict=True)
     if progress is not None and not callable(progress):
-        raise ValueError(f"progress must be None or a callable, got {type(progress).__name__}")
+        raise TypeError(f"progress must be None or a callable, got {type(progress).__name__}")
     if law is not None and not callable(getattr(law, "in_window", None)):
-        raise ValueError(f"law must be an intermittent law with in_window (flexgait.intermittent.SMC or LCC), got "
-                         f"{type(law).__name__}")
-    try:
-        w_px, h_px = (int(v) for v in size)
-    except (TypeError, ValueError):
-        raise ValueError(f"size must be (width, height) in pixels, got {size!r}") from None
-    if not (32 <= w_px <= 4096 and 32 <= h_px <= 4096):
-        raise ValueError(f"size must be between 32 and 4096 pixels each way, got {size!r}")
+        raise TypeError(f"law must be an intermittent law with in_window (flexgait.intermittent.SMC or LCC), got "
+                        f"{type(law).__name__}")
+    if isinstance(size, (str, bytes)) or not hasattr(size, "__len__"):
+        raise TypeError(f"size must be (width, height) in pixels, got {type(size).__name__}")
+    if len(size) != 2:
+        raise ValueError(f"size must be (width, height) in pixels, got {size!r}")
+    w_px, h_px = (count(v, "size (pixels)", 32, 4096) for v in size)
     if t_range is None:
         t0, t1 = float(t_all[0]), float(t_all[-1])
     else:
-        try:
-            t0, t1 = (float(v) for v in t_range)
-        except (TypeError, ValueError):
-            raise ValueError(f"t_range must be (start, end) in seconds, got {t_range!r}") from None
+        t0, t1 = (float(v) for v in vector(t_range, "t_range (start, end in seconds)", 2))
         if not (t_all[0] <= t0 <= t1 <= t_all[-1]):
             raise ValueError(f"t_range must lie inside the result's times [{t_all[0]:g}, {t_all[-1]:g}] s with start <= "
                              f"end, got {t_range!r}")
     if grf_scale is None:
         grf_scale = 0.4 / float(model.body_weight)
-    grf_scale = _positive(grf_scale, "grf_scale")
+    grf_scale = number(grf_scale, "grf_scale", 0.0, strict=True)
     dt = speed / fps
     n = int(math.floor((t1 - t0) / dt + 1e-9)) + 1
     if n > _MAX_FRAMES:

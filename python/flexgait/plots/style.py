@@ -8,6 +8,8 @@ import os
 
 import numpy as np
 
+from ..core.checks import choices, count, number
+
 __all__ = ["pyplot", "FIGURE_FILES", "LIMB", "LIMB_COLOR", "GRF_COLOR", "fmt_number", "gains_text", "round_ticks",
            "set_round_ticks", "save_figure", "shade", "shade_phases", "limb_chain"]
 
@@ -62,9 +64,8 @@ def round_ticks(lo: float, hi: float, max_ticks: int = 5) -> np.ndarray:
     """Round values (multiples of 1, 2, 2.5 or 5 x 10^k) inside [lo, hi], at most ``max_ticks``
     of them and at least two when lo < hi: ticks a grid's axis can carry without showing values
     like 428.571 or running past the grid."""
-    lo, hi = float(min(lo, hi)), float(max(lo, hi))
-    if not (math.isfinite(lo) and math.isfinite(hi)):
-        raise ValueError(f"round_ticks: the range must be finite, got [{lo}, {hi}]")
+    lo, hi = number(lo, "round_ticks: lo"), number(hi, "round_ticks: hi")
+    lo, hi = min(lo, hi), max(lo, hi)
     if hi - lo <= 1e-12 * max(1.0, abs(lo)):
         return np.array([lo])
     max_ticks = max(2, int(max_ticks))
@@ -97,19 +98,17 @@ def set_round_ticks(ax, axis: str, lo: float, hi: float, max_ticks: int = 5):
 def save_figure(fig, folder, figure: int | str, formats=("png",), dpi: int = 150) -> list[str]:
     """Writes ``fig`` to ``folder`` as FIGURE_FILES[figure] (a figure number of the paper) or
     ``figure`` itself (a file stem), once per format ("png", "svg"); returns the paths."""
-    if isinstance(figure, (int, np.integer)) and not isinstance(figure, bool):
-        if int(figure) not in FIGURE_FILES:
-            raise ValueError(f"figure must be one of the paper's figures {sorted(FIGURE_FILES)} or a file stem, got {figure}")
-        stem = FIGURE_FILES[int(figure)]
-    elif isinstance(figure, str) and figure and os.sep not in figure:
+    if isinstance(figure, str):
+        if not figure or os.sep in figure:
+            raise ValueError(f"figure must be a figure number or a file stem without folders, got {figure!r}")
         stem = figure
     else:
-        raise ValueError(f"figure must be a figure number or a file stem without folders, got {figure!r}")
-    if isinstance(formats, str):
-        formats = (formats,)
-    for f in formats:
-        if f not in ("png", "svg"):
-            raise ValueError(f"formats must be 'png' and/or 'svg', got {f!r}")
+        n = count(figure, "figure (a figure number or a file stem)", 0)
+        if n not in FIGURE_FILES:
+            raise ValueError(f"figure must be one of the paper's figures {sorted(FIGURE_FILES)} or a file stem, got {n}")
+        stem = FIGURE_FILES[n]
+    formats = choices((formats,) if isinstance(formats, str) else formats, "formats", ("png", "svg"))
+    dpi = count(dpi, "dpi")
     os.makedirs(folder, exist_ok=True)
     paths = []
     for f in formats:

@@ -6,7 +6,7 @@ from __future__ import annotations
 import numpy as np
 
 from .._core import PAPER_D, PAPER_PERIOD, ReferenceCycle
-from ..core.checks import number
+from ..core.checks import instance, number
 
 __all__ = ["PAPER_D", "PAPER_PERIOD", "STABLE_P", "UNSTABLE_P", "PAPERS_START_TILT", "papers_start",
            "PAPER_SETTINGS", "WINDOW_GRID", "GAIN_BOX", "STABILITY_MAP_POINTS", "DIAGONAL_START", "DIAGONAL"]
@@ -35,8 +35,7 @@ WINDOW_GRID = {"phi_points": 20, "w_points": 20, "w_from": 0.01, "w_to": 0.15}
 def papers_start(cycle: ReferenceCycle, phi0: float = 0.0, tilt: float = PAPERS_START_TILT) -> np.ndarray:
     """Where the paper's runs start (§4): x_r(0; phi0) with theta + tilt (rad; the paper's
     PAPERS_START_TILT unless given), shape (18,)."""
-    if not isinstance(cycle, ReferenceCycle):
-        raise TypeError(f"cycle must be a ReferenceCycle, got {type(cycle).__name__}")
+    instance(cycle, ReferenceCycle, "cycle", "a ReferenceCycle")
     tilt = number(tilt, "tilt (rad)")
     x0 = np.array(cycle.state(0.0, phi0), dtype=float)
     x0[0] += tilt
