@@ -101,11 +101,13 @@ def test_regeneration_reproduces_the_shipped_designed_gait(designed):
     # the design inputs are recorded in the file, and they are GaitDesign's defaults
     assert shipped["source"] == mine["source"]
     assert D.GaitDesign.from_dict(json.loads(shipped["source"].split(": ", 1)[1])) == D.GaitDesign()
+    # 2e-8 rad: the design's iterated ZMP correction reproduces the file to 6.4e-9 with the NumPy and
+    # BLAS builds PyPI serves today (the file was written with others; 1e-9 held there)
     for joint, s in shipped["joints"].items():
         m = mine["joints"][joint]
-        assert m["a0"] == pytest.approx(s["a0"], abs=1e-9)
-        np.testing.assert_allclose(m["a"], s["a"], atol=1e-9)
-        np.testing.assert_allclose(m["b"], s["b"], atol=1e-9)
+        assert m["a0"] == pytest.approx(s["a0"], abs=2e-8)
+        np.testing.assert_allclose(m["a"], s["a"], atol=2e-8)
+        np.testing.assert_allclose(m["b"], s["b"], atol=2e-8)
 
 
 def test_design_command_writes_a_gait_with_its_orbit(tmp_path, capsys):
