@@ -22,8 +22,10 @@ void require_grid_steps(int steps) {
   if (steps < 2 || steps % 2) throw std::invalid_argument("steps must be even and >= 2, got " + std::to_string(steps));
 }
 
-VariationalGrid variational_grid(const Model& model, const ReferenceCycle& cycle, double phi0, int steps) {
+VariationalGrid variational_grid(const Model& model, const ReferenceCycle& cycle, double phi0, int steps,
+                                 const std::function<bool()>& interrupt) {
   require_grid_steps(steps);
+  detail::InterruptPoll poll(interrupt, 16);
   VariationalGrid g;
   g.t0 = 0.0;
   g.period = cycle.period;
@@ -34,6 +36,7 @@ VariationalGrid variational_grid(const Model& model, const ReferenceCycle& cycle
   TrackingLaw zero_gains(model, cycle, {}, {}, phi0);
   zero_gains.use_direct();  // the grid is built once per gait
   for (int k = 0; k <= steps; ++k) {
+    poll.check("variational_grid");
     const double t = g.period * k / steps;
     const Vec18 x = cycle.state(t, phi0);
     g.D0[k] = rhs_jacobian(model, zero_gains, x, t);
@@ -93,7 +96,7 @@ bool parallel_cells(std::size_t n, int threads, const std::function<bool()>& int
 
 }  // namespace detail
 
-Mat18 monodromy_affine(const VariationalGrid& g, const Vec9& P, const Vec9& D) {
+Mat18 monodromy_affine(const VariationalGrid& g, const Vec9& P, const Vec9& D, const std::function<bool()>& interrupt) {
   detail::require_gains(P, "P", true);
   detail::require_gains(D, "D", true);
   require_built(g);
@@ -106,7 +109,9 @@ Mat18 monodromy_affine(const VariationalGrid& g, const Vec9& P, const Vec9& D) {
   Mat9x18 B_prev2, B_prev, B;
   detail::bottom_rows(g, 0, 0.0, P, D, nullptr, B_prev);
   B_prev2 = B_prev;
+  detail::InterruptPoll poll(interrupt, 256);
   for (int k = 1; k <= g.steps; ++k) {
+    poll.check("monodromy_affine");
     detail::bottom_rows(g, k, 0.0, P, D, nullptr, B);
     fine.step_continued(a, B_prev, B);
     if (k % 2 == 0) {
@@ -132,11 +137,29 @@ std::vector<double> max_multiplier_map(const VariationalGrid& g, const std::vect
   require_built(g);
   const std::size_t n = Pa.size() * Pk.size() * Ph.size();
   std::vector<double> out(n, std::numeric_limits<double>::quiet_NaN());
-  const bool stopped = detail::parallel_cells(n, threads, interrupt, [&](std::size_t i) {
-    const std::size_t ih = i % Ph.size(), ik = (i / Ph.size()) % Pk.size(), ia = i / (Ph.size() * Pk.size());
-    const Mat18 Phi = monodromy_affine(g, gain_diagonal({Pa[ia], Pk[ik], Ph[ih]}), gain_diagonal({D, D, D}));
-    out[i] = analyze_monodromy(Phi).max_multiplier;
-  });
+  // A cell of a long grid takes seconds: it is asked too. Only the calling thread may ask
+  // `interrupt` (Python's signals reach the main thread alone); the others follow its answer.
+  const std::thread::id caller = std::this_thread::get_id();
+  std::atomic<bool> asked_to_stop{false};
+  const std::function<bool()> in_cell = [&]() {
+    if (asked_to_stop) return true;
+    if (std::this_thread::get_id() != caller || !interrupt()) return false;
+    asked_to_stop = true;
+    return true;
+  };
+  const std::function<bool()> none;
+  bool stopped = false;
+  try {
+    stopped = detail::parallel_cells(n, threads, interrupt, [&](std::size_t i) {
+      const std::size_t ih = i % Ph.size(), ik = (i / Ph.size()) % Pk.size(), ia = i / (Ph.size() * Pk.size());
+      const Mat18 Phi = monodromy_affine(g, gain_diagonal({Pa[ia], Pk[ik], Ph[ih]}), gain_diagonal({D, D, D}),
+                                         interrupt ? in_cell : none);
+      out[i] = analyze_monodromy(Phi).max_multiplier;
+    });
+  } catch (const Interrupted&) {
+    stopped = true;
+  }
+  stopped = stopped || asked_to_stop;
   if (interrupted) *interrupted = stopped;
   return out;
 }

@@ -1,6 +1,7 @@
 #include "flexgait/gait/feedforward_table.hpp"
 
 #include "flexgait/gait/reference_cycle.hpp"
+#include "flexgait/integrators/simulation.hpp"
 #include "flexgait/model/dynamics.hpp"
 
 #include <Eigen/Core>
@@ -41,7 +42,8 @@ bool FeedforwardTable::built_for(const Model& model) const {
   return true;
 }
 
-FeedforwardTable feedforward_table(const Model& model, const ReferenceCycle& cycle, int per_interval) {
+FeedforwardTable feedforward_table(const Model& model, const ReferenceCycle& cycle, int per_interval,
+                                   const std::function<bool()>& interrupt) {
   if (per_interval < 1) throw std::invalid_argument("feedforward_table: per_interval must be >= 1, got " + std::to_string(per_interval));
   const int n = cycle.theta.intervals();
   if (n < 1 || !(cycle.period > 0.0)) throw std::invalid_argument("feedforward_table: the cycle has no HAT table");
@@ -64,7 +66,9 @@ FeedforwardTable feedforward_table(const Model& model, const ReferenceCycle& cyc
     for (int k = 0; k < N; ++k) mono[n_][k] = (k > 0 ? 2.0 * mono[n_ - 1][k - 1] : 0.0) - mono[n_ - 2][k];
   FeedforwardTable::Values scale = FeedforwardTable::Values::Zero();
   Eigen::Matrix<double, FeedforwardTable::kOutputs, N> F;
+  detail::InterruptPoll poll(interrupt, 16);
   for (int p = 0; p < tab.pieces; ++p) {
+    poll.check("feedforward_table");
     const double a = tab.piece_length * p;
     for (int j = 0; j < N; ++j) F.col(j) = direct(model, cycle, a + 0.5 * tab.piece_length * (1.0 + node[j]));
     scale = scale.cwiseMax(F.cwiseAbs().rowwise().maxCoeff());
@@ -81,7 +85,8 @@ FeedforwardTable feedforward_table(const Model& model, const ReferenceCycle& cyc
   // qbar' and the whole U_ff of the joints, against the direct evaluation.
   double rel = 0.0;
   double u_max = 0.0;
-  for (int p = 0; p < tab.pieces; ++p)
+  for (int p = 0; p < tab.pieces; ++p) {
+    poll.check("feedforward_table");
     for (double s : {-0.95, -0.31, 0.5, 0.99}) {
       const double u = tab.piece_length * (p + 0.5 * (1.0 + s));
       Vec6 q, qd, uff;
@@ -93,6 +98,7 @@ FeedforwardTable feedforward_table(const Model& model, const ReferenceCycle& cyc
                            (uff - ud).cwiseAbs().maxCoeff()};
       for (int b = 0; b < 3; ++b) tab.max_error[b] = std::max(tab.max_error[b], e[b]);
     }
+  }
   rel = std::max({tab.max_error[0] / scale.segment<6>(0).maxCoeff(), tab.max_error[1] / scale.segment<6>(6).maxCoeff(),
                   tab.max_error[2] / u_max});
   tab.max_relative_error = rel;

@@ -58,8 +58,11 @@ PeriodicOrbit constraint_orbit(const Model& model, const JointReference& ref, co
 SimulationResult constraint_model_period(const Model& model, const JointReference& ref, const Vec18& x0, const OrbitOptions& opt,
                                          int cycles) {
   const ConstraintModelLaw law(model, ref);
-  const SimulationOptions o = detail::quiet_cvode(opt.rtol, opt.atol, opt.fall);
-  return integrate_cvode(model, law, x0, 0.0, cycles * ref.period, o);
+  SimulationOptions o = detail::quiet_cvode(opt.rtol, opt.atol, opt.fall);
+  o.interrupt = opt.interrupt;
+  SimulationResult r = integrate_cvode(model, law, x0, 0.0, cycles * ref.period, o);
+  if (r.status == Status::kInterrupted) throw Interrupted("constraint_model_period");
+  return r;
 }
 
 Eigen::Matrix<double, 6, 1> default_hat_guess(const Model& model, const JointReference& ref, double speed) {

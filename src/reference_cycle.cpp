@@ -16,7 +16,9 @@ ReferenceCycle reference_cycle(const Model& model, const JointReference& ref, co
   // Knots (the last at T) and the midpoints between them in one run.
   SimulationOptions o = detail::quiet_cvode(opt.rtol, opt.atol, opt.fall);
   for (int i = 0; i <= 2 * samples; ++i) o.t_eval.push_back(i == 2 * samples ? T : T * i / (2.0 * samples));
+  o.interrupt = opt.interrupt;
   const SimulationResult r = integrate_cvode(model, law, orbit.x0, 0.0, T, o);
+  if (r.status == Status::kInterrupted) throw Interrupted("reference_cycle");
   if (!r.success() || static_cast<int>(r.x.size()) != 2 * samples + 1)
     throw std::runtime_error("reference_cycle: sampling the orbit failed: " + r.message);
   ReferenceCycle c;
@@ -33,7 +35,9 @@ ReferenceCycle reference_cycle(const Model& model, const JointReference& ref, co
     p->ddy.resize(samples + 1);
     p->dddy.resize(samples + 1);
   }
+  detail::InterruptPoll poll(opt.interrupt, 64);
   for (int i = 0; i <= samples; ++i) {
+    poll.check("reference_cycle");
     const Vec18& x = r.x[2 * i];
     const double t = r.t[2 * i];
     const auto f = [&](const Vec18& xs, double ts) {
@@ -60,7 +64,7 @@ ReferenceCycle reference_cycle(const Model& model, const JointReference& ref, co
     c.fit_residual[1] = std::max(c.fit_residual[1], std::abs(c.x_wave(t) - wave));
     c.fit_residual[2] = std::max(c.fit_residual[2], std::abs(c.y(t) - x(kY)));
   }
-  c.feedforward_table = std::make_shared<const FeedforwardTable>(feedforward_table(model, c));
+  c.feedforward_table = std::make_shared<const FeedforwardTable>(feedforward_table(model, c, 1, opt.interrupt));
   return c;
 }
 

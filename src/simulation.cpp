@@ -6,6 +6,8 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <unistd.h>
+
 namespace flexgait {
 
 const char* status_name(Status s) {
@@ -97,14 +99,42 @@ void validate_simulation(const Vec18& x0, double t0, double t1, const Simulation
     if (i > 0 && te < opt.t_eval[i - 1]) fail("t_eval must be sorted in increasing order");
   }
   opt.fall.validate();
+  if (opt.method != Method::kCVODE && opt.max_steps > 0) {
+    // A fixed-step run that cannot finish within max_steps is refused up front rather than
+    // stopped after hours of work; the loop lands on t_end within 1e-9 of a step.
+    const double n = (t1 - t0) / opt.dt;
+    if (std::ceil(n - 1e-9) > static_cast<double>(opt.max_steps)) {
+      s << method_name(opt.method) << ": (t_end - t_start) / dt = " << n << " steps exceeds max_steps = " << opt.max_steps
+        << "; use a larger dt or max_steps";
+      fail(s.str());
+    }
+  }
+}
+
+void require_sample_memory(double n, const char* what) {
+  // A run reserves t and x for every sample up front: refuse before the allocation swaps the
+  // machine or fails halfway.
+  constexpr double kBytes = sizeof(double) + sizeof(Vec18);
+  const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+  if (pages <= 0 || page <= 0) return;  // unknown: no cap rather than a wrong one
+  const double limit = 0.5 * static_cast<double>(pages) * static_cast<double>(page);
+  if (n * kBytes <= limit) return;
+  std::ostringstream s;
+  s << what << " gives " << n << " samples, " << n * kBytes / 1e9 << " GB (" << kBytes
+    << " bytes each), more than half the physical memory (" << limit / 1e9 << " GB); ";
+  s << (std::string(what) == "t_eval" ? "pass fewer sample times" : "pass t_eval or a larger sample_dt");
+  throw std::invalid_argument(s.str());
 }
 
 std::vector<double> sample_times(double t0, double t1, const SimulationOptions& opt) {
-  if (!opt.t_eval.empty()) return opt.t_eval;
+  if (!opt.t_eval.empty()) {
+    require_sample_memory(static_cast<double>(opt.t_eval.size()), "t_eval");
+    return opt.t_eval;
+  }
   std::vector<double> out;
   if (opt.sample_dt <= 0.0) return out;
   const double n = std::floor((t1 - t0) / opt.sample_dt * (1.0 + 1e-12));
-  if (n > 5e8) throw std::invalid_argument("sample_dt gives more than 5e8 samples; pass t_eval or a larger sample_dt");
+  require_sample_memory(n + 1.0, "sample_dt");
   out.reserve(static_cast<std::size_t>(n) + 1);
   for (long i = 0; i <= static_cast<long>(n); ++i) out.push_back(std::min(t1, t0 + i * opt.sample_dt));
   return out;
@@ -166,7 +196,9 @@ SimulationResult finish(SimulationResult& res, Status st, std::string msg, doubl
   res.t_final = t;
   res.x_final = x;
   res.wall_time = wall_seconds;
-  return res;
+  // Every caller returns this at once: moved, not copied (a copy of millions of samples took
+  // ~0.5 s after a Ctrl-C, and as long again at the end of every long run).
+  return std::move(res);
 }
 
 SimulationOptions quiet_cvode(double rtol, double atol, const FallCriteria& fall) {

@@ -135,7 +135,9 @@ void bind_gait(py::module_& mod) {
       .def_readonly("multipliers", &PeriodicOrbit::multipliers)
       .def("__repr__", [](const PeriodicOrbit& o) { return "PeriodicOrbit(" + o.message + ")"; });
   mod.def("default_hat_guess", &default_hat_guess, py::arg("model"), py::arg("reference"), py::arg("speed") = 0.0);
-  mod.def("constraint_orbit", [](const Model& m, const JointReference& r, const py::object& hat_guess, const OrbitOptions& o) {
+  mod.def("constraint_orbit", [](const Model& m, const JointReference& r, const py::object& hat_guess, const OrbitOptions& opt) {
+    OrbitOptions o = opt;
+    o.interrupt = python_interrupt();
     if (hat_guess.is_none()) {
       py::gil_scoped_release release;
       return constraint_orbit(m, r, o);
@@ -237,8 +239,10 @@ void bind_gait(py::module_& mod) {
   mod.attr("REFERENCE_SAMPLES") = kReferenceSamples;
   mod.def("reference_cycle", [](const Model& m, const JointReference& r, const PeriodicOrbit& o, int samples,
                                 const OrbitOptions& opt) {
+    OrbitOptions with_interrupt = opt;
+    with_interrupt.interrupt = python_interrupt();
     py::gil_scoped_release release;
-    return reference_cycle(m, r, o, samples, opt);
+    return reference_cycle(m, r, o, samples, with_interrupt);
   }, py::arg("model"), py::arg("reference"), py::arg("orbit"), py::arg("samples"), py::arg("options"));
 
   py::class_<TrackingLaw>(mod, "TrackingLaw")

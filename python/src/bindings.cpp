@@ -74,6 +74,10 @@ PYBIND11_MODULE(_core, mod) {
       if (p) std::rethrow_exception(p);
     } catch (const FileError& e) {
       PyErr_SetString(e.writing() ? PyExc_OSError : PyExc_FileNotFoundError, e.what());
+    } catch (const Interrupted& e) {
+      // python_interrupt() asked to stop: the signal handler's exception (KeyboardInterrupt)
+      // is already set and is what the caller sees; no half-built object is returned.
+      if (!PyErr_Occurred()) PyErr_SetString(PyExc_KeyboardInterrupt, e.what());
     }
   });
   mod.def("sundials_version", &sundials_version, "Version of the linked SUNDIALS (CVODE/CVODES).");
@@ -360,12 +364,12 @@ PYBIND11_MODULE(_core, mod) {
   mod.def("_require_table_samples", &detail::require_table_samples, py::arg("samples"));
   mod.def("variational_grid", [](const Model& m, const ReferenceCycle& c, double phi0, int steps) {
     py::gil_scoped_release release;
-    return variational_grid(m, c, phi0, steps);
+    return variational_grid(m, c, phi0, steps, python_interrupt());
   }, py::arg("model"), py::arg("cycle"), py::arg("phi0") = 0.0, py::arg("steps") = kVariationalGridSteps);
   mod.def("monodromy_affine", [](const VariationalGrid& g, const py::object& P, const py::object& D) {
     const Vec9 p = gains_arg(P, "P"), d = gains_arg(D, "D");
     py::gil_scoped_release release;
-    return monodromy_affine(g, p, d);
+    return monodromy_affine(g, p, d, python_interrupt());
   }, py::arg("grid"), py::arg("P"), py::arg("D"));
   mod.def("max_multiplier_map", [](const VariationalGrid& g, std::vector<double> Pa, std::vector<double> Pk, std::vector<double> Ph,
                                    double D, int threads) {

@@ -197,7 +197,12 @@ template <class Law> void bind_law(py::module_& mod) {
       py::gil_scoped_release release;
       r = simulate(m, law, x, span[0], span[1], o);
     }
-    if (r.status == Status::kInterrupted && PyErr_Occurred()) throw py::error_already_set();
+    // Ctrl-C: the partial result is returned (status "interrupted") for the caller to raise
+    // SimulationInterrupted with it; any other exception a signal handler raised goes on.
+    if (r.status == Status::kInterrupted && PyErr_Occurred()) {
+      if (!PyErr_ExceptionMatches(PyExc_KeyboardInterrupt)) throw py::error_already_set();
+      PyErr_Clear();
+    }
     return r;
   }, py::arg("model"), py::arg("x0"), py::arg("t_span"), py::arg("law"), py::arg("options"));
 
@@ -212,10 +217,13 @@ template <class Law> void bind_law(py::module_& mod) {
     const Vec18 x = vec<18>(x0, "x0");
     if (method != "variational" && method != "finite_difference")
       throw py::value_error("method must be 'variational' or 'finite_difference', got '" + method + "'");
+    MonodromyOptions opt = o;
+    opt.interrupt = python_interrupt();
     MonodromyResult r;
     {
       py::gil_scoped_release release;
-      r = method == "variational" ? monodromy_variational(m, law, x, t0, period, o) : monodromy_finite_difference(m, law, x, t0, period, o);
+      r = method == "variational" ? monodromy_variational(m, law, x, t0, period, opt)
+                                  : monodromy_finite_difference(m, law, x, t0, period, opt);
     }
     if (!r.success) throw std::runtime_error("monodromy: " + r.message);
     return py::make_tuple(r.monodromy, py::dict(py::arg("n_steps") = r.n_steps, py::arg("n_jacobian") = r.n_jacobian,

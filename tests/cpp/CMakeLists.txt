@@ -16,6 +16,7 @@ add_executable(flexgait_tests
   test_speed_equivalence.cpp
   test_cvode_kernels.cpp
   test_sampled.cpp
+  test_interrupt.cpp
 )
 target_link_libraries(flexgait_tests PRIVATE flexgait::flexgait Catch2::Catch2)
 target_compile_definitions(flexgait_tests PRIVATE FLEXGAIT_DESIGNED_GAIT="${PROJECT_SOURCE_DIR}/python/flexgait/gaits/designed.json")

@@ -379,6 +379,7 @@ def gait_entries():
                                                               atol=1e-8))},
             examples=3, legit_runtime=True),
         "flexgait.experiments.GaitChecks": Exempt("a plain record of check_reference's results"),
+        "flexgait.SimulationInterrupted": Exempt("an exception type (simulate's Ctrl-C, carrying the partial result)"),
         "flexgait.experiments.GaitChecks.lines": Entry(method(lambda f: f.checks, "lines"), {}),
         "flexgait.experiments.check_reference": Entry(fn(experiments.check_reference), {
             "model": M, "cycle": CYC, "orbit": Arg("obj", lambda f: f.orbit), "gains": Arg("seq", (1500.0,)),

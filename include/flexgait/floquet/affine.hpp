@@ -25,19 +25,21 @@ void require_grid_steps(int steps);
 
 // Grid along x_r(t; phi0) of `cycle`, `steps` intervals over one period.
 // 2000 steps: the fast path agrees with the CVODES route to 1e-5 on a walking cycle (docs/floquet.md).
+// `interrupt` is asked every ~10 ms; when it returns true the build throws Interrupted.
 constexpr int kVariationalGridSteps = 2000;
 VariationalGrid variational_grid(const Model& model, const ReferenceCycle& cycle, double phi0 = 0.0,
-                                 int steps = kVariationalGridSteps);
+                                 int steps = kVariationalGridSteps, const std::function<bool()>& interrupt = {});
 
 // Monodromy for gains P, D (9-vector diagonals, finite and >= 0, zero on the HAT rows).
-Mat18 monodromy_affine(const VariationalGrid& grid, const Vec9& P, const Vec9& D);
+// `interrupt` as for variational_grid (a grid of a million steps takes seconds).
+Mat18 monodromy_affine(const VariationalGrid& grid, const Vec9& P, const Vec9& D, const std::function<bool()>& interrupt = {});
 
 // Largest multiplier modulus (unit one excluded) over a grid of (Pa, Pk, Ph), D the same on
 // every joint; values[(ia * nk + ik) * nh + ih]. Runs on `threads` threads (0: all cores); an
 // exception in any of them (e.g. a failed eigen-decomposition) reaches the caller. The axes must
-// be non-empty, their gains and D finite and >= 0. `interrupt` is asked between cells on the
-// calling thread (every ~10 ms); when it returns true the map stops, *interrupted is set and
-// the cells not computed are NaN (the finished ones are kept).
+// be non-empty, their gains and D finite and >= 0. `interrupt` is asked on the calling thread
+// (every ~10 ms, inside a cell too); when it returns true the map stops, *interrupted is set
+// and the cells not finished are NaN (the finished ones are kept).
 std::vector<double> max_multiplier_map(const VariationalGrid& grid, const std::vector<double>& Pa, const std::vector<double>& Pk,
                                        const std::vector<double>& Ph, double D = kPaperD, int threads = 0,
                                        const std::function<bool()>& interrupt = {}, bool* interrupted = nullptr);

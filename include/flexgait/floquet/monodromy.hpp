@@ -20,6 +20,9 @@ namespace flexgait {
 
 struct MonodromyOptions {
   FLEXGAIT_MONODROMY_OPTION_LIST(FLEXGAIT_DECLARE_OPTION)
+  // Asked about every ~10 ms of wall time; returning true makes either route throw Interrupted
+  // (Python: Ctrl-C). Empty: never asked.
+  std::function<bool()> interrupt;
   void validate() const;  // std::invalid_argument naming the option
 };
 const std::vector<OptionInfo>& monodromy_option_info();
@@ -91,6 +94,11 @@ MonodromyResult monodromy_variational(const Model& model, const Law& law, const 
   detail::check_cv(CVodeSensEEtolerances(mem), "CVodeSensEEtolerances");
   detail::check_cv(CVodeSetSensErrCon(mem, SUNTRUE), "CVodeSetSensErrCon");
   const std::vector<double> stops = detail::stop_times(switching_times(law, t0, t0 + T), t0, t0 + T);
+  // With an interrupt to ask, CVODES also returns every kPollInterval of the cycle: an output
+  // only interpolates, so the steps, and Phi, are the same.
+  constexpr double kPollInterval = 0.01;  // s
+  const bool poll = static_cast<bool>(opt.interrupt);
+  detail::InterruptPoll interrupted(opt.interrupt, 1);
   realtype t = t0;
   for (std::size_t k = 0; k < stops.size(); ++k) {
     if (k > 0) {
@@ -99,8 +107,13 @@ MonodromyResult monodromy_variational(const Model& model, const Law& law, const 
       detail::check_cv(CVodeSensReInit(mem, CV_STAGGERED, yS), "CVodeSensReInit");
     }
     detail::check_cv(CVodeSetStopTime(mem, stops[k]), "CVodeSetStopTime");
-    const int flag = CVode(mem, stops[k], cv.y(), &t, CV_NORMAL);
-    if (data.exception) std::rethrow_exception(data.exception);
+    int flag = 0;
+    do {
+      interrupted.check("monodromy");
+      const double tout = poll ? std::min<double>(stops[k], t + kPollInterval) : stops[k];
+      flag = CVode(mem, tout, cv.y(), &t, CV_NORMAL);
+      if (data.exception) std::rethrow_exception(data.exception);
+    } while (flag >= 0 && t < stops[k]);
     long steps = 0;
     CVodeGetNumSteps(mem, &steps);
     res.n_steps += steps;
@@ -132,12 +145,14 @@ MonodromyResult monodromy_finite_difference(const Model& model, const Law& law, 
   no_falls.enabled = false;
   SimulationOptions o = detail::quiet_cvode(opt.rtol, opt.atol, no_falls);
   o.max_steps = opt.max_steps;
+  o.interrupt = opt.interrupt;
   for (int j = 0; j < kNx; ++j) {
     Vec18 xp = x0, xm = x0;
     xp(j) += opt.fd_step;
     xm(j) -= opt.fd_step;
     const SimulationResult rp = integrate_cvode(model, law, xp, t0, t0 + T, o);
-    const SimulationResult rm = integrate_cvode(model, law, xm, t0, t0 + T, o);
+    const SimulationResult rm = rp.status == Status::kInterrupted ? rp : integrate_cvode(model, law, xm, t0, t0 + T, o);
+    if (rm.status == Status::kInterrupted) throw Interrupted("monodromy");
     res.n_steps += rp.n_steps + rm.n_steps;
     if (!rp.success() || !rm.success()) {
       res.message = "a perturbed period failed: " + (rp.success() ? rm.message : rp.message);

@@ -21,6 +21,7 @@
 #include "flexgait/model/types.hpp"
 
 #include <cmath>
+#include <functional>
 #include <vector>
 
 namespace flexgait {
@@ -76,6 +77,8 @@ struct FeedforwardTable {
 
 // Builds the table of `cycle` under `model` (10 direct evaluations per piece, ~60 ms for the
 // 4096-knot cycle) and measures its error against the direct evaluation.
-FeedforwardTable feedforward_table(const Model& model, const ReferenceCycle& cycle, int per_interval = 1);
+// `interrupt` is asked every ~10 ms; asking to stop throws Interrupted.
+FeedforwardTable feedforward_table(const Model& model, const ReferenceCycle& cycle, int per_interval = 1,
+                                   const std::function<bool()>& interrupt = {});
 
 }  // namespace flexgait

@@ -25,6 +25,9 @@ namespace flexgait {
 struct OrbitOptions {
   FLEXGAIT_ORBIT_OPTION_LIST(FLEXGAIT_DECLARE_OPTION)
   FallCriteria fall;
+  // Asked about every ~10 ms by the orbit search and the reference cycle's sampling and
+  // tables; returning true makes them throw Interrupted (Python: Ctrl-C). Empty: never asked.
+  std::function<bool()> interrupt;
   void validate() const;  // std::invalid_argument naming the option
 };
 const std::vector<OptionInfo>& orbit_option_info();
@@ -59,7 +62,8 @@ PeriodicOrbit constraint_orbit(const Model& model, const JointReference& ref, co
 PeriodicOrbit constraint_orbit(const Model& model, const JointReference& ref, const Eigen::Matrix<double, 6, 1>& hat_guess,
                                const OrbitOptions& opt = {});
 
-// One period of the constraint model from a full state at t = 0 (CVODE), with its result.
+// One period of the constraint model from a full state at t = 0 (CVODE), with its result;
+// opt.interrupt asking to stop throws Interrupted.
 SimulationResult constraint_model_period(const Model& model, const JointReference& ref, const Vec18& x0, const OrbitOptions& opt,
                                          int cycles = 1);
 

@@ -87,6 +87,7 @@ inline void ReferenceCycle::validate() const {
 // Samples the orbit at `samples` intervals over one period (CVODE at the orbit's tolerances; the
 // HAT accelerations and jerks from the constraint model at each knot) and tabulates the HAT
 // motion; fit_residual compares the table with the orbit midway between the knots.
+// opt.interrupt is asked throughout (the sampling, the tables); asking to stop throws Interrupted.
 constexpr int kReferenceSamples = 4096;  // knot intervals per period (docs/gait.md)
 ReferenceCycle reference_cycle(const Model& model, const JointReference& ref, const PeriodicOrbit& orbit,
                                int samples = kReferenceSamples, const OrbitOptions& opt = {});

@@ -5,6 +5,7 @@
 
 #include <array>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 #include <vector>
@@ -80,7 +81,7 @@ struct Event {
   X(double, rtol, 1e-8, "1", positive, "CVODE relative tolerance")                                            \
   X(double, atol, 1e-10, "1", positive, "CVODE absolute tolerance")                                           \
   X(double, newton_convergence, 0.003, "1", positive, "CVODE Newton convergence coefficient: the corrector stops below this fraction of the local error tolerance (SUNDIALS' default 0.1; docs/model.md)") \
-  X(long, max_steps, 0, "1", nonnegative, "euler/rk4: stop after this many steps (0: no limit); cvode: internal steps between outputs (0: 100000)") \
+  X(long, max_steps, 0, "1", nonnegative, "euler/rk4: a run needing more steps ((t_end - t_start) / dt) is refused before it starts (0: no limit); cvode: internal steps between outputs (0: 100000)") \
   X(double, max_step, 0.0, "s", nonnegative, "CVODE largest step (0: unlimited)")                             \
   X(double, sample_dt, 1e-3, "s", finite, "without t_eval: a sample every sample_dt from t_start (<= 0: none; t_final/x_final are always set)") \
   X(bool, record_events, true, "-", any, "record contact events and the fall")                                \
@@ -162,6 +163,12 @@ template <class Law> double law_period(const Law& law) {
   else return 0.0;
 }
 
+// Thrown by a computation that has no partial result to hand back (a grid, a table, an orbit,
+// a monodromy matrix) when its interrupt callback asks it to stop. Python: KeyboardInterrupt.
+struct Interrupted : std::runtime_error {
+  explicit Interrupted(const std::string& what) : std::runtime_error(what + ": interrupted") {}
+};
+
 namespace detail {
 // Gait-cycle index of a time: floor(phase0 + (t - t0) / period); -1 without a period.
 struct CycleClock {
@@ -175,6 +182,9 @@ template <class Law> CycleClock cycle_clock(const Law& law, const SimulationOpti
 
 void validate_simulation(const Vec18& x0, double t0, double t1, const SimulationOptions& opt);
 std::vector<double> sample_times(double t0, double t1, const SimulationOptions& opt);
+// std::invalid_argument, with the numbers, when n samples (t and x, 152 bytes each) would take
+// more than half the physical memory; `what`: "t_eval" or "sample_dt", the option that asked.
+void require_sample_memory(double n, const char* what);
 // The first fall criterion met by x (with the monitor's knee/hip heights), or nullptr.
 const char* fall_reason(const Vec18& x, const Monitor& m, const FallCriteria& c);
 bool diverged(const Vec18& x);
@@ -197,6 +207,10 @@ class InterruptPoll {
  public:
   InterruptPoll(const std::function<bool()>& f, unsigned every) : f_(f), mask_(every - 1) {}
   bool operator()();
+  // For a computation with nothing partial to return: throws Interrupted when asked to stop.
+  void check(const char* what) {
+    if ((*this)()) throw Interrupted(what);
+  }
 
  private:
   const std::function<bool()>& f_;

@@ -14,13 +14,14 @@ from .model import (body_points, center_of_mass, contact_forces, contact_points,
                     ground_reaction, inverse_dynamics, load_parameters, make_model, mass_matrix, rhs, rhs_jacobian,
                     standing_control, standing_state, state_derivative, state_jacobian)
 from .names import LEG_SWAP, NOT_X, STATE_UNITS, X_INDEX
-from .simulate import simulate
+from .simulate import SimulationInterrupted, simulate
 
 __all__ = [
     "COORDINATES", "STATES", "JOINTS", "CONTACT_POINTS", "Model", "Parameters", "PDControl", "parameter_info",
     "sundials_version", "load_parameters", "make_model", "mass_matrix", "coriolis", "gravity", "ground_reaction",
     "contact_forces", "contact_points", "forward_dynamics", "inverse_dynamics", "state_derivative", "state_jacobian",
     "rhs", "rhs_jacobian", "body_points", "center_of_mass", "standing_state", "standing_control", "simulate",
+    "SimulationInterrupted",
     "FallCriteria", "Event", "SimulationResult", "SimulationOptions", "MonodromyOptions", "OrbitOptions", "PythonLaw",
     "PAPER_PERIOD", "PAPER_D", "X_INDEX", "NOT_X", "LEG_SWAP", "STATE_UNITS", "checks", "names", "options", "toml",
 ]
