@@ -126,9 +126,21 @@ class Arg:
     valid: object        # a value or a function of the fixture
     shape: tuple = ()    # arr: the valid shape
     names: tuple = ()    # words an error about this argument may use instead of its name
+    refuse: tuple = ()   # values that must be refused (an error naming the argument; a result fails)
+    huge: bool = True    # gains: huge gains and bools must be refused too (HUGE_GAINS)
 
     def value(self, fx):
         return self.valid(fx) if callable(self.valid) else self.valid
+
+
+# Gains beyond flexgait.core.checks.MAX_GAIN and bools given as gains: refused by every gain
+# argument of the Python layer (issue 31); the C++ classes called directly (PDControl,
+# TrackingLaw, monodromy_affine) are the core's (Arg.huge = False).
+HUGE_GAINS = (1e300, 1e308, True, np.array([1.0, 1e300, 1.0]))
+
+
+def must_refuse(arg: Arg) -> tuple:
+    return (HUGE_GAINS if arg.kind == "gains" and arg.huge else ()) + tuple(arg.refuse)
 
 
 WRONG_TYPES = st.sampled_from([None, "x", True, {"a": 1}, object()])
@@ -157,7 +169,7 @@ def bad_values(arg: Arg, fx) -> st.SearchStrategy:
         if arg.kind == "gains":
             extra = [np.array([nan, 1.0, 1.0]), np.array([1.0, -1.0, 1.0]), np.ones(9), np.zeros(4), np.array([])]
         return st.one_of(*common, st.sampled_from([nan, inf, -inf, -1.0, 0.0, -1e-300, [1.0, 2.0], np.array([]),
-                                                    np.nan * np.ones(2)] + extra))
+                                                    np.nan * np.ones(2)] + extra + list(must_refuse(arg))))
     if arg.kind == "int":
         return st.one_of(*common, st.sampled_from([-1, 0, 1, 2, 3, nan, 1.5, -(10 ** 30)]))
     if arg.kind == "path":
@@ -203,7 +215,10 @@ CYC = Arg("obj", lambda f: f.cyc, names=("cycle",))
 GRID = Arg("obj", lambda f: f.grid, names=("grid",))
 GAINS = Arg("gains", 1500.0)
 DGAINS = Arg("gains", 10.0)
+CORE_GAINS, CORE_DGAINS = Arg("gains", 1500.0, huge=False), Arg("gains", 10.0, huge=False)
+HUGE_D = Arg("num", 10.0, refuse=(1e300, True))   # a D that is one number
 PHI0 = Arg("num", 0.0)
+PHASE = Arg("num", 0.0, refuse=(1.5, 1.0, -0.25, True))  # a phase of the cycle: [0, 1)
 TIMES = Arg("arr", lambda f: np.array([0.0, 0.3]), (2,), names=("t",))
 
 
@@ -240,7 +255,7 @@ def flexgait_entries():
         "flexgait.Parameters.from_values": Entry(fn(fg.Parameters.from_values), {
             "values": Arg("seq", [("mass_hat", 41.0)], names=("parameter", "mass_hat")),
             "origin": Arg("str", "here")}),
-        "flexgait.PDControl": Entry(fn(fg.PDControl), {"q_ref": Q, "P": GAINS, "D": DGAINS,
+        "flexgait.PDControl": Entry(fn(fg.PDControl), {"q_ref": Q, "P": CORE_GAINS, "D": CORE_DGAINS,
                                                        "u_ff": Arg("arr", np.zeros(9), (9,)),
                                                        "omega_ref": Arg("arr", np.zeros(9), (9,))}),
         "flexgait.PDControl.torque": Entry(method(lambda f: f.pd, "torque"), {"x": X18, "t": T}),
@@ -273,7 +288,8 @@ def flexgait_entries():
         "flexgait.standing_control": Entry(fn(fg.standing_control), {
             "model": M, "x": Arg("arr", lambda f: f.stand, (18,)), "P": GAINS, "D": DGAINS}),
         "flexgait.load": Entry(fn(fg.load), {
-            "path": Arg("path", lambda f: _result_file(f), names=("file", "result", "NetCDF", "path"))}),
+            "path": Arg("path", lambda f: _result_file(f), names=("file", "result", "NetCDF", "path")),
+            "verify": Arg("bool", True)}),
         "flexgait.simulate": Entry(fn(fg.simulate), {
             "model": M, "x0": X18, "t_span": Arg("seq", (0.0, 0.002)), "law": law, "method": Arg("str", "rk4"),
             "t_eval": Arg("arr", np.array([0.0, 0.001]), (2,)), "dt": Arg("num", 1e-3), "rtol": Arg("num", 1e-6),
@@ -301,6 +317,7 @@ def flexgait_entries():
                                                              "enabled": Arg("bool", True)}),
         "flexgait.Event": Entry(fn(fg.Event), {}),
         "flexgait.SimulationResult": Entry(fn(fg.SimulationResult), {}),
+        "flexgait.SimulationInterrupted": Exempt("an exception type (simulate's Ctrl-C, carrying the partial result)"),
         "flexgait.SimulationResult.event_times": Entry(method(lambda f: f.result, "event_times"), {
             "kind": Arg("str", "touchdown"), "point": Arg("str", None), "foot": Arg("str", None)}),
     }
@@ -337,7 +354,7 @@ def gait_entries():
         "flexgait.gait.ReferenceCycle.evaluate": Entry(method(lambda f: f.cyc, "evaluate"), {"t": TIMES}),
         "flexgait.gait.ReferenceCycle.state": Entry(method(lambda f: f.cyc, "state"), {"t": TIMES, "phi0": PHI0}),
         "flexgait.gait.ReferenceCycle.feedforward": Entry(method(lambda f: f.cyc, "feedforward"), {"model": M, "t": TIMES}),
-        "flexgait.gait.TrackingLaw": Entry(fn(gait.TrackingLaw), {"model": M, "cycle": CYC, "P": GAINS, "D": DGAINS,
+        "flexgait.gait.TrackingLaw": Entry(fn(gait.TrackingLaw), {"model": M, "cycle": CYC, "P": CORE_GAINS, "D": CORE_DGAINS,
                                                                    "phi0": PHI0}),
         "flexgait.gait.fit_fourier": Entry(fn(gait.fit_fourier), {
             "t": Arg("arr", np.linspace(0, 1, 7, endpoint=False), (7,), names=("sample",)),
@@ -379,10 +396,10 @@ def gait_entries():
                                                               atol=1e-8))},
             examples=3, legit_runtime=True),
         "flexgait.experiments.GaitChecks": Exempt("a plain record of check_reference's results"),
-        "flexgait.SimulationInterrupted": Exempt("an exception type (simulate's Ctrl-C, carrying the partial result)"),
         "flexgait.experiments.GaitChecks.lines": Entry(method(lambda f: f.checks, "lines"), {}),
         "flexgait.experiments.check_reference": Entry(fn(experiments.check_reference), {
-            "model": M, "cycle": CYC, "orbit": Arg("obj", lambda f: f.orbit), "gains": Arg("seq", (1500.0,)),
+            "model": M, "cycle": CYC, "orbit": Arg("obj", lambda f: f.orbit),
+            "gains": Arg("seq", (1500.0,), refuse=([1e300],)),
             "cycles": Arg("int", 1), "methods": Arg("seq", ("cvode",))}, examples=2, legit_runtime=True),
         "flexgait.protocol.papers_start": Entry(fn(protocol.papers_start), {"cycle": CYC, "phi0": Arg("num", 0.25),
                                                                     "tilt": Arg("num", 0.002)}),
@@ -400,7 +417,7 @@ def floquet_entries():
     fast = {"rtol": Arg("num", 1e-5), "atol": Arg("num", 1e-7)}
     return {
         "flexgait.floquet.floquet": Entry(fn(floquet.floquet), {
-            "model": M, "cycle": CYC, "P": GAINS, "D": DGAINS, "phi0": PHI0, "method": Arg("str", "variational"),
+            "model": M, "cycle": CYC, "P": GAINS, "D": DGAINS, "phi0": PHASE, "method": Arg("str", "variational"),
             **fast}, examples=3, legit_runtime=True),
         "flexgait.floquet.monodromy": Entry(fn(floquet.monodromy), {
             "model": M, "law": law, "x0": X18, "t0": Arg("num", 0.0), "period": Arg("num", 0.01),
@@ -425,7 +442,7 @@ def floquet_entries():
         "flexgait.floquet.VariationalGrid": Entry(fn(floquet.VariationalGrid), {}),
         "flexgait.floquet.variational_grid": Entry(fn(floquet.variational_grid), {
             "model": M, "cycle": CYC, "phi0": PHI0, "steps": Arg("int", 10)}),
-        "flexgait.floquet.monodromy_affine": Entry(fn(floquet.monodromy_affine), {"grid": GRID, "P": GAINS, "D": DGAINS}),
+        "flexgait.floquet.monodromy_affine": Entry(fn(floquet.monodromy_affine), {"grid": GRID, "P": CORE_GAINS, "D": CORE_DGAINS}),
         "flexgait.floquet.StabilityMap": Exempt("a plain record of stability_map's results"),
         "flexgait.floquet.StabilityMap.most_stable": Entry(method(lambda f: f.smap, "most_stable"), {}),
         "flexgait.floquet.StabilityMap.save": Entry(method(lambda f: f.smap, "save"), {
@@ -434,8 +451,8 @@ def floquet_entries():
             "path": Arg("path", lambda f: (f.smap.save(f.out + ".npz"), f.out + ".npz")[1],
                         names=("file", "map", "path"))}),
         "flexgait.floquet.stability_map": Entry(fn(floquet.stability_map), {
-            "model": M, "cycle": CYC, "Pa": Arg("seq", [1500.0]), "Pk": Arg("seq", [1500.0]), "Ph": Arg("seq", [1500.0]),
-            "D": Arg("num", 10.0), "phi0": PHI0, "steps": Arg("int", 10), "threads": Arg("int", 2),
+            "model": M, "cycle": CYC, "Pa": Arg("seq", [1500.0], refuse=([1e300],)), "Pk": Arg("seq", [1500.0]),
+            "Ph": Arg("seq", [1500.0], refuse=([1.0, 1e300],)), "D": HUGE_D, "phi0": PHI0, "steps": Arg("int", 10), "threads": Arg("int", 2),
             "grid": Arg("obj", None)}),
         "flexgait.floquet.RootLocus": Exempt("a plain record of root_locus's results"),
         "flexgait.floquet.RootLocus.max_multiplier": Entry(method(lambda f: f.locus, "max_multiplier"), {}),
@@ -447,7 +464,7 @@ def floquet_entries():
         "flexgait.floquet.LocusEvent.describe": Entry(method(_locus_event, "describe"), {}),
         "flexgait.floquet.root_locus": Entry(fn(floquet.root_locus), {
             "model": M, "cycle": CYC, "start": Arg("arr", np.full(3, 1500.0), (3,)),
-            "direction": Arg("arr", np.ones(3), (3,)), "p": Arg("seq", [0.0, 10.0]), "D": Arg("num", 10.0),
+            "direction": Arg("arr", np.ones(3), (3,)), "p": Arg("seq", [0.0, 10.0], refuse=([0.0, 3000.0],)), "D": HUGE_D,
             "phi0": PHI0, "steps": Arg("int", 10), "grid": Arg("obj", None)}),
         "flexgait.floquet.CycleGrowth": Exempt("a plain record of growth_along_cycle's results"),
         "flexgait.floquet.growth_along_cycle": Entry(fn(floquet.growth_along_cycle), {
@@ -481,7 +498,8 @@ def _result_file(f) -> str:
 
 
 def intermittent_entries():
-    win = {"P_plus": GAINS, "D_plus": DGAINS, "phi_on": Arg("num", 0.003), "w": Arg("num", 0.1)}
+    win = {"P_plus": GAINS, "D_plus": DGAINS, "phi_on": Arg("num", 0.003, refuse=(1.5, False, True)),
+           "w": Arg("num", 0.1, refuse=(True,))}
     return {
         "flexgait.intermittent.SMC": Entry(fn(it.SMC), {
             "model": M, "cycle": CYC, "P": Arg("gains", 200.0), "D": DGAINS, **win, "basis": Arg("str", "onset"),
@@ -516,15 +534,16 @@ def intermittent_entries():
             "lines"), {}),
         "flexgait.protocol.p_analogue": Entry(fn(protocol.p_analogue), {"gait": Arg("str", "default", names=("gait",))}),
         "flexgait.experiments.scan_p_analogue": Entry(fn(experiments.scan_p_analogue), {
-            "model": M, "cycle": CYC, "P": Arg("seq", [150.0]), "within": Arg("int", 5), "cycles": Arg("int", 5),
+            "model": M, "cycle": CYC, "P": Arg("seq", [150.0], refuse=([1e300],)), "within": Arg("int", 5), "cycles": Arg("int", 5),
             "D": DGAINS, "workers": Arg("int", 1)}, examples=2, legit_runtime=True),
         "flexgait.intermittent.WindowMap.min_stabilizing_w": Entry(method(lambda f: f.wmap, "min_stabilizing_w"), {
             "controller": Arg("str", "LCC", names=("controller", "LCC", "SMC"))}),
         "flexgait.intermittent.window_run": Entry(fn(it.window_run), {
             "model": M, "cycle": CYC,
             "controller": Arg("str", "LCC", names=("controller", "LCC", "SMC")), "P": Arg("gains", 200.0), "D": DGAINS,
-            "P_plus": GAINS, "D_plus": DGAINS, "phi_on": Arg("num", 0.003), "w": Arg("num", 0.1),
-            "cycles": Arg("int", 1), "method": Arg("str", "cvode")}, examples=2, legit_runtime=True),
+            "P_plus": GAINS, "D_plus": DGAINS, "phi_on": Arg("num", 0.003, refuse=(1.5, False)),
+            "w": Arg("num", 0.1, refuse=(True,)), "cycles": Arg("int", 1), "method": Arg("str", "cvode")},
+            examples=2, legit_runtime=True),
         "flexgait.intermittent.window_map": Entry(fn(it.window_map), {
             "model": M, "cycle": CYC, "P": Arg("gains", 200.0), "phi_on": Arg("seq", [0.003]), "w": Arg("seq", [0.1]),
             "controllers": Arg("seq", ("LCC",), names=("controller",)), "cycles": Arg("int", 1), "workers": Arg("int", 1),
@@ -586,7 +605,7 @@ def study_entries():
             lambda f: _once(f, "below_edge", lambda f: experiments.below_edge_run(f.model, f.cyc, 200.0, cycles=1)),
             "line"), {}),
         "flexgait.experiments.below_edge_run": Entry(fn(experiments.below_edge_run), {
-            "model": M, "cycle": CYC, "P": Arg("gains", 200.0), "D": Arg("num", 10.0), "cycles": Arg("int", 1),
+            "model": M, "cycle": CYC, "P": Arg("gains", 200.0), "D": HUGE_D, "cycles": Arg("int", 1),
             "dtheta": Arg("num", 0.001)}, examples=4, legit_runtime=True),
         "flexgait.experiments.double_support": Entry(fn(experiments.double_support), {
             "model": M, "cycle": CYC, "samples": Arg("int", 50)}),
@@ -704,11 +723,13 @@ def non_finite(value, depth=0):
     return None
 
 
-def check_outcome(entry: Entry, arg_name: str, arg: Arg, call):
+def check_outcome(entry: Entry, arg_name: str, arg: Arg, call, must: bool = False):
+    """``must``: the value is one the argument must refuse (must_refuse): a result, or a
+    RuntimeError of the solver, fails."""
     try:
         result = call()
     except ACCEPTED + (RuntimeError,) as err:
-        if isinstance(err, RuntimeError) and not entry.legit_runtime:
+        if isinstance(err, RuntimeError) and (must or not entry.legit_runtime):
             raise AssertionError(f"RuntimeError where a ValueError/TypeError was due: {err}") from None
         msg = str(err)
         words = (arg_name,) + arg.names
@@ -717,6 +738,8 @@ def check_outcome(entry: Entry, arg_name: str, arg: Arg, call):
         return
     except Exception as err:  # noqa: BLE001 - any other exception type is the failure reported
         raise AssertionError(f"unexpected {type(err).__name__}: {err}\n{traceback.format_exc()}") from None
+    if must:
+        raise AssertionError(f"accepted {arg_name} = {result!r:.80}: this value must be refused")
     bad = non_finite(without(result, entry.nonfinite))
     if bad:
         raise AssertionError(f"returned a non-finite value: {bad}")
@@ -784,6 +807,16 @@ def fuzz_entry(name: str, entry: Entry, fx: Fixture, profile: tuple, log) -> str
         run()
     except Exception as err:  # noqa: BLE001
         return f"{type(err).__name__}: {err}"
+    # every value an argument must refuse, each once (Hypothesis draws few examples of some
+    # entries; run()'s source is left as it was: derandomized draws follow it)
+    for k, arg in sorted(entry.args.items()):
+        for bad in must_refuse(arg):
+            log.write(json.dumps({"entry": name, "arg": k, "value": repr(bad)[:200], "must_refuse": True}) + "\n")
+            log.flush()
+            try:
+                check_outcome(entry, k, arg, lambda: entry.call(fx, **dict(valid, **{k: bad})), must=True)
+            except AssertionError as err:
+                return f"{k} = {bad!r}: {err}"
     return None
 
 

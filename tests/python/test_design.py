@@ -148,7 +148,7 @@ def _parameters(tmp_path, text):
     (["--set", "design.double_support=0.3"], "--set: design.double_support = 0.3: GaitDesign: need"),
     (["--set", "design.step_length=0.6", "--set", "design.heel_off=0.55"],
      "--set: design.heel_off = 0.55: GaitDesign: phases must satisfy"),
-    (["--set", "design_gait.P=[1500, -1]"], "--set: design_gait.P entry 1: must be >= 0, got -1"),
+    (["--set", "design_gait.P=[1500, -1]"], "--set: design_gait.P entry 1: must be >= 0 (a gain), got -1"),
     (["-o", "/nonexistent/folder/g.json"], "-o: the folder of '/nonexistent/folder/g.json' does not exist"),
     (["--set", "compare.normative=/nonexistent.csv"], "compare.normative: file not found: '/nonexistent.csv'"),
     ('contact_damping = "abc"', "parameter 'contact_damping' must be a number, got str"),

@@ -74,7 +74,7 @@ def _version() -> str:
 
 def _config(args, sections) -> dict:
     over = list(args.set)
-    if getattr(args, "out", None):
+    if getattr(args, "out", None) is not None:  # --out '' is refused by output.folder's rule, not dropped
         over.append(f"output.folder={study.toml_value(args.out)}")
     for flag, key in (("workers", "sweep.workers"), ("scheduler", "sweep.scheduler"), ("dask", "sweep.dask")):
         v = getattr(args, flag, None)

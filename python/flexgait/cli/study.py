@@ -30,11 +30,13 @@ from typing import Any, Callable
 
 from .. import _core
 from ..core import toml
+from ..core.checks import MAX_GAIN
 from ..core.toml import tomllib
 from ..design.ground_frame import GaitDesign
 from ..experiments.analogue import scan_p_analogue
 from ..experiments.below_edge import DEFAULT_GAINS, MIN_CYCLES, below_edge_run
 from ..experiments.returns import check_reference
+from ..experiments.study import trace
 from ..gait.registry import NAMED_GAITS
 from ..intermittent.controllers import CONTROLLERS, LAWS
 from ..plots.reference import MAX_GAITS
@@ -107,6 +109,15 @@ def _of_type(kind, rule: str):
 
 
 text = _of_type(str, "a string")
+
+
+def _nonempty(v):
+    if text(v) == "":
+        raise ValueError("must not be empty (\"\" has no meaning here), got \"\"")
+    return v
+
+
+_nonempty.rule = "a non-empty string"
 boolean = _of_type(bool, "true or false")
 
 
@@ -122,25 +133,50 @@ def choice(*options):
     return check
 
 
-def triple(low: float = 0.0):
-    """A number for all three joints or [ankle, knee, hip]."""
-    one = real(low)
+def gain(v):
+    """A gain (P, D, P+, D+, a map's axis): one rule, flexgait.core.checks.MAX_GAIN's bound."""
+    v = _number(v)
+    if v < 0.0:
+        raise ValueError(f"must be >= 0 (a gain), got {v:g}")
+    if v > MAX_GAIN:
+        raise ValueError(f"must be <= {MAX_GAIN:g} (the largest gain the integrators resolve: "
+                         f"flexgait.core.checks.MAX_GAIN), got {v:g}")
+    return v
+
+
+gain.rule = f"number >= 0, <= {MAX_GAIN:g}"
+
+
+def _each(values: list, one, label=lambda i: f"entry {i}") -> list:
+    """``one`` of each entry; its ValueError prefixed with the entry's label."""
+    out = []
+    for i, x in enumerate(values):
+        try:
+            out.append(one(x))
+        except ValueError as err:
+            raise ValueError(f"{label(i)}: {err}") from None
+    return out
+
+
+def triple():
+    """A gain for all three joints or [ankle, knee, hip]."""
+    one = gain
 
     def check(v):
         if isinstance(v, list):
             if len(v) != 3:
                 raise ValueError(f"must be a number or [ankle, knee, hip], got a list of {len(v)}")
-            return [one(x) for x in v]
+            return _each(v, one, lambda i: f"entry {i} ({('ankle', 'knee', 'hip')[i]})")
         x = one(v)
         return [x, x, x]
-    check.rule = f"number >= {low:g} or [ankle, knee, hip]"
+    check.rule = f"{gain.rule} or [ankle, knee, hip]"
     return check
 
 
-def numbers(length: int | None = None, low: float | None = None, empty: bool = False, single: bool = False):
+def numbers(length: int | None = None, one=None, empty: bool = False, single: bool = False):
     """A list of numbers: ``length`` of them (else one or more; none too with ``empty``), each
-    >= ``low`` if given; with ``single`` a bare number too, for a list of one."""
-    one = real(low) if low is not None else _number
+    checked by ``one`` if given (e.g. ``gain``); with ``single`` a bare number too, for a list of one."""
+    one = one or _number
 
     def check(v):
         if single and isinstance(v, (int, float)) and not isinstance(v, bool):
@@ -149,27 +185,21 @@ def numbers(length: int | None = None, low: float | None = None, empty: bool = F
             raise ValueError(f"must be a list of {length or ('numbers' if empty else 'one or more numbers')}"
                              + (" numbers" if length else "") + f", got {_kind(v)}"
                              + (f" of {len(v)}" if isinstance(v, list) else ""))
-        out = []
-        for i, x in enumerate(v):
-            try:
-                out.append(one(x))
-            except ValueError as err:
-                raise ValueError(f"entry {i}: {err}") from None
-        return out
+        return _each(v, one)
     check.rule = ("a number or " if single else "") \
         + (f"list of {length} numbers" if length else "list of numbers" + ("" if empty or single else " (one or more)")) \
-        + (f" >= {low:g}" if low is not None else "")
+        + (f", each a {one.rule}" if hasattr(one, "rule") else "")
     return check
 
 
 def strings(most: int):
     """A list of at most ``most`` strings, possibly none."""
     def check(v):
-        if not isinstance(v, list) or len(v) > most or not all(isinstance(x, str) for x in v):
-            raise ValueError(f"must be a list of at most {most} strings, got {_kind(v)}"
+        if not isinstance(v, list) or len(v) > most or not all(isinstance(x, str) and x for x in v):
+            raise ValueError(f"must be a list of at most {most} non-empty strings, got {_kind(v)}"
                              + (f" of {len(v)}" if isinstance(v, list) else ""))
         return list(v)
-    check.rule = f"list of at most {most} strings"
+    check.rule = f"list of at most {most} non-empty strings"
     return check
 
 
@@ -198,6 +228,19 @@ def names(options):
     return check
 
 
+def _below_one(kind: str):
+    """A tolerance: > 0 and < 1 (a relative or absolute error of 1 or more asks for nothing)."""
+    rule = real(0.0, 1.0, open_low=True, open_high=True)
+
+    def check(v):
+        try:
+            return rule(v)
+        except ValueError as err:
+            raise ValueError(f"{err} ({kind} tolerance: > 0 and < 1)") from None
+    check.rule = rule.rule
+    return check
+
+
 def p_value(v):
     """The intermittent experiments' P: "analogue" (flexgait.intermittent.p_analogue) or a gain."""
     if v == "analogue":
@@ -205,7 +248,7 @@ def p_value(v):
     return triple()(v)
 
 
-p_value.rule = "\"analogue\", a number or [ankle, knee, hip]"
+p_value.rule = "\"analogue\", " + triple().rule
 
 
 def _keyword(function, name: str):
@@ -245,17 +288,19 @@ def _settings() -> tuple[Setting, ...]:
     return (
         Setting("body.parameters", "", "", "body/contact parameter file (JSON or TOML); \"\": table 1 of the paper", text,
                 _PARAMETER_FILE),
-        Setting("gait.name", "default", "", "a shipped gait (" + ", ".join(NAMED_GAITS) + ") or a gait file", text,
+        Setting("gait.name", "default", "", "a shipped gait (" + ", ".join(NAMED_GAITS) + ") or a gait file", _nonempty,
                 _GAIT_FILE),
         Setting("gait.speed", 0.0, "m/s", "initial forward speed of the constraint-orbit guess", real()),
         Setting("gait.hat_samples", _core.REFERENCE_SAMPLES, "1", "knots of the HAT table per period",
                 integer(16, 1 << 20)),
         Setting("gains.P", [STABLE_P] * 3, "N m/rad", "proportional gains (ankle, knee, hip)", triple()),
-        Setting("gains.D", _core.PAPER_D, "N m s/rad", "derivative gain on every joint", real(0.0)),
+        Setting("gains.D", _core.PAPER_D, "N m s/rad", "derivative gain on every joint", gain),
         Setting("integrator.method", "cvode", "", "euler (the paper's), rk4 or cvode", choice("euler", "rk4", "cvode")),
         Setting("integrator.dt", sim.dt, "s", "fixed step of euler and rk4", real(0.0, open_low=True)),
-        Setting("integrator.rtol", sim.rtol, "1", "CVODE relative tolerance", real(0.0, open_low=True)),
-        Setting("integrator.atol", sim.atol, "1", "CVODE absolute tolerance", real(0.0, open_low=True)),
+        Setting("integrator.rtol", sim.rtol, "1", "CVODE relative tolerance", _below_one("a relative")),
+        Setting("integrator.atol", sim.atol, "1", "CVODE absolute tolerance", _below_one("an absolute")),
+        Setting("integrator.max_steps", 1_000_000_000, "1", "euler/rk4: most steps a run may take — a run that needs "
+                "more is refused before it starts (0: no limit)", integer(0)),
         Setting("simulate.controller", "PD", "", "torque law: PD (U_ff + PD about x_r) or an intermittent one",
                 choice(*laws)),
         Setting("simulate.cycles", 10, "cycles", "gait cycles to simulate", integer(1, 100000)),
@@ -265,8 +310,8 @@ def _settings() -> tuple[Setting, ...]:
         Setting("floquet.phi0", 0.0, "1", "phase of the Poincare section", real(0.0, 1.0, open_high=True)),
         Setting("floquet.steps", _core.VARIATIONAL_GRID_STEPS, "1", "grid steps per period of the fast monodromy path",
                 with_core(integer(100, 1_000_000), _core._require_grid_steps)),
-        Setting("stability_map.lower", GAIN_BOX[0], "N m/rad", "lowest P of each axis", real(0.0)),
-        Setting("stability_map.upper", GAIN_BOX[1], "N m/rad", "highest P of each axis", real(0.0)),
+        Setting("stability_map.lower", GAIN_BOX[0], "N m/rad", "lowest P of each axis", gain),
+        Setting("stability_map.upper", GAIN_BOX[1], "N m/rad", "highest P of each axis", gain),
         Setting("stability_map.points", STABILITY_MAP_POINTS, "1", "points per axis (the paper's 16: 100 N m/rad apart on [0, 1500])",
                 integer(1, 200)),
         Setting("root_locus.start", list(DIAGONAL_START), "N m/rad", "gains at p = 0", numbers(3)),
@@ -277,8 +322,8 @@ def _settings() -> tuple[Setting, ...]:
         Setting("intermittent.P", "analogue", "N m/rad",
                 "low stiffness the controllers act at; \"analogue\": the gait's analogue of the paper's 700",
                 p_value),
-        Setting("intermittent.P_plus", S["P_plus"], "N m/rad", "P+ of U_int (eq. 5.5)", real(0.0)),
-        Setting("intermittent.D_plus", S["D_plus"], "N m s/rad", "D+ of U_int (eq. 5.5)", real(0.0)),
+        Setting("intermittent.P_plus", S["P_plus"], "N m/rad", "P+ of U_int (eq. 5.5)", gain),
+        Setting("intermittent.D_plus", S["D_plus"], "N m s/rad", "D+ of U_int (eq. 5.5)", gain),
         Setting("intermittent.phi_on", S["phi_on"], "1", "phase the window opens", real(0.0, 1.0, open_high=True)),
         Setting("intermittent.w", S["w"], "s", "window length", real(0.0, open_low=True)),
         Setting("intermittent.controllers", list(CONTROLLERS), "", "controllers compared", names(laws)),
@@ -289,18 +334,18 @@ def _settings() -> tuple[Setting, ...]:
         Setting("window_map.w_from", W["w_from"], "T", "shortest w, as a fraction of T", real(0.0, 0.5, open_low=True)),
         Setting("window_map.w_to", W["w_to"], "T", "longest w, as a fraction of T",
                 real(0.0, 0.5, open_low=True, open_high=True)),
-        Setting("gain_map.lower", GAIN_BOX[0], "N m/rad", "lowest P of each axis", real(0.0)),
-        Setting("gain_map.upper", GAIN_BOX[1], "N m/rad", "highest P of each axis", real(0.0)),
+        Setting("gain_map.lower", GAIN_BOX[0], "N m/rad", "lowest P of each axis", gain),
+        Setting("gain_map.upper", GAIN_BOX[1], "N m/rad", "highest P of each axis", gain),
         Setting("gain_map.points", 8, "1", "points per axis", integer(1, 100)),
         Setting("analogue.P", None, "N m/rad",
                 "P on every joint of the P analogue's scan, high to low (unset: a shipped gait's documented analogue "
                 "and the P one step above it, the rule's check; any other gait scan_p_analogue's own scan)",
-                numbers(low=0.0, single=True)),
+                numbers(one=gain, single=True)),
         Setting("analogue.cycles", _keyword(scan_p_analogue, "cycles"), "cycles",
                 "cycles per run of the scan (the rule needs the first few; the settled band more)",
                 integer(P_ANALOGUE_WITHIN, 100000)),
         Setting("check_reference.P", list(_keyword(check_reference, "gains")), "N m/rad",
-                "P on every joint of the runs started on x_r and from the paper's start", numbers(low=0.0, single=True)),
+                "P on every joint of the runs started on x_r and from the paper's start", numbers(one=gain, single=True)),
         Setting("check_reference.methods", list(_keyword(check_reference, "methods")), "",
                 "integrators of the runs from the paper's start (euler: the paper's, the slow one)",
                 names(("euler", "rk4", "cvode"))),
@@ -309,18 +354,18 @@ def _settings() -> tuple[Setting, ...]:
         Setting("compare.gaits", [], "", "gaits drawn beside this one against the normative curves (compare.png)",
                 strings(MAX_GAITS - 1), "each a shipped gait's name or a gait file (as gait.name)"),
         Setting("below_edge.P", list(DEFAULT_GAINS), "N m/rad", "P on every joint, one run each (the designed "
-                "gait's edge, where x_r loses stability, is at 336: docs/floquet.md)", numbers(low=0.0, single=True)),
+                "gait's edge, where x_r loses stability, is at 336: docs/floquet.md)", numbers(one=gain, single=True)),
         Setting("below_edge.cycles", _keyword(below_edge_run, "cycles"), "cycles", "cycles per run (CVODE)",
                 integer(MIN_CYCLES, 100000)),
         *_design_settings(),
         Setting("design_gait.P", [], "N m/rad", "P on every joint at which to print the designed gait's full-model "
-                "Floquet multipliers (D = gains.D); []: none", numbers(low=0.0, empty=True, single=True)),
+                "Floquet multipliers (D = gains.D); []: none", numbers(one=gain, empty=True, single=True)),
         Setting("sweep.workers", 0, "1", "local worker processes (0: every core)", integer(0, 1024)),
         Setting("sweep.scheduler", "", "", "address of a Dask scheduler to run the cells on (tcp://host:8786)", text),
         Setting("sweep.dask", "", "", "\"local\": a Dask LocalCluster of sweep.workers processes", choice("", "local")),
         *(Setting(f"reproduce.{k}", None, "1", f"{doc} (default: the preset's)", integer(1, 100000))
           for k, doc in PRESET_DOCS.items()),
-        Setting("output.folder", "results", "", "folder of the result files and figures", text),
+        Setting("output.folder", "results", "", "folder of the result files and figures", _nonempty),
         Setting("output.figures", True, "", "draw the figures of each result (flexgait report draws them later)",
                 boolean),
         Setting("output.svg", False, "", "also write SVG figures", boolean),
@@ -373,6 +418,8 @@ def resolve(study: str | os.PathLike | None = None, overrides: list[str] = ()) -
     given: dict = {}
     if study is not None:
         path = os.fspath(study)
+        if os.path.isdir(path):
+            raise InputError(f"study file {path!r} is a directory, not a TOML file")
         if not os.path.isfile(path):
             raise InputError(f"study file not found: {path!r}")
         try:
@@ -425,6 +472,57 @@ def _design_check(c: dict, given: dict) -> None:
     raise InputError(f"{origins}: {values}{' (together)' if not alone and len(named) > 1 else ''}: {message}")
 
 
+# Memory a run takes per stored sample (bytes), measured (simulate, 100001 samples): the
+# simulation dataset stores 297 (state and x_r 144 each, time 8, "on" 1); the run's peak, with the
+# integrator's result, the torques and the feedback it measures, is about 1470.
+SAMPLE_BYTES = 1500
+
+
+def memory_bound() -> int:
+    """The most memory (bytes) a study's stored samples may take: half the machine's physical memory."""
+    try:
+        return os.sysconf("SC_PAGE_SIZE") * os.sysconf("SC_PHYS_PAGES") // 2
+    except (ValueError, OSError, AttributeError):  # no sysconf: 8 GB
+        return 8 << 30
+
+
+def _memory_check(c: dict, given: dict) -> None:
+    """cycles x samples per cycle of a run's stored samples, refused above memory_bound()."""
+    bound = memory_bound()
+    runs = (("simulate.cycles", "simulate.samples_per_cycle", c["simulate"]["samples_per_cycle"]),
+            ("intermittent.cycles", "intermittent's traces (flexgait.experiments.trace)",
+             _keyword(trace, "samples_per_cycle")))
+    for cycles_key, per_key, per in runs:
+        sec, name = cycles_key.split(".")
+        cycles = c[sec][name]
+        need = (cycles * per + 1) * SAMPLE_BYTES
+        if need > bound:
+            keys = f"{cycles_key} or {per_key}" if per_key.startswith("simulate.") else cycles_key
+            raise InputError(f"{cycles_key} = {cycles} x {per} samples per cycle ({per_key}) = {cycles * per + 1} "
+                             f"samples of about {SAMPLE_BYTES} bytes each: {need / 1e9:.3g} GB, more than half this "
+                             f"machine's memory ({bound / 1e9:.3g} GB); lower {keys}")
+
+
+def _root_locus_check(c: dict) -> None:
+    """gains = start - p * direction within [0, MAX_GAIN] over [p_from, p_to] (linear in p: the
+    ends decide), refused up front naming the keys and the p where a gain leaves the range."""
+    r = c["root_locus"]
+    for end in ("p_from", "p_to"):
+        p = r[end]
+        g = [s - p * d for s, d in zip(r["start"], r["direction"])]
+        bad = [j for j, x in enumerate(g) if not 0.0 <= x <= MAX_GAIN]
+        if not bad:
+            continue
+        j = bad[0]
+        s, d = r["start"][j], r["direction"][j]
+        edge = 0.0 if g[j] < 0 else MAX_GAIN
+        where = f"; it reaches {edge:g} at p = {(s - edge) / d:g}" if d else ""
+        raise InputError(f"root_locus: gains = root_locus.start - p * root_locus.direction must stay in [0, {MAX_GAIN:g}] "
+                         f"for p in [root_locus.p_from, root_locus.p_to] = [{r['p_from']:g}, {r['p_to']:g}]; at p = "
+                         f"{p:g} (root_locus.{end}) they are [{', '.join(f'{x:g}' for x in g)}]: joint {j} "
+                         f"({('ankle', 'knee', 'hip')[j]}) is {g[j]:g}{where}")
+
+
 def _cross_checks(c: dict, given: dict) -> None:
     for sec in ("stability_map", "gain_map"):
         if c[sec]["upper"] < c[sec]["lower"]:
@@ -433,6 +531,8 @@ def _cross_checks(c: dict, given: dict) -> None:
         raise InputError("window_map.w_to must be >= window_map.w_from")
     if c["sweep"]["scheduler"] and c["sweep"]["dask"]:
         raise InputError("sweep.scheduler and sweep.dask: give one (a scheduler address, or \"local\")")
+    _memory_check(c, given)
+    _root_locus_check(c)
     _design_check(c, given)
 
 

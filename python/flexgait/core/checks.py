@@ -13,9 +13,17 @@ import os
 import numpy as np
 
 __all__ = ["file_path", "count", "number", "complex_number", "flag", "choice", "choices", "instance", "finite", "vector", "grid", "states",
-           "matrix18", "is_number"]
+           "matrix18", "is_number", "MAX_GAIN", "gain", "gains", "phase"]
 
 _REAL_TYPES = (int, float, np.integer, np.floating)
+
+# The largest gain accepted anywhere (P in N m/rad, D in N m s/rad, P+ and D+ of the intermittent
+# controllers, every axis of a map or a locus): about 670 times the paper's stiffest gain (1500).
+# Up to it the closed loop's joint modes stay within what the integrators resolve (the floquet
+# command's monodromy at P = 1e6 takes about 12 s); far above it they do not, and the failures are
+# the solver's own (CV_TOO_MUCH_WORK at P = 1e10, CV_BAD_T at 1e300, CV_REPTD_RHSFUNC_ERR at
+# D = 1e308, a NaN monodromy for LCC at P+ = 1e300). One rule: gain() below, and cli.study's keys.
+MAX_GAIN = 1e6
 
 
 def is_number(v) -> bool:
@@ -56,6 +64,41 @@ def number(v, name: str, low: float | None = None, high: float | None = None, *,
     if high is not None and v > high:
         raise ValueError(f"{name} must be <= {high:g}, got {v!r}")
     return float(v)
+
+
+def gain(v, name: str) -> float:
+    """One gain: a finite real number (not a bool) in [0, MAX_GAIN], as float."""
+    if not is_number(v):
+        raise TypeError(f"{name} must be a gain (a number), got {type(v).__name__}")
+    if not np.isfinite(v) or v < 0:
+        raise ValueError(f"{name} must be finite and >= 0, got {v:g}")
+    if v > MAX_GAIN:
+        raise ValueError(f"{name} must be <= {MAX_GAIN:g} (the largest gain: flexgait.core.checks.MAX_GAIN), got {v!r}")
+    return float(v)
+
+
+def gains(v, name: str, sizes=(3, 9)):
+    """Gains: one number (every joint) or a sequence of ``sizes`` entries, each as gain(): the
+    number as float, a sequence as a float array; bools refused, in a sequence too."""
+    if is_number(v) or isinstance(v, (bool, np.bool_)):
+        return gain(v, name)
+    if isinstance(v, (str, bytes)) or not hasattr(v, "__len__"):
+        raise TypeError(f"{name} must be a number or a sequence of {' or '.join(map(str, sizes))} gains, "
+                        f"got {type(v).__name__}")
+    a = np.asarray(v, dtype=object)
+    if a.ndim != 1 or len(a) not in sizes:
+        raise ValueError(f"{name} must be a number or {' or '.join(map(str, sizes))} gains, got shape {a.shape}")
+    for i, x in enumerate(a):
+        gain(x, f"{name}[{i}]")
+    return np.asarray(v, dtype=float)
+
+
+def phase(v, name: str) -> float:
+    """A phase of the cycle: a finite number in [0, 1), as float."""
+    v = number(v, name)
+    if not 0.0 <= v < 1.0:
+        raise ValueError(f"{name} must lie in [0, 1) (a phase of the cycle), got {v!r}")
+    return v
 
 
 def complex_number(v, name: str) -> complex:

@@ -20,7 +20,7 @@ import numpy as np
 from .. import _core
 from .._core import PAPER_D, Model, Parameters, PDControl, parameter_info
 from . import toml
-from .checks import file_path, is_number
+from .checks import file_path, gains, is_number
 
 __all__ = ["load_parameters", "make_model", "mass_matrix", "coriolis", "gravity", "ground_reaction", "contact_forces",
            "contact_points", "forward_dynamics", "inverse_dynamics", "state_derivative", "state_jacobian", "rhs",
@@ -175,6 +175,8 @@ def standing_state(model: Model, q=None) -> np.ndarray:
 def standing_control(model: Model, x, P=1500.0, D=PAPER_D) -> PDControl:
     """The PDControl that holds a standing state ``x`` (from standing_state) at rest: the
     posture as target, gains P, D (a number or (ankle, knee, hip)) and the feed-forward
-    u_ff = K(q) + G(q, 0) on the joints (gravity and ground compensation)."""
-    return _core.standing_control(model, x, P, D)
+    u_ff = K(q) + G(q, 0) on the joints (gravity and ground compensation). P and D: gains
+    (checks.gains: finite, in [0, checks.MAX_GAIN]), checked before the core's rule that they are
+    the same on both legs."""
+    return _core.standing_control(model, x, gains(P, "P"), gains(D, "D"))
 

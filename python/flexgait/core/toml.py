@@ -11,12 +11,14 @@ __all__ = ["tomllib", "read", "loads"]
 
 
 def read(path: str) -> dict:
-    """The TOML file ``path`` as a dict; ValueError naming the file if it is not valid TOML."""
+    """The TOML file ``path`` as a dict; ValueError naming the file if it is not valid TOML. The
+    file is UTF-8, with or without a byte-order mark (as some editors write one)."""
     with open(path, "rb") as fh:
-        try:
-            return tomllib.load(fh)
-        except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
-            raise ValueError(f"{path}: not valid TOML: {err}") from None
+        data = fh.read()
+    try:
+        return tomllib.loads(data.decode("utf-8-sig"))
+    except (tomllib.TOMLDecodeError, UnicodeDecodeError) as err:
+        raise ValueError(f"{path}: not valid TOML: {err}") from None
 
 
 def loads(text: str) -> dict:

@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import _core
 from .._core import PAPER_D, VARIATIONAL_GRID_STEPS, TrackingLaw
-from ..core.checks import count, grid
+from ..core.checks import count, gain, grid
 from ..floquet.analysis import analyze_monodromy
 from ..intermittent.controllers import check_cycle
 from ..intermittent.runs import run
@@ -58,8 +58,9 @@ def scan_p_analogue(model, cycle, P=None, within: int = P_ANALOGUE_WITHIN, cycle
     ``cycles`` cycles; the analogue is the largest P whose run falls before ``within`` periods."""
     check_cycle(cycle)
     P = np.arange(350.0, 149.0, -P_ANALOGUE_STEP) if P is None else np.sort(grid(P, "P"))[::-1]
-    if not np.all(P >= 0):
-        raise ValueError(f"P must be >= 0, got {P}")
+    for i, p in enumerate(P):
+        gain(float(p), f"P[{i}]")
+    D = gain(D, "D")
     within, cycles, workers = count(within, "within"), count(cycles, "cycles"), count(workers, "workers")
     if cycles < within:
         raise ValueError(f"cycles ({cycles}) must be >= within ({within})")

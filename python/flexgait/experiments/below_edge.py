@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._core import PAPER_D, TrackingLaw
-from ..core.checks import count, number
+from ..core.checks import count, gain, gains, number
 from ..core.names import LEG_SWAP, NOT_X
 from ..core.simulate import simulate
 from ..floquet.symmetry import symmetry_shift
@@ -102,7 +102,7 @@ def below_edge_run(model, cycle, P, D: float = PAPER_D, cycles: int = 30, dtheta
     TrackingLaw(model, cycle, P, D) and classifies the outcome (BelowEdgeRun)."""
     check_cycle(cycle)
     cycles, dtheta = count(cycles, "cycles"), number(dtheta, "dtheta (rad)")
-    D = number(D, "D (N m s/rad)", 0.0)
+    P, D = gains(P, "P"), gain(D, "D (N m s/rad)")
     T = cycle.period
     n = _SAMPLES_PER_CYCLE
     law = TrackingLaw(model, cycle, P, D)

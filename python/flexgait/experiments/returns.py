@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import _core
 from .._core import PAPER_D, VARIATIONAL_GRID_STEPS, PeriodicOrbit, ReferenceCycle, TrackingLaw
-from ..core.checks import choices, count, flag, grid, instance
+from ..core.checks import choices, count, flag, gain, gains, grid, instance
 from ..core.simulate import simulate
 from ..floquet.analysis import analyze_monodromy
 from ..protocol.distance import cycle_max_distance
@@ -34,6 +34,7 @@ def return_from_papers_start(model, cycle: ReferenceCycle, P, D: float = PAPER_D
     flag(linear, "linear")
     T = cycle.period
     t_eval = np.linspace(0.0, cycles * T, cycles * samples_per_cycle + 1)
+    P, D = gains(P, "P"), gains(D, "D")
     law = TrackingLaw(model, cycle, P, D)
 
     def run(offset):
@@ -93,7 +94,7 @@ def check_reference(model, cycle: ReferenceCycle, orbit: PeriodicOrbit, gains=(S
     instance(cycle, ReferenceCycle, "cycle", "a ReferenceCycle")
     instance(orbit, PeriodicOrbit, "orbit", "a PeriodicOrbit")
     cycles = count(cycles, "cycles")
-    gains = [float(P) for P in grid(gains, "gains (P values, N m/rad)")]
+    gains = [gain(float(P), "gains (P values, N m/rad)") for P in grid(gains, "gains (P values, N m/rad)")]
     methods = choices(methods, "methods", ("euler", "rk4", "cvode"), empty=True, item="method")
 
     T = cycle.period

@@ -8,7 +8,7 @@ import numpy as np
 
 from .. import _core
 from .._core import PAPER_D, MonodromyOptions, impedance_split
-from ..core.checks import number, vector
+from ..core.checks import gains, number, phase, vector
 from ..core.options import with_options
 
 __all__ = ["monodromy", "FloquetAnalysis", "analyze_monodromy", "floquet", "impedance_split"]
@@ -104,7 +104,9 @@ def floquet(model, cycle, P, D=PAPER_D, phi0: float = 0.0, method: str = "variat
             options: MonodromyOptions | None = None, **option_values) -> FloquetAnalysis:
     """Floquet analysis of x_r(t; phi0) of ``cycle`` (a flexgait.gait.ReferenceCycle) under
     U_ff + PD feedback with gains ``P`` (N m/rad) and ``D`` (N m s/rad): a number, (ankle, knee,
-    hip), or a 9-vector diagonal. ``method``, ``options`` and keywords as for monodromy."""
+    hip), or a 9-vector diagonal, each in [0, MAX_GAIN] (flexgait.core.checks); ``phi0`` a phase in
+    [0, 1). ``method``, ``options`` and keywords as for monodromy."""
+    P, D, phi0 = gains(P, "P"), gains(D, "D"), phase(phi0, "phi0")
     law = _core.TrackingLaw(model, cycle, P, D, phi0)
     x0 = cycle.state(0.0, phi0)
     Phi, info = monodromy(model, law, x0, 0.0, cycle.period, method, options, **option_values)

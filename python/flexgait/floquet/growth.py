@@ -10,7 +10,7 @@ import numpy as np
 
 from .. import _core
 from .._core import PAPER_D, VARIATIONAL_GRID_STEPS, monodromy_affine, variational_grid
-from ..core.checks import count, finite, instance, vector
+from ..core.checks import count, finite, gains, instance, vector
 from ..core.names import NOT_X
 from ..core.simulate import simulate
 from ..protocol.paper import papers_start
@@ -40,7 +40,7 @@ def growth_along_cycle(model, cycle, P, D=PAPER_D, pieces: int = 40, mode: int =
     cycle loses (or gains) its stability, e.g. a heel strike."""
     pieces = count(pieces, "pieces", 1)
     mode = count(mode, "mode", 0, 16)
-    law = _core.TrackingLaw(model, cycle, P, D, phi0)
+    law = _core.TrackingLaw(model, cycle, gains(P, "P"), gains(D, "D"), phi0)
     T = cycle.period
     f = floquet(model, cycle, P, D, phi0)
     order = [i for i in np.argsort(-np.abs(f.multipliers)) if i != f.unit_index]
@@ -64,10 +64,11 @@ def eigenvector_phase_scan(model, cycle, P, D=PAPER_D, phases=None, n_modes: int
     returns (phases, vectors (len(phases), n_modes, 18), multipliers at phi0 = 0)."""
     phases = np.linspace(0.0, 1.0, 41, endpoint=False) if phases is None else vector(phases, "phases")
     n_modes = count(n_modes, "n_modes", 1, 17)
+    P, D = gains(P, "P"), gains(D, "D")
     out, mult = [], None
     for ph in phases:
         grid = variational_grid(model, cycle, ph, steps)
-        a = analyze_monodromy(monodromy_affine(grid, P, D))
+        a = analyze_monodromy(monodromy_affine(grid, P, D))  # P, D checked above
         cols = [j for j in range(18) if j != a.unit_index][:n_modes]
         basis = np.asarray(a.basis)[:, cols].T
         if out:  # eigenvectors have a free sign: keep it continuous
@@ -88,7 +89,7 @@ def coefficient_traces(model, cycle, P, D=PAPER_D, perturbation=None, cycles: in
     instance(cycle, _core.ReferenceCycle, "cycle", "a flexgait.gait.ReferenceCycle")
     x0 = papers_start(cycle) if perturbation is None else cycle.state(0.0) + vector(perturbation, "perturbation", 18)
     fl = floquet(model, cycle, P, D)
-    law = _core.TrackingLaw(model, cycle, P, D, 0.0)
+    law = _core.TrackingLaw(model, cycle, gains(P, "P"), gains(D, "D"), 0.0)
     T = cycle.period
     t_eval = np.linspace(0.0, cycles * T, cycles * 100 + 1)
     r = simulate(model, x0, (0.0, cycles * T), law, method, t_eval=t_eval)

@@ -12,6 +12,7 @@ import numpy as np
 
 from .. import _core
 from .._core import PAPER_D, VARIATIONAL_GRID_STEPS, VariationalGrid, monodromy_affine, variational_grid
+from ..core import checks
 from ..core.checks import vector
 from ..protocol.paper import DIAGONAL, DIAGONAL_START, STABLE_P
 from .analysis import analyze_monodromy, monodromy
@@ -219,6 +220,13 @@ def root_locus(model, cycle, start=DIAGONAL_START, direction=DIAGONAL, p=None, D
     start, direction = vector(start, "start", 3), vector(direction, "direction", 3)
     grid = grid or variational_grid(model, cycle, phi0, steps)
     gains = start[None, :] - p[:, None] * direction[None, :]
+    for pi, g in zip(p, gains):  # every gain set on the line a gain set (flexgait.core.checks.gain)
+        try:
+            checks.gains(g, "P", (3,))
+        except ValueError as err:
+            raise ValueError(f"root_locus: gains = start - p * direction leave [0, {checks.MAX_GAIN:g}] at p = {pi:g}: "
+                             f"({', '.join(f'{x:g}' for x in g)}); {err}") from None
+    D = checks.gain(D, "D")
     rows, unit = [], None
     for g in gains:
         a = analyze_monodromy(monodromy_affine(grid, tuple(g), D))

@@ -9,7 +9,7 @@ import numpy as np
 
 from .. import _core
 from .._core import PAPER_D, VARIATIONAL_GRID_STEPS, VariationalGrid, variational_grid
-from ..core.checks import vector
+from ..core.checks import gain, vector
 
 __all__ = ["StabilityMap", "stability_map"]
 
@@ -63,6 +63,10 @@ def stability_map(model, cycle, Pa, Pk, Ph, D: float = PAPER_D, phi0: float = 0.
     raises KeyboardInterrupt whose ``partial`` attribute is the StabilityMap of the cells
     finished so far (NaN where not computed)."""
     Pa, Pk, Ph = (vector(v, name) for v, name in ((Pa, "Pa"), (Pk, "Pk"), (Ph, "Ph")))
+    for axis, name in ((Pa, "Pa"), (Pk, "Pk"), (Ph, "Ph")):  # each a gain (flexgait.core.checks.MAX_GAIN)
+        for i, g in enumerate(axis):
+            gain(float(g), f"{name}[{i}]")
+    D = gain(D, "D")
     grid = grid or variational_grid(model, cycle, phi0, steps)
     values, interrupted = _core.max_multiplier_map(grid, Pa, Pk, Ph, D, threads)
     smap = StabilityMap(Pa, Pk, Ph, values, D, phi0)

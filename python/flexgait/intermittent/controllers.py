@@ -13,10 +13,10 @@ from __future__ import annotations
 
 from .. import _core
 from .._core import PAPER_D, VARIATIONAL_GRID_STEPS, IntermittentLaw, TrackingLaw
-from ..core.checks import choice, instance
+from ..core.checks import MAX_GAIN, choice, gains, instance, number, phase
 from ..protocol.paper import PAPER_SETTINGS
 
-__all__ = ["CONTROLLERS", "LAWS", "SMC", "LCC", "IntermittentLaw", "make_law", "check_cycle", "check_law", "check_settings",
+__all__ = ["CONTROLLERS", "LAWS", "SMC", "LCC", "IntermittentLaw", "make_law", "check_cycle", "check_law", "check_settings", "check_window", "law_name",
            "phi0_of"]
 
 # The intermittent controllers compared in §5: the paper's SMC (its Floquet basis frozen at the
@@ -35,8 +35,31 @@ def check_law(law):
         raise TypeError(f"law must be a torque law that follows a cycle (TrackingLaw, SMC, LCC), got {type(law).__name__}")
 
 
+def law_name(law) -> str:
+    """The name make_law knows a law by: "PD" (a TrackingLaw), "LCC", "SMC-onset" or "SMC-phase";
+    else the law's type."""
+    if isinstance(law, TrackingLaw):
+        return "PD"
+    if isinstance(law, IntermittentLaw):
+        return "LCC" if law.target == "limit_cycle" else f"SMC-{law.basis}"
+    return type(law).__name__
+
+
 def phi0_of(law) -> float:
     return float(law.phi0 if hasattr(law, "phi0") else law.base.phi0)
+
+
+def check_window(P, D, P_plus, D_plus, phi_on, w) -> tuple:
+    """The arguments of an intermittent law, checked as every layer checks them
+    (flexgait.core.checks): gains in [0, MAX_GAIN] (no bools), phi_on a phase in [0, 1), w > 0 s."""
+    def window_gain(v, name):
+        try:
+            return gains(v, name)
+        except ValueError as err:  # the core's wording of the rule, with the entry and value
+            raise ValueError(f"P_plus and D_plus must be >= 0, finite and <= {MAX_GAIN:g}: {err}") from None
+
+    return (gains(P, "P"), gains(D, "D"), window_gain(P_plus, "P_plus"), window_gain(D_plus, "D_plus"),
+            phase(phi_on, "phi_on"), number(w, "w (s)", 0.0, strict=True))
 
 
 def SMC(model, cycle, P, D, P_plus, D_plus, phi_on: float, w: float, basis: str = "onset", phi0: float = 0.0,
@@ -47,12 +70,14 @@ def SMC(model, cycle, P, D, P_plus, D_plus, phi_on: float, w: float, basis: str 
     toe-off, figure 5, and a window of 0.1 s straddles them). The projectors come from the
     continuous-PD cycle's monodromy (fast path, ``steps`` grid steps) at those phases; a cycle
     with no unstable mode there is refused (ValueError)."""
+    P, D, P_plus, D_plus, phi_on, w = check_window(P, D, P_plus, D_plus, phi_on, w)
     base = TrackingLaw(model, cycle, P, D, phi0)
     return IntermittentLaw(model, base, "stable_manifold", P_plus, D_plus, phi_on, w, basis, sub_windows, steps)
 
 
 def LCC(model, cycle, P, D, P_plus, D_plus, phi_on: float, w: float, phi0: float = 0.0) -> IntermittentLaw:
     """The limit-cycle controller: in the windows, P + P+ and D + D+ toward x_r (eq. 5.6)."""
+    P, D, P_plus, D_plus, phi_on, w = check_window(P, D, P_plus, D_plus, phi_on, w)
     return IntermittentLaw(model, TrackingLaw(model, cycle, P, D, phi0), "limit_cycle", P_plus, D_plus, phi_on, w)
 
 
@@ -73,7 +98,7 @@ def make_law(name: str, model, cycle, P, D=PAPER_D, settings: dict | None = None
     choice(name, "controller (name)", LAWS)
     s = check_settings(settings)
     if name == "PD":
-        return TrackingLaw(model, cycle, P, D)
+        return TrackingLaw(model, cycle, gains(P, "P"), gains(D, "D"))
     if name == "LCC":
         return LCC(model, cycle, P, D, s["P_plus"], s["D_plus"], s["phi_on"], s["w"])
     return SMC(model, cycle, P, D, s["P_plus"], s["D_plus"], s["phi_on"], s["w"], basis=name[4:])

@@ -12,7 +12,7 @@ from ..core import checks
 from ..core.checks import choice, count
 from ..floquet.analysis import FloquetAnalysis, monodromy
 from ..protocol.paper import PAPER_SETTINGS, WINDOW_GRID
-from .controllers import check_cycle
+from .controllers import check_cycle, check_window
 
 __all__ = ["linear_monodromy", "linear_window_map", "window_axes"]
 
@@ -59,6 +59,9 @@ def linear_window_map(model, cycle, P, D=PAPER_D, phi_on=None, w=None, controlle
     phi_on, w = window_axes(cycle, phi_on, w)
     choice(controller, "controller", ("SMC", "LCC"))
     workers = count(workers, "workers")
+    P, D, P_plus, D_plus, _, _ = check_window(P, D, P_plus, D_plus, 0.0, 1.0)
+    for i, p in enumerate(phi_on):
+        checks.phase(float(p), f"phi_on[{i}]")
     base = TrackingLaw(model, cycle, P, D, phi0)
     grid = grid if grid is not None else _core.variational_grid(model, cycle, phi0, VARIATIONAL_GRID_STEPS)
     target = "stable_manifold" if controller == "SMC" else "limit_cycle"

@@ -14,7 +14,7 @@ from ..core.checks import choice, choices, count, flag, vector
 from ..core.simulate import simulate
 from ..protocol.distance import mean_distance
 from ..protocol.paper import PAPER_SETTINGS, papers_start
-from .controllers import CONTROLLERS, check_cycle, check_law, make_law, phi0_of
+from .controllers import CONTROLLERS, check_cycle, check_law, law_name, make_law, phi0_of
 from .linear import linear_window_map, window_axes
 
 __all__ = ["IntermittentRun", "run", "WindowMap", "window_map", "window_run"]
@@ -59,7 +59,7 @@ def run(model, cycle, law, cycles: int = 100, method: str = "cvode", x0=None, sa
     t_eval = np.linspace(0.0, cycles * T, cycles * samples_per_cycle + 1)
     r = simulate(model, x0, (0.0, cycles * T), law, method, t_eval=t_eval, **simulate_options)
     if r.status not in ("success", "fall"):
-        raise RuntimeError(f"intermittent run: {r.message}")
+        raise RuntimeError(f"run of {law_name(law)}: {r.message}")
     t, x = r.t, r.x
     U = np.array([_core.torque(law, xi, ti) for xi, ti in zip(x, t)])
     fb = (U - cycle.feedforward(model, t + T * phi0))[:, 3:]
