@@ -79,6 +79,9 @@ JointReference gait_from_json(const std::string& text, const std::string& origin
     if (j.contains(key) && !j[key].is_string()) bad(origin, std::string("'") + key + "' must be a string, got " + j[key].dump());
   if (j.contains("flexgait_gait") && !j["flexgait_gait"].is_number())
     bad(origin, "'flexgait_gait' (the format version) must be a number, got " + j["flexgait_gait"].dump());
+  if (j.contains("flexgait_gait") && j["flexgait_gait"].get<double>() != kGaitFormatVersion)
+    bad(origin, "gait file format version " + j["flexgait_gait"].dump() + " ('flexgait_gait'); this flexgait reads version " +
+                    std::to_string(kGaitFormatVersion) + " (a newer flexgait may have written it)");
   if (j.contains("name")) r.name = j["name"].get<std::string>();
   if (j.contains("source")) r.source = j["source"].get<std::string>();
   if (j.contains("hat_start")) {
@@ -135,7 +138,7 @@ JointReference load_gait(const std::string& path) {
 std::string gait_to_json(const JointReference& r) {
   r.validate();
   nlohmann::ordered_json j;
-  j["flexgait_gait"] = 1;
+  j["flexgait_gait"] = kGaitFormatVersion;
   j["name"] = r.name;
   j["source"] = r.source;
   j["period"] = r.period;

@@ -237,6 +237,7 @@ void bind_gait(py::module_& mod) {
             return c;
           }));
   mod.attr("REFERENCE_SAMPLES") = kReferenceSamples;
+  mod.attr("GAIT_FORMAT_VERSION") = kGaitFormatVersion;
   mod.def("reference_cycle", [](const Model& m, const JointReference& r, const PeriodicOrbit& o, int samples,
                                 const OrbitOptions& opt) {
     OrbitOptions with_interrupt = opt;

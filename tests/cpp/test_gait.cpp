@@ -92,6 +92,12 @@ TEST_CASE("gait files round-trip, and malformed ones get clear errors", "[gait][
   CHECK_THROWS_WITH(gait_from_json(doc("1.0", R"("ankle_left": {"a0": 0, "a": [1, 2], "b": [0]}, "knee_left": {"a0": 0, "a": [1], "b": [0]}, "hip_left": {"a0": 0, "a": [1], "b": [0]})")),
                     Catch::Contains("same length"));
   CHECK_THROWS_WITH(load_gait("no/such/gait.json"), Catch::Contains("cannot open gait file"));
+  // The format version: the one this flexgait writes, else refused (a newer writer's rules are not ours).
+  const auto versioned = [&](const std::string& v) {
+    return "{\"flexgait_gait\": " + v + ", \"period\": 1.0, \"joints\": {" + three + "}}";
+  };
+  CHECK(gait_from_json(versioned(std::to_string(kGaitFormatVersion))).period == 1.0);
+  CHECK_THROWS_WITH(gait_from_json(versioned("99")), Catch::Contains("format version 99") && Catch::Contains("reads version 1"));
   // hat_start: optional, six numbers, kept through a round trip (in SI whatever angle_unit says).
   CHECK(h.hat_start.empty());
   const auto with_hat = [&](const std::string& hat) {

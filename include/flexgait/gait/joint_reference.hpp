@@ -9,6 +9,10 @@
 
 namespace flexgait {
 
+// The gait file format ("flexgait_gait", docs/gait.md) this flexgait writes and the only one it
+// reads: a file of another version is refused rather than read by rules it was not written for.
+constexpr int kGaitFormatVersion = 1;
+
 struct JointReference {
   double period = kPaperPeriod;
   // In q order: ankle_left, knee_left, hip_left, ankle_right, knee_right, hip_right (q[3..8]).

@@ -23,7 +23,8 @@ def fit_reference(phase: np.ndarray, angles: dict[str, np.ndarray], period: floa
                   name: str = "", source: str = "") -> JointReference:
     """Fit periodic series of ``order`` to joint angles (rad) sampled at ``phase`` (cycle
     fractions in [0, 1), phase 0 = left heel contact). ``angles`` has the three left joints
-    (the right limb is then the left one half a period later) or all six."""
+    (the right limb is then the left one half a period later) or all six; ``period`` in s. A fit
+    whose RMS error is not finite (samples too large) is a ValueError naming the joint."""
     if not isinstance(angles, dict):
         raise TypeError(f"angles must be a dict of joint name -> samples (rad), got {type(angles).__name__}")
     phase = vector(phase, "phase")
@@ -38,13 +39,22 @@ def fit_reference(phase: np.ndarray, angles: dict[str, np.ndarray], period: floa
             raise ValueError(f"missing joint '{j}'")
     if len(given) not in (3, 6):
         raise ValueError("give the three left-limb joints, or all six")
-    series = []
+    series, ys = [], {}
     for j in given:
         y = vector(angles[j], f"angles['{j}']")
         if y.shape != phase.shape:
             raise ValueError(f"angles['{j}'] has shape {y.shape}, phase {phase.shape}: one angle per phase")
         series.append(fit_fourier(t, y, period, order))
-    return JointReference(period, series, name, source)
+        ys[j] = y
+    ref = JointReference(period, series, name, source)
+    q = np.atleast_2d(ref.evaluate(t)[0])
+    for j in given:
+        with np.errstate(over="ignore", invalid="ignore"):
+            rms = float(np.sqrt(np.mean((q[:, JOINTS.index(j)] - ys[j]) ** 2)))
+        if not np.isfinite(rms):
+            raise ValueError(f"the fit of '{j}' has a non-finite RMS error ({rms} rad): its samples are too large to "
+                             "fit (angles in rad)")
+    return ref
 
 
 def constraint_orbit(model, reference: JointReference, hat_guess=None, options: OrbitOptions | None = None,

@@ -88,9 +88,9 @@ def gait_from_argument(model, name: str | os.PathLike | None) -> JointReference:
 
 def load_gait(path: str | os.PathLike) -> JointReference:
     """Read a gait file (JSON, docs/gait.md). A missing file raises FileNotFoundError; a
-    malformed one (unknown key, missing joint, bad period, non-finite coefficient) ValueError."""
+    malformed one (unknown key, missing joint, bad period, non-finite coefficient) or one of a
+    format version (``flexgait_gait``) other than flexgait._core.GAIT_FORMAT_VERSION ValueError."""
     path = file_path(path)
     if not os.path.isfile(path):
         raise FileNotFoundError(f"gait file not found: {path!r}")
     return JointReference.load(path)
-

@@ -9,7 +9,8 @@ import numpy as np
 
 from ...design import GaitDesign, design_reference
 from .. import experiments as ex
-from ..errors import check_file, check_writable_file
+from ...gait.files import read_normative_csv
+from ..errors import InputError, check_file, check_writable_file
 
 HELP = "design a walking gait in the ground frame (design.*) and write its gait file (-o)"
 SECTIONS = ("body", "gains.D", "compare.normative", "design", "design_gait")
@@ -31,6 +32,11 @@ def run(args, config) -> int:
         check_writable_file(args.output, "-o")
     normative = config["compare"]["normative"] or None
     check_file(normative, "compare.normative")
+    if normative:  # read now: a file that does not parse is refused before the design, not after
+        try:
+            read_normative_csv(normative)
+        except (ValueError, TypeError, OSError) as err:
+            raise InputError(f"compare.normative: {err}") from None
     model = ex.model(config)
     design = GaitDesign(**config["design"])  # study.resolve has checked the combination
     ref, hat, g = design_reference(model, design, name=NAME)

@@ -185,7 +185,7 @@ def _plain_fit(args, phase, angles, period, order) -> int:
         ref = gait.fit_reference(phase, angles, period, order, args.name or args.samples,
                                  f"fitted by flexgait fit-gait (order {order}) from {args.samples}")
     except (ValueError, TypeError) as err:
-        raise InputError(str(err)) from None
+        raise InputError(f"{args.samples}: {err}") from None
     ref.save(args.output)
     q, _, _ = ref.evaluate(phase * period)
     for k, j in enumerate(gait.JOINTS):

@@ -185,7 +185,7 @@ class Weights(Rule):
 
 
 class Speed(Rule):
-    text = "number (fixed) or (low, high) with low <= high, or none"
+    text = "number > 0 (fixed) or (low, high) with 0 <= low <= high, high > 0, or none"
     words = "V (fixed) or LOW HIGH, or none"
     nargs, metavar = "+", "V"
 
@@ -195,13 +195,13 @@ class Speed(Rule):
         if isinstance(v, (str, bytes)):
             raise TypeError(f"{name} must be a number or (low, high), got {type(v).__name__}")
         if np.isscalar(v):
-            v = number(v, name)
+            v = number(v, name, 0.0, strict=True)  # walking forward: a speed of 0 or less is no walk
             return (v, v)
         try:
             lo, hi = v
         except (TypeError, ValueError):
             raise ValueError(f"{name} must be a number or (low, high), got {v!r}") from None
-        lo, hi = number(lo, name), number(hi, name)
+        lo, hi = number(lo, f"{name} low", 0.0), number(hi, f"{name} high", 0.0, strict=True)
         if lo > hi:
             raise ValueError(f"{name} must be (low, high) with low <= high, got {v!r}")
         return (lo, hi)
@@ -218,8 +218,8 @@ class Speed(Rule):
 
 
 class Clearance(Rule):
-    text = "(height, phase_low, phase_high) with 0 <= low < high <= 1, or none"
-    words = "HEIGHT PHASE_LOW PHASE_HIGH with 0 <= low < high <= 1, or none"
+    text = "(height > 0, phase_low, phase_high) with 0 <= low < high <= 1, or none"
+    words = "HEIGHT PHASE_LOW PHASE_HIGH with height > 0, 0 <= low < high <= 1, or none"
     nargs, metavar = "+", "X"
 
     def check(self, v, name):
@@ -230,6 +230,8 @@ class Clearance(Rule):
         if len(v) != 3:
             raise ValueError(f"{name} must be (height m, phase_low, phase_high), got {v!r}")
         h, c0, c1 = (number(c, name) for c in v)
+        if not h > 0:  # a clearance of 0 m or less asks nothing of a foot on or above the ground
+            raise ValueError(f"{name} height must be > 0 (m), got {h!r}")
         if not 0.0 <= c0 < c1 <= 1.0:
             raise ValueError(f"{name} phases must satisfy 0 <= low < high <= 1, got {v!r}")
         return (h, c0, c1)
@@ -424,7 +426,7 @@ OPTIONS: tuple[Option, ...] = (
            "feet"),
     Option("slip_weight", 0.0, "per (BW 0.01 m/s)²", _W,
            "weight of the mean over points of (F_y v_x)², the no-slip term", "feet"),
-    Option("double_support", None, "", Real(0.0, 0.5, open_high=True, optional=True, metavar="SHARE"),
+    Option("double_support", None, "", Real(0.0, 0.5, strict=True, open_high=True, optional=True, metavar="SHARE"),
            "target share of the cycle per step with both feet loaded (a smooth indicator)", "feet"),
     Option("double_support_weight", 0.0, "", _W, "weight of (share / double_support - 1)²", "feet"),
     Option("clearance", None, "m, cycles", Clearance(),
@@ -452,7 +454,8 @@ OPTIONS: tuple[Option, ...] = (
     Option("method", METHODS[0], "", Choice(*METHODS),
            "the solver: constrained Gauss-Newton (every term), or IPOPT with a limited-memory Hessian (no "
            "stability terms)", "solver"),
-    Option("max_iter", 1000, "iterations", Count(0), "the solver's iterations at most", "solver"),
+    Option("max_iter", 1000, "iterations", Count(0),
+           "the solver's iterations at most; 0 (no step: the start's objective only) needs find_orbit off", "solver"),
     Option("tol", 1e-8, "", Real(0.0, strict=True, metavar="TOL"),
            "Gauss-Newton: relative change of the objective at convergence; IPOPT's tol", "solver"),
     Option("max_wall_time", 600.0, "s", Real(0.0, strict=True, metavar="S"),
@@ -479,6 +482,9 @@ def _relations(o: "Options") -> None:
     for nm in ("multiplier_bounds", "growth_bounds"):
         if getattr(o, nm) is not None and o.method != "gauss-newton":
             raise ValueError(f"{nm} needs method='gauss-newton' (the IPOPT route has no stability terms)")
+    if o.max_iter == 0 and o.find_orbit:
+        raise ValueError("max_iter must be >= 1 (0 takes no step: the result would be the warm start, not an optimised "
+                         "gait); 0 only evaluates the start's objective, and needs find_orbit off")
     try:
         _core._require_grid_steps(o.stability_steps)
     except ValueError as err:
