@@ -33,14 +33,16 @@ _SUBPACKAGES = ("core", "gait", "protocol", "floquet", "intermittent", "experime
                 "report", "cli")
 
 
-def load(path):
+def load(path, verify: bool = True):
     """A flexgait result file (NetCDF written by a ``flexgait`` command or flexgait.results.save)
     as an xarray Dataset, in memory: named coordinates with units, the study configuration and
     provenance in ``.attrs`` (flexgait.results). FileNotFoundError if missing, ValueError if
-    it is not a flexgait result file."""
+    it is not a flexgait result file, flexgait.results.DamagedFile (a ValueError) if a byte of
+    it differs from what was written; ``verify=False`` reads a file without a checksum (from a
+    flexgait before them) unchecked."""
     from .results import load as load_result
 
-    return load_result(core.checks.file_path(path, "path"))
+    return load_result(core.checks.file_path(path, "path"), verify=core.checks.flag(verify, "verify"))
 
 
 def __getattr__(name: str):

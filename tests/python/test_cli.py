@@ -297,7 +297,7 @@ def _start_and_wait_for_cells(folder, points, n_cells):
     cells = folder / "stability_map.cells"
     t0 = time.time()
     while time.time() - t0 < 120:
-        if cells.is_dir() and len(list(cells.glob("*.npz"))) >= n_cells:
+        if cells.is_dir() and len(list(cells.glob("*.cell"))) >= n_cells:
             return proc, cells
         if proc.poll() is not None:
             break
@@ -330,7 +330,7 @@ def test_interrupted_sweep_resumes_to_the_same_result(tmp_path, how):
                 pass
         assert killed, "every worker had exited before it could be killed"
     out, err = proc.communicate(timeout=60)
-    stored = len(list(cells.glob("*.npz")))
+    stored = len(list(cells.glob("*.cell")))
     if how == "sigint":
         assert proc.returncode == 130 and "run the same command again to resume" in err, err
     else:
@@ -343,10 +343,10 @@ def test_interrupted_sweep_resumes_to_the_same_result(tmp_path, how):
                                   _library_map(points))
 
 
-def test_store_refuses_another_study(tmp_path):
-    sweeps.CellStore(tmp_path / "c", {"a": 1})
-    with pytest.raises(sweeps.SweepFailed, match="another study"):
-        sweeps.CellStore(tmp_path / "c", {"a": 2})
+def test_a_store_of_another_study_starts_afresh(tmp_path):
+    said = []
+    sweeps.CellStore(tmp_path / "c", {"a": 1}).write("x", {"v": np.array([1.0])})
+    assert sweeps.CellStore(tmp_path / "c", {"a": 2}, log=said.append).done() == set() and "changed: a" in said[0]
 
 
 # --- report -----------------------------------------------------------------------------------------

@@ -18,6 +18,43 @@ def spec(config: dict) -> dict:
             "phi0": config["floquet"]["phi0"], "steps": config["floquet"]["steps"]}
 
 
+# The files that determine a sweep's cells (compare.* only draw beside them).
+COMPUTED_FROM = ("body.parameters", "gait.name")
+
+
+def input_files(config: dict, keys=None) -> dict:
+    """results.input_files of the files the configuration reads (``keys``: only those study
+    keys), a shipped gait by its file in the package: what result files record and sweep
+    stores and reproduce's reuse compare, so a changed file's contents are never mistaken for
+    the same input."""
+    from ..gait.registry import GAIT_FILES, gait_name
+
+    name = config["gait"]["name"]
+    files = {"body.parameters": config["body"]["parameters"],
+             "gait.name": GAIT_FILES[gait_name(name)] if gait_name(name) else (None if name == "knee-bend" else name),
+             "compare.normative": config["compare"]["normative"]}
+    files.update({f"compare.gaits[{i}]": GAIT_FILES.get(g, g) for i, g in enumerate(config["compare"]["gaits"])})
+    if keys is not None:
+        files = {k: v for k, v in files.items() if k in keys}
+    return results.input_files(files)
+
+
+def body(config: dict) -> dict:
+    """The body's parameter values {name: value} (result files carry them: a file redraws
+    without its parameter file)."""
+    return model(config).parameters.to_dict()
+
+
+def cell_store(config: dict, folder: str, key: dict) -> sweeps.CellStore:
+    """The cell store of a sweep: ``key`` and the contents of its input files decide its cells."""
+    from ..results.locks import FolderInUse
+
+    try:
+        return sweeps.CellStore(folder, dict(key, inputs=input_files(config, COMPUTED_FROM)))
+    except FolderInUse as err:
+        raise InputError(str(err)) from None
+
+
 def context(config: dict):
     """sweeps.context of the configuration; a gait or parameter file that cannot be used, or a
     gait without a constraint-model orbit, is an InputError naming it."""
@@ -79,13 +116,20 @@ def make_law(config: dict, ctx, name: str, P):
 
 
 def integrator_options(config: dict) -> dict:
-    return {k: v for k, v in config["integrator"].items() if k != "method" and v is not None}
+    """The integrator keys as simulate's options; max_steps bounds the fixed-step methods only
+    (CVODE's option of that name counts internal steps between outputs and keeps its default)."""
+    method = config["integrator"]["method"]
+    return {k: v for k, v in config["integrator"].items()
+            if k != "method" and v is not None and not (k == "max_steps" and method == "cvode")}
 
 
 # --- simulate ------------------------------------------------------------------------------------
 
 def simulation(config: dict, P=None, name: str | None = None):
-    """One run from x_r(0) + perturbation on theta under simulate.controller at gains.P."""
+    """One run from x_r(0) + perturbation on theta under simulate.controller at gains.P. Ctrl-C
+    raises SimulationInterrupted with ``dataset``: the run so far as a simulation dataset
+    (x_r beside it, partial = 1, without the measures of a whole run)."""
+    from ..core import SimulationInterrupted
     from ..intermittent.runs import run
     from ..protocol.paper import papers_start
 
@@ -95,17 +139,27 @@ def simulation(config: dict, P=None, name: str | None = None):
     name = name or sim["controller"]
     law = make_law(config, ctx, name, P)
     x0 = papers_start(ctx.cycle, 0.0, sim["perturbation"])  # the paper's start, its tilt the study's
+
+    def dataset(result):
+        ds = results.simulation_dataset(result, P, config["gains"]["D"], name)
+        ds.attrs.update(period=float(ctx.cycle.period), cycles=int(sim["cycles"]))
+        on = law.in_window(result.t) if hasattr(law, "in_window") else np.zeros(len(result.t), bool)
+        ds["on"] = (("time",), np.asarray(on, np.int8))
+        ds["x_r"] = (("time", "state"), ctx.cycle.state(np.asarray(result.t)).reshape(len(result.t), -1))
+        return ds
+
     try:
         r = run(ctx.model, ctx.cycle, law, sim["cycles"], config["integrator"]["method"], x0=x0,
                 samples_per_cycle=sim["samples_per_cycle"], **integrator_options(config))
+    except SimulationInterrupted as stop:
+        stop.dataset = dataset(stop.result)
+        stop.dataset.attrs["partial"] = 1
+        raise
     except RuntimeError as err:
         raise InputError(f"the integrator stopped: {err}") from None
-    ds = results.simulation_dataset(r.result, P, config["gains"]["D"], name)
+    ds = dataset(r.result)
     ds.attrs.update(n_fall=int(r.n_fall), cycles=int(r.cycles), survived=int(r.survived), dist=float(r.dist),
-                    effort=float(r.effort), power=float(r.power), period=float(ctx.cycle.period))
-    on = law.in_window(r.result.t) if hasattr(law, "in_window") else np.zeros(len(r.result.t), bool)
-    ds["on"] = (("time",), np.asarray(on, np.int8))
-    ds["x_r"] = (("time", "state"), ctx.cycle.state(np.asarray(r.result.t)))
+                    effort=float(r.effort), power=float(r.power))
     return ds
 
 
@@ -133,7 +187,7 @@ def stability_map(config: dict, folder: str, progress: bool = True):
     a = axis(config["stability_map"])
     D = config["gains"]["D"]
     key = {"kind": "stability_map", "spec": spec(config), "axis": a.tolist(), "D": D}
-    store = sweeps.CellStore(folder, key)
+    store = cell_store(config, folder, key)
     cells = [(f"Pa{i:04d}", (spec(config), float(p), a, a, D)) for i, p in enumerate(a)]
     done = sweeps.run_cells(sweeps.stability_map_cell, cells, store, executor(config), progress, "stability-map cells")
     values = np.stack([done[cid]["max_multiplier"] for cid, _ in cells])
@@ -225,7 +279,7 @@ def window_map(config: dict, folder: str, progress: bool = True):
     D, cyc, method = config["gains"]["D"], config["intermittent"]["cycles"], config["integrator"]["method"]
     key = {"kind": "window_map", "spec": spec(config), "P": P, "D": D, "settings": s, "phi_on": phi_on.tolist(),
            "w": w.tolist(), "cycles": cyc, "method": method}
-    store = sweeps.CellStore(folder, key)
+    store = cell_store(config, folder, key)
     cells = [(f"{n}-{i:04d}", (spec(config), n, P, D, float(p), w, s, cyc, method))
              for n in names for i, p in enumerate(phi_on)]
     done = sweeps.run_cells(sweeps.window_cell, cells, store, executor(config), progress, "figure-10 cells")
@@ -250,7 +304,7 @@ def gain_map(config: dict, folder: str, progress: bool = True):
     names = ["PD"] + [c for c in config["intermittent"]["controllers"] if c != "PD"]
     key = {"kind": "gain_map", "spec": spec(config), "axis": a.tolist(), "D": D, "settings": s, "cycles": cyc,
            "method": method, "controllers": names}
-    store = sweeps.CellStore(folder, key)
+    store = cell_store(config, folder, key)
     cells = [(f"{n}-{j:05d}", (spec(config), n, g, D, s, cyc, method, float(gs.pd_max[j])))
              for n in names for j, g in enumerate(gs.gains)]
     done = sweeps.run_cells(sweeps.gain_cell, cells, store, executor(config), progress, "figure-11 cells")

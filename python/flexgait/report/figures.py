@@ -22,8 +22,22 @@ FIGURES = {"stability_map": 3, "root_locus": 4, "eigenvectors": 5, "coefficients
 
 
 def model_of(ds):
-    """The model a result was computed with (its configuration's body.parameters)."""
-    cfg = toml.loads(ds.attrs.get("config", "")) if ds.attrs.get("config") else {}
+    """The model a result was computed with: its ``body`` attribute (the parameter values, so
+    the file redraws anywhere), else — a file from before it was written — its configuration's
+    body.parameters file. ValueError naming the file if neither can be read."""
+    source = ds.encoding.get("source") or "the result"
+    body = results.json_attr(ds, "body", None)
+    if body is not None:
+        if not isinstance(body, dict):
+            raise ValueError(f"{source}: its 'body' attribute is not a table of parameters")
+        try:
+            return make_model(None, **body)
+        except (TypeError, ValueError) as err:
+            raise ValueError(f"{source}: its body parameters cannot be used: {err}") from None
+    try:
+        cfg = toml.loads(ds.attrs.get("config", "")) if ds.attrs.get("config") else {}
+    except ValueError as err:
+        raise ValueError(f"{source}: its 'config' attribute is not TOML ({err})") from None
     return make_model(cfg.get("body", {}).get("parameters") or None)
 
 

@@ -6,11 +6,18 @@ configuration (TOML), the flexgait version, the git commit where known and the w
 ``flexgait.load(path)`` reads one back (into memory; the file is closed); ``flexgait report``
 re-plots from such files without recomputing. Complex multipliers are stored as real and
 imaginary parts (NetCDF has no complex type).
+
+Every file is checked: its first 512 bytes are an HDF5 user block (HDF5 and netCDF readers
+skip it) holding the SHA-256 of the rest of the file, so a flipped bit anywhere, a truncation or
+a file written by another program is an error naming the file on load, never a figure of
+garbage. The files a result was computed from (gait, body, data) are recorded by their SHA-256
+in its ``inputs`` attribute and the body's parameter values in ``body`` (input_files).
 """
 
 from __future__ import annotations
 
 import datetime
+import hashlib
 import json
 import os
 import subprocess
@@ -20,7 +27,8 @@ import numpy as np
 from .. import _core
 from ..core.names import STATE_UNITS, STATES
 
-__all__ = ["load", "save", "provenance", "KINDS"]
+__all__ = ["load", "save", "provenance", "KINDS", "CHECKSUM_HEADER", "file_sha256", "input_files", "verify_file",
+           "DamagedFile"]
 
 # What a file holds: its "kind" attribute, and the figure flexgait report draws from it.
 KINDS = ("simulation", "floquet", "stability_map", "root_locus", "eigenvectors", "coefficients", "window_map", "gain_map",
@@ -49,16 +57,104 @@ def git_commit() -> str:
     return out.stdout.strip() if out.returncode == 0 else "unknown"
 
 
-def provenance(config_toml: str = "", wall_time: float = float("nan"), command: str = "") -> dict:
-    """The attributes every result file carries."""
-    return {"flexgait_version": _core.__version__, "git_commit": git_commit(), "config": config_toml,
-            "wall_time_s": float(wall_time), "command": command,
-            "created_utc": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")}
+def provenance(config_toml: str = "", wall_time: float = float("nan"), command: str = "", inputs: dict | None = None,
+               body: dict | None = None) -> dict:
+    """The attributes every result file carries: ``inputs`` the files it was computed from
+    (input_files), ``body`` the model's parameter values {name: value} (so the file redraws
+    without its parameter file)."""
+    out = {"flexgait_version": _core.__version__, "git_commit": git_commit(), "config": config_toml,
+           "wall_time_s": float(wall_time), "command": command,
+           "created_utc": datetime.datetime.now(datetime.timezone.utc).strftime("%Y-%m-%dT%H:%M:%SZ")}
+    if inputs is not None:
+        out["inputs"] = inputs
+    if body is not None:
+        out["body"] = body
+    return out
+
+
+class DamagedFile(ValueError):
+    """A result or cell file whose contents do not match its checksum, or that cannot be read."""
+
+
+def file_sha256(path) -> str:
+    """The SHA-256 (hex) of a file's bytes."""
+    h = hashlib.sha256()
+    with open(os.fspath(path), "rb") as fh:
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def input_files(files: dict) -> dict:
+    """{study key: {"path": absolute path, "sha256": digest}} of the files a result depends on,
+    from {study key: path or None}; a key whose path is empty or None, or names no file, is left
+    out (the computation reports a missing file itself). The one record of "what was read"
+    that result files, sweep stores and reuse decisions compare."""
+    out = {}
+    for key, path in files.items():
+        if path and os.path.isfile(os.fspath(path)):
+            out[key] = {"path": os.path.abspath(os.fspath(path)), "sha256": file_sha256(path)}
+    return out
+
+
+# The user block: HDF5 finds its superblock at 512 and ignores what precedes it.
+USER_BLOCK = 512
+CHECKSUM_HEADER = b"flexgait result; sha256 of the bytes after the first 512: "
+_HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+
+
+def _write_netcdf(ds, path: str) -> None:
+    """ds as NetCDF4 after a 512-byte user block, then the block set to the checksum."""
+    import h5netcdf
+    from xarray.backends import H5NetCDFStore
+
+    store = H5NetCDFStore(h5netcdf.File(path, "w", userblock_size=USER_BLOCK))
+    try:
+        ds.dump_to_store(store)
+    finally:
+        store.close()
+    h = hashlib.sha256()
+    with open(path, "r+b") as fh:
+        fh.seek(USER_BLOCK)
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+        fh.seek(0)
+        fh.write(_user_block(h.hexdigest()))
+
+
+def _user_block(digest: str) -> bytes:
+    return (CHECKSUM_HEADER + digest.encode() + b"\n").ljust(USER_BLOCK, b"\0")
+
+
+def verify_file(path) -> None:
+    """Checks a result file against the checksum in its user block: DamagedFile naming the file
+    and what is wrong (a changed byte, a truncation, no checksum: an older flexgait's file or
+    another program's)."""
+    path = os.fspath(path)
+    with open(path, "rb") as fh:
+        head = fh.read(USER_BLOCK)
+        h = hashlib.sha256()
+        size = len(head)
+        for block in iter(lambda: fh.read(1 << 20), b""):
+            h.update(block)
+            size += len(block)
+    if head.startswith(_HDF5_SIGNATURE):
+        raise DamagedFile(f"{path!r} carries no checksum: written by another program or by a flexgait "
+                          "from before result checksums (flexgait.load(path, verify=False) reads it unchecked)")
+    if not head.startswith(CHECKSUM_HEADER):
+        raise DamagedFile(f"{path!r} is not a flexgait result file, or its first bytes are damaged (no flexgait "
+                          "checksum header)")
+    stored = head[len(CHECKSUM_HEADER):len(CHECKSUM_HEADER) + 64].decode("ascii", "replace")
+    # the whole block is compared, padding included: no byte of the file goes unchecked
+    if size <= USER_BLOCK or head != _user_block(h.hexdigest()):
+        raise DamagedFile(f"{path!r} is damaged: its contents do not match its checksum ({size} bytes; sha256 "
+                          f"{h.hexdigest()[:16]}..., recorded {stored[:16]}...); compute the result again")
 
 
 def save(ds, path, **attrs) -> str:
     """Writes ``ds`` (an xarray Dataset with a "kind" attribute) to NetCDF at ``path`` with
-    ``attrs`` added; written to a temporary file and renamed, so a file at ``path`` is whole."""
+    ``attrs`` added (dicts and lists as JSON) and the file's checksum (verify_file); written to a
+    temporary file and renamed, so a file at ``path`` is whole."""
     path = os.fspath(path)
     if ds.attrs.get("kind") not in KINDS:
         raise ValueError(f"save: the dataset needs a 'kind' attribute, one of {', '.join(KINDS)}")
@@ -70,32 +166,45 @@ def save(ds, path, **attrs) -> str:
     folder = os.path.dirname(os.path.abspath(path))
     os.makedirs(folder, exist_ok=True)
     tmp = path + ".part"
-    ds.to_netcdf(tmp, engine="h5netcdf")
+    _write_netcdf(ds, tmp)
     os.replace(tmp, path)
     return path
 
 
-def load(path):
+def load(path, verify: bool = True):
     """The result file at ``path`` as an xarray Dataset (in memory). FileNotFoundError if there
-    is none, ValueError if it is not a flexgait result file."""
+    is none; DamagedFile (a ValueError) naming the file if its checksum does not match (a
+    flipped bit, a truncation) or it carries none, ValueError if it is not a flexgait result
+    file. ``verify=False`` skips the checksum (a file of a flexgait before checksums)."""
     xr = _xr()
     path = os.fspath(path)
+    if os.path.isdir(path):
+        raise ValueError(f"{path!r} is a folder, not a result file")
     if not os.path.isfile(path):
         raise FileNotFoundError(f"no result file at {path!r}")
+    if verify:
+        verify_file(path)
     try:
         with xr.open_dataset(path, engine="h5netcdf") as ds:
             ds = ds.load()
-    except (OSError, ValueError) as err:
-        raise ValueError(f"{path!r} is not a flexgait result file (NetCDF): {err}") from None
+    except Exception as err:  # noqa: BLE001 - HDF5 reports damage as many types; each names this file
+        raise ValueError(f"{path!r} is not a flexgait result file (NetCDF): {type(err).__name__}: {err}") from None
     if ds.attrs.get("kind") not in KINDS:
         raise ValueError(f"{path!r} is not a flexgait result file: no 'kind' attribute")
     return ds
 
 
 def json_attr(ds, name: str, default=None):
-    """An attribute stored as JSON (lists, dicts), decoded."""
+    """An attribute stored as JSON (lists, dicts), decoded; ValueError naming the file and the
+    attribute if it is not JSON."""
     v = ds.attrs.get(name)
-    return default if v is None else json.loads(v)
+    if v is None:
+        return default
+    try:
+        return json.loads(v)
+    except (TypeError, ValueError) as err:
+        source = ds.encoding.get("source") or "the result"
+        raise ValueError(f"{source}: its attribute {name!r} is not the JSON flexgait writes ({err})") from None
 
 
 # --- datasets of flexgait's results ---------------------------------------------------------------

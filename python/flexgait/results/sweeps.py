@@ -2,8 +2,9 @@
 default, a Dask distributed cluster on request — and stored cell by cell, so that an interrupted
 sweep resumes where it stopped and loses no finished cell.
 
-The store is a folder of one ``.npz`` file per finished cell beside a ``manifest.json`` naming
-the study it belongs to. Per-cell files rather than a Zarr store: the driver (never a worker)
+The store is a folder of one ``.cell`` file per finished cell (a checksum line, then the
+arrays as ``.npz``) beside a ``manifest.json`` naming the study it belongs to and the contents of its
+input files. Per-cell files rather than a Zarr store: the driver (never a worker)
 writes each file whole under a temporary name and renames it, so a kill at any instant leaves
 only whole cells; workers need no access to the driver's disk (a Dask cluster elsewhere), and no
 dependency beyond NumPy. The finished sweep becomes one NetCDF file (flexgait.results) and the
@@ -16,11 +17,14 @@ executor or the number of workers.
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import os
 import shutil
 import signal
 import sys
+import threading
+import time
 from concurrent.futures import FIRST_COMPLETED, Future, wait
 
 import numpy as np
@@ -46,10 +50,39 @@ class SweepFailed(RuntimeError):
 
 # --- the executor -------------------------------------------------------------------------------
 
-def _worker_start(preload):
+# How often a worker looks whether its driver is still there (s): a driver killed by SIGKILL
+# cannot stop its workers, so they stop themselves.
+WATCH_DRIVER_S = 0.5
+
+
+def _die_with(driver: int) -> None:
+    """Ends this worker process when the driver (pid ``driver``) dies, however it dies: on
+    Linux the kernel's parent-death signal (at once, even while a cell holds the GIL in the
+    core), everywhere a thread that polls the parent pid."""
+    if sys.platform.startswith("linux"):
+        try:
+            import ctypes
+
+            PR_SET_PDEATHSIG = 1
+            ctypes.CDLL(None, use_errno=True).prctl(PR_SET_PDEATHSIG, int(signal.SIGKILL), 0, 0, 0)
+        except (OSError, AttributeError):  # pragma: no cover - no prctl: the thread below still watches
+            pass
+    if os.getppid() != driver:  # the driver died before the signal was armed
+        os._exit(1)
+
+    def watch():
+        while os.getppid() == driver:
+            time.sleep(WATCH_DRIVER_S)
+        os._exit(1)
+
+    threading.Thread(target=watch, name="flexgait-driver-watch", daemon=True).start()
+
+
+def _worker_start(preload, driver: int):
     # Ctrl-C is the driver's: it stops the sweep and keeps the cells; a worker that caught it
     # would die mid-cell and break the pool with a traceback per process.
     signal.signal(signal.SIGINT, signal.SIG_IGN)
+    _die_with(driver)
     if preload is not None:
         preload[0](*preload[1])
 
@@ -125,12 +158,18 @@ class Executor:
 
             # spawn: the parent may run threads (the core's parallel maps), which fork does not copy safely
             self._pool = ProcessPoolExecutor(self.workers, mp_context=multiprocessing.get_context("spawn"),
-                                             initializer=_worker_start, initargs=(self.preload,))
+                                             initializer=_worker_start, initargs=(self.preload, os.getpid()))
         return self._pool
 
-    def terminate(self):
-        """Stops the workers now (Ctrl-C, a failure): running cells are abandoned."""
-        procs = getattr(self._pool, "_processes", None) or {}
+    def terminate(self, pending=()):
+        """Stops the workers now (Ctrl-C, a failure): running cells are abandoned. The futures of
+        a process pool are not cancelled here: its manager thread fails them itself when the
+        workers die, and a cancelled one makes it raise InvalidStateError."""
+        procs = getattr(self._pool, "_processes", None)
+        if procs is None:  # Dask: cancelling is how its cells stop
+            for fut in pending:
+                fut.cancel()
+            return
         for p in list(procs.values()):
             try:
                 p.terminate()
@@ -154,47 +193,117 @@ class Executor:
 
 class CellStore:
     """A folder of finished cells of one study (``key``: anything JSON-serialisable that
-    determines the cells' values). Opening a folder written for another key is an error, so a
-    resumed sweep cannot mix two studies."""
+    determines the cells' values — the resolved settings and the SHA-256 of every file read,
+    results.input_files). Opening a folder written for another key discards its cells, saying
+    what changed, so a resumed sweep never mixes two studies' cells; a cell file that cannot be
+    read or belongs to another store is set aside (``.damaged``) and computed again. The folder
+    is held (results.locks.FolderLock) while the store is open."""
 
-    def __init__(self, folder: str, key):
+    def __init__(self, folder: str, key, log=None):
         self.folder = os.fspath(folder)
         self.key = json.dumps(key, sort_keys=True, default=str)
-        digest = hashlib.sha256(self.key.encode()).hexdigest()[:16]
+        self.digest = hashlib.sha256(self.key.encode()).hexdigest()[:16]
+        self.log = log or (lambda text: print(text, file=sys.stderr, flush=True))
         manifest = os.path.join(self.folder, "manifest.json")
         if os.path.isfile(manifest):
             try:
                 with open(manifest) as fh:
                     old = json.load(fh)
-            except (OSError, ValueError):
-                old = {}
-            if old.get("digest") != digest:
-                raise SweepFailed(f"{self.folder} holds the cells of another study; remove it or choose another "
-                                  "output folder")
-        else:
-            os.makedirs(self.folder, exist_ok=True)
+            except (OSError, ValueError) as err:
+                old = {"unreadable": str(err)}
+            if not isinstance(old, dict) or old.get("digest") != self.digest:
+                self.log(f"{self.folder}: its cells were computed for other inputs ({_changed(old, key)}); computing "
+                         "them again")
+                shutil.rmtree(self.folder, ignore_errors=True)
+        from .locks import FolderLock
+
+        self.lock = FolderLock(self.folder, "a sweep's cell store")
+        if not os.path.isfile(manifest):
             with open(manifest + ".part", "w") as fh:
-                json.dump({"digest": digest, "key": json.loads(self.key)}, fh, indent=1)
+                json.dump({"digest": self.digest, "key": json.loads(self.key)}, fh, indent=1)
             os.replace(manifest + ".part", manifest)
 
     def _path(self, cell_id: str) -> str:
-        return os.path.join(self.folder, f"{cell_id}.npz")
+        return os.path.join(self.folder, f"{cell_id}{CELL_SUFFIX}")
 
     def done(self) -> set:
-        return {f[:-4] for f in os.listdir(self.folder) if f.endswith(".npz")}
+        return {f[:-len(CELL_SUFFIX)] for f in os.listdir(self.folder) if f.endswith(CELL_SUFFIX)}
 
     def write(self, cell_id: str, values: dict) -> None:
+        """Stores a cell: a line with the SHA-256 of the rest, then the arrays as .npz (the zip's
+        own CRC leaves its headers unchecked)."""
+        buf = io.BytesIO()
+        np.savez(buf, **{k: np.asarray(v) for k, v in values.items()}, **{_STORE: np.array(self.digest)})
+        body = buf.getvalue()
         tmp = self._path(cell_id) + ".part"
         with open(tmp, "wb") as fh:
-            np.savez(fh, **{k: np.asarray(v) for k, v in values.items()})
+            fh.write(_CELL_HEADER + hashlib.sha256(body).hexdigest().encode() + b"\n" + body)
         os.replace(tmp, self._path(cell_id))
 
     def read(self, cell_id: str) -> dict:
-        with np.load(self._path(cell_id)) as z:
-            return {k: z[k] for k in z.files}
+        """The values of a stored cell; DamagedFile naming the file if any byte of it changed
+        (its checksum), it is cut short, or it belongs to another store."""
+        from .files import DamagedFile
+
+        path = self._path(cell_id)
+        with open(path, "rb") as fh:
+            data = fh.read()
+        head, _, body = data.partition(b"\n")
+        if not head.startswith(_CELL_HEADER) or head[len(_CELL_HEADER):] != hashlib.sha256(body).hexdigest().encode():
+            raise DamagedFile(f"{path}: its contents do not match its checksum (damaged or cut short)")
+        try:
+            with np.load(io.BytesIO(body)) as z:
+                values = {k: z[k] for k in z.files}
+        except Exception as err:  # noqa: BLE001 - checked bytes that NumPy cannot read: another writer's
+            raise DamagedFile(f"{path}: {type(err).__name__}: {err}") from None
+        if str(values.pop(_STORE, "")) != self.digest:
+            raise DamagedFile(f"{path}: a cell of another store")
+        return values
+
+    def check(self) -> list:
+        """Reads every stored cell; each that cannot be read is renamed ``.damaged`` (reported
+        through ``log``) so that it is computed again. Returns the set-aside cells' ids."""
+        from .files import DamagedFile
+
+        bad = []
+        for cid in sorted(self.done()):
+            try:
+                self.read(cid)
+            except DamagedFile as err:
+                os.replace(self._path(cid), self._path(cid) + ".damaged")
+                self.log(f"damaged cell set aside and computed again: {err}")
+                bad.append(cid)
+        return bad
 
     def remove(self) -> None:
+        self.lock.release()
         shutil.rmtree(self.folder, ignore_errors=True)
+
+
+CELL_SUFFIX = ".cell"
+_STORE = "__flexgait_store__"  # each cell file names its store: a cell copied from another is refused
+_CELL_HEADER = b"flexgait cell; sha256 of the bytes after this line: "
+
+
+def _changed(old, key) -> str:
+    """What differs between a manifest's key and ``key``: the top-level entries, and the input
+    files by name."""
+    if not isinstance(old, dict) or "key" not in old:
+        return "its manifest is unreadable" if isinstance(old, dict) and "unreadable" in old else "no manifest key"
+    before, now = old["key"], json.loads(json.dumps(key, sort_keys=True, default=str))
+    if not isinstance(before, dict) or not isinstance(now, dict):
+        return "another study"
+    diff = []
+    for k in sorted(set(before) | set(now)):
+        if before.get(k) == now.get(k):
+            continue
+        if k == "inputs" and isinstance(before.get(k), dict) and isinstance(now.get(k), dict):
+            for f in sorted(set(before[k]) | set(now[k])):
+                if before[k].get(f) != now[k].get(f):
+                    diff.append(f"the contents of {f} = {(now[k].get(f) or before[k].get(f))['path']}")
+        else:
+            diff.append(k)
+    return "changed: " + ", ".join(diff) if diff else "another study"
 
 
 def run_cells(task, cells, store: CellStore, executor: Executor, progress: bool = True, label: str = "cells") -> dict:
@@ -204,6 +313,7 @@ def run_cells(task, cells, store: CellStore, executor: Executor, progress: bool 
     Ctrl-C raises SweepInterrupted after stopping the workers (the stored cells stay); a cell's
     exception or a dead worker raises SweepFailed naming it."""
     cells = list(cells)
+    store.check()
     done = store.done()
     todo = [(cid, args) for cid, args in cells if cid not in done]
     total = len(cells)
@@ -243,9 +353,7 @@ def run_cells(task, cells, store: CellStore, executor: Executor, progress: bool 
                     for fut in finished:
                         collect(fut)
             except KeyboardInterrupt:
-                for fut in pending:
-                    fut.cancel()
-                executor.terminate()
+                executor.terminate(list(pending))
                 n = len(store.done())
                 raise SweepInterrupted(f"interrupted: {n} of {total} {label} are stored in {store.folder}; run the "
                                        "same command again to resume", n, total, store.folder) from None
@@ -285,7 +393,7 @@ def context(spec: dict) -> StudyContext:
     """The model, gait, constraint orbit and x_r of ``spec`` (parameters, gait, speed,
     hat_samples, phi0, steps) and its variational grid (on first use), built once per process
     and reused by its cells."""
-    key = json.dumps(spec, sort_keys=True)
+    key = json.dumps(dict(spec, files=_spec_files(spec)), sort_keys=True)
     if key not in _CONTEXTS:
         from .. import _core, gait
         from ..core import make_model
@@ -301,6 +409,17 @@ def context(spec: dict) -> StudyContext:
     return _CONTEXTS[key]
 
 
+def _spec_files(spec: dict) -> dict:
+    """The contents (SHA-256) of the gait and parameter files of ``spec``: a file changed since
+    the context was built gives another context, never the stale one."""
+    from ..gait.registry import GAIT_FILES, gait_name
+    from .files import input_files
+
+    gait = spec.get("gait") or None
+    return input_files({"parameters": spec.get("parameters") or None,
+                        "gait": GAIT_FILES[gait_name(gait)] if gait_name(gait) else gait})
+
+
 def install_context(spec: dict, payload: bytes) -> None:
     """Makes the pickled (model, reference, x_r) of ``spec`` this process's context (its
     variational grid built here on first use): what with_context sends to every worker."""
@@ -308,7 +427,8 @@ def install_context(spec: dict, payload: bytes) -> None:
 
     model, ref, cycle = pickle.loads(payload)
     _CONTEXTS.clear()
-    _CONTEXTS[json.dumps(spec, sort_keys=True)] = StudyContext(spec, model, ref, None, cycle)
+    _CONTEXTS[json.dumps(dict(spec, files=_spec_files(spec)), sort_keys=True)] = StudyContext(spec, model, ref, None,
+                                                                                              cycle)
 
 
 def with_context(spec: dict):

@@ -29,6 +29,9 @@ def run(args, config) -> int:
         raise InputError(f"--fps must be > 0, got {args.fps}")
     try:
         path = animate_result(ds, args.output, fps=args.fps)
+    except (KeyError, IndexError, TypeError) as err:  # a simulation file flexgait did not write as it reads
+        raise InputError(f"{args.result}: a simulation result this flexgait cannot animate "
+                         f"({type(err).__name__}: {err})") from None
     except ValueError as err:
         raise InputError(str(err)) from None
     print(f"animation: {path}")

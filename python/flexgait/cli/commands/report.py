@@ -9,7 +9,7 @@ import numpy as np
 
 from ... import results
 from ... import report
-from ..errors import InputError
+from ..errors import InputError, check_writable_dir
 
 HELP = "figures (and, for a reproduction folder, the report) from result files, no recomputation"
 SECTIONS = None
@@ -49,16 +49,31 @@ def run(args, config) -> int:
         folder = args.out or os.path.join(os.path.dirname(os.path.dirname(os.path.abspath(p)))
                                           if os.path.basename(os.path.dirname(os.path.abspath(p))) == "results"
                                           else os.path.dirname(os.path.abspath(p)), "figures")
-        for f in report.save_figures(ds, folder, stem, args.svg):
+        check_writable_dir(folder, "--out")
+        try:
+            drawn = report.save_figures(ds, folder, stem, args.svg)
+        except (KeyError, IndexError, ValueError, TypeError) as err:  # a file flexgait did not write as it reads
+            raise InputError(f"{p}: a {ds.attrs['kind']} result this flexgait cannot draw "
+                             f"({type(err).__name__}: {err})") from None
+        for f in drawn:
             print(f"figure: {f}")
     # a reproduction folder (its results/ beside the report) gets its report redrawn too
     for item in args.results:
         if os.path.isdir(os.path.join(item, "results")):
-            res = report.load_folder(os.path.join(item, "results"))
-            figs = sorted(os.path.join(item, "figures", f) for f in os.listdir(os.path.join(item, "figures")))
+            try:
+                res = report.load_folder(os.path.join(item, "results"))
+            except ValueError as err:
+                raise InputError(str(err)) from None
+            fig_dir = os.path.join(item, "figures")
+            check_writable_dir(fig_dir, "RESULTS")  # a copied results/ without its figures/ is still a report
+            figs = sorted(os.path.join(fig_dir, f) for f in os.listdir(fig_dir))
             anim = next((f for f in figs if f.endswith(".gif")), None)
-            md, html_path, _ = report.write_report(item, res, [f for f in figs if f.endswith(".png")],
-                                                   header_of(res), anim)
+            try:
+                md, html_path, _ = report.write_report(item, res, [f for f in figs if f.endswith(".png")],
+                                                       header_of(res), anim)
+            except (KeyError, IndexError, ValueError, TypeError) as err:
+                raise InputError(f"{item}: its result files do not hold what the report reads "
+                                 f"({type(err).__name__}: {err})") from None
             print(f"report: {md}\nreport: {html_path}")
     return 0
 

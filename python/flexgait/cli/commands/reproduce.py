@@ -20,6 +20,7 @@ from ...report import animate_result, save_figures, write_report
 from .. import experiments as ex
 from .. import study
 from ..errors import check_writable_dir
+from ..output import hold, provenance
 from ..presets import PRESETS
 
 HELP = "every figure of the paper we can and the report of its claims 1-7"
@@ -61,7 +62,8 @@ def run(args, config: dict) -> int:
     p = dict(PRESETS[preset], **{k: v for k, v in config["reproduce"].items() if v is not None})
     top = config["output"]["folder"] if not args.out else args.out
     res_dir, fig_dir = os.path.join(top, "results"), os.path.join(top, "figures")
-    for d in (top, res_dir, fig_dir):
+    hold(top, "--out", "reproduce")
+    for d in (res_dir, fig_dir):
         check_writable_dir(d, "--out")
     workers = ex.executor(config, preload=False).workers
     t_start = time.time()
@@ -76,6 +78,7 @@ def run(args, config: dict) -> int:
              "figure 6: coefficients at P = 1500", "figures 8-9: SMC and LCC from the paper's start",
              "figure 10: (phi_on, w) map", "figure 11: gain map", "animation", "report"]
     toml = study.to_toml(config)
+    inputs = json.dumps(ex.input_files(config), sort_keys=True)
 
     def step(k):
         print(f"[{k + 1}/{len(steps)}] {steps[k]} ({time.time() - t_start:.0f} s)", flush=True)
@@ -83,23 +86,28 @@ def run(args, config: dict) -> int:
     sizes = json.dumps(p, sort_keys=True)
 
     def result(name, compute, draw=True):
-        """The step's result file: reused when a previous run of the same study and sizes wrote
-        it (an interrupted reproduction resumes), else computed and saved."""
+        """The step's result file: reused when a previous run of the same study, sizes and
+        input files' contents wrote it (an interrupted reproduction resumes), else computed and
+        saved; a damaged file is said and computed again."""
         path = os.path.join(res_dir, f"{name}.nc")
         ds = None
         if os.path.isfile(path) and not getattr(args, "fresh", False):
             try:
                 old = results.load(path)
-                if old.attrs.get("config") == toml and old.attrs.get("sizes") == sizes:
+            except ValueError as err:
+                print(f"  {name}: not reused: {err}", file=sys.stderr, flush=True)
+            else:
+                same_inputs = json.dumps(results.json_attr(old, "inputs", None), sort_keys=True) == inputs
+                if old.attrs.get("config") == toml and old.attrs.get("sizes") == sizes and same_inputs:
                     ds = old
                     print(f"  {name}: reusing {path}", flush=True)
-            except ValueError:
-                pass
+                elif old.attrs.get("config") == toml and old.attrs.get("sizes") == sizes:
+                    print(f"  {name}: not reused: an input file's contents changed since it was computed", flush=True)
         if ds is None:
             out = compute()
             ds, store = out if isinstance(out, tuple) else (out, None)
             ds.attrs.update(preset=preset, workers=int(workers), sizes=sizes)
-            results.save(ds, path, **results.provenance(toml, time.time() - t_start, f"flexgait reproduce --{preset}"))
+            results.save(ds, path, **provenance(config, toml, time.time() - t_start, f"flexgait reproduce --{preset}"))
             if store is not None:
                 store.remove()
             ds = results.load(path)
