@@ -59,6 +59,10 @@ PARAMETER_SETS = {
 }
 
 # max relative error per (parameter set, quantity) and its tolerance, checked and printed at the end
+# The comparisons fill ERRORS and test_zz_report_errors checks it: they must share a process, so
+# under pytest-xdist the module is one group (scripts/test.sh runs --dist loadgroup).
+pytestmark = pytest.mark.xdist_group("equations_of_motion")
+
 ERRORS: dict = {}
 TOLERANCES: dict = {}
 
