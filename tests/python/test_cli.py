@@ -425,7 +425,9 @@ def test_reproduce_at_a_tiny_size_then_report_from_files(tmp_path):
     animation, the report with rows 1-7; a rerun reuses the files; report redraws from them."""
     tiny = {"sim_cycles": 2, "map_points": 3, "locus_points": 11, "eig_phases": 3, "coef_cycles": 1, "trace_cycles": 2,
             "phi_points": 2, "w_points": 1, "window_cycles": 2, "gain_points": 2, "gain_cycles": 2}
-    sets = [a for k, v in tiny.items() for a in ("--set", f"reproduce.{k}={v}")]
+    g = tmp_path / "body.json"  # table 1's gravity, as a file: its contents decide the reuse
+    g.write_text('{"gravity": 9.8}')
+    sets = [a for k, v in tiny.items() for a in ("--set", f"reproduce.{k}={v}")] + ["--set", f"body.parameters=\"{g}\""]
     out = tmp_path / "rep"
     r = flexgait("reproduce", "--quick", "--out", out, "--workers", "1", "--quiet", *sets, timeout=600)
     assert r.returncode == 0, r.stderr
@@ -444,6 +446,19 @@ def test_reproduce_at_a_tiny_size_then_report_from_files(tmp_path):
     (out / "report.md").unlink()
     assert flexgait("report", out).returncode == 0 and (out / "report.md").read_text() == text.replace(
         text.split("\n")[2], (out / "report.md").read_text().split("\n")[2])  # same table; the header's wall time
+    shutil.rmtree(out / "figures")  # results/ copied without its figures/ is still a reproduction
+    again = flexgait("report", out)
+    assert again.returncode == 0 and (out / "figures" / "fig3_stability_map.png").is_file(), again.stderr
+    with open(g, "a") as fh:  # the same name, other bytes: nothing may be reused
+        fh.write("\n")
+    proc = subprocess.Popen(CMD + ["reproduce", "--quick", "--out", str(out), "--workers", "1", "--quiet", *sets],
+                            stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True)
+    try:
+        first = next((line for line in proc.stdout if "sim_P1500" in line or "[2/" in line), "")
+    finally:
+        proc.kill()
+        proc.communicate()
+    assert "not reused: an input file's contents changed" in first, first
 
 
 def test_single_process_sweep_stores_each_cell_before_the_next(tmp_path):
