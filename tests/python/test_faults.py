@@ -266,3 +266,21 @@ def test_a_second_run_into_a_folder_in_use_is_refused_naming_the_first(tmp_path)
         holder.kill()
         holder.wait()
     FolderLock(folder).release()  # a killed holder leaves no lock behind
+
+
+def test_a_store_in_use_is_neither_opened_nor_discarded_by_another_run(tmp_path):
+    mine = sweeps.CellStore(tmp_path / "c", {"a": 1})
+    mine.write("x", {"v": np.array([1.0])})
+    mine.lock.release()  # a store holds its folder until released or removed (or this process ends)
+    holder = subprocess.Popen([sys.executable, "-c", "import sys, time; sys.path[:0] = sys.argv[2:]; "
+                               "from flexgait.results import sweeps; s = sweeps.CellStore(sys.argv[1], {'a': 1}); "
+                               "print('held', flush=True); time.sleep(60)", str(tmp_path / "c"), *sys.path],
+                              stdout=subprocess.PIPE, text=True)
+    assert holder.stdout.readline().strip() == "held"
+    try:
+        with pytest.raises(FolderInUse, match=f"pid {holder.pid}"):
+            sweeps.CellStore(tmp_path / "c", {"a": 2})  # another study's key: it would discard the cells
+        assert (tmp_path / "c" / "x.cell").is_file()
+    finally:
+        holder.kill()
+        holder.wait()

@@ -204,6 +204,11 @@ class CellStore:
         self.key = json.dumps(key, sort_keys=True, default=str)
         self.digest = hashlib.sha256(self.key.encode()).hexdigest()[:16]
         self.log = log or (lambda text: print(text, file=sys.stderr, flush=True))
+        from .locks import LOCK_INFO, FolderLock
+
+        # held before its manifest is read: a run that finds another's cells stale must not
+        # delete them while that run is still writing
+        self.lock = FolderLock(self.folder, "a sweep's cell store")
         manifest = os.path.join(self.folder, "manifest.json")
         if os.path.isfile(manifest):
             try:
@@ -214,10 +219,10 @@ class CellStore:
             if not isinstance(old, dict) or old.get("digest") != self.digest:
                 self.log(f"{self.folder}: its cells were computed for other inputs ({_changed(old, key)}); computing "
                          "them again")
-                shutil.rmtree(self.folder, ignore_errors=True)
-        from .locks import FolderLock
-
-        self.lock = FolderLock(self.folder, "a sweep's cell store")
+                for f in os.listdir(self.folder):  # the files, not the folder: the lock is on the folder
+                    if f != LOCK_INFO:
+                        path = os.path.join(self.folder, f)
+                        shutil.rmtree(path) if os.path.isdir(path) else os.remove(path)
         if not os.path.isfile(manifest):
             with open(manifest + ".part", "w") as fh:
                 json.dump({"digest": self.digest, "key": json.loads(self.key)}, fh, indent=1)
