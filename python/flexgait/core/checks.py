@@ -12,7 +12,7 @@ import os
 
 import numpy as np
 
-__all__ = ["file_path", "count", "number", "complex_number", "flag", "choice", "choices", "instance", "finite", "vector", "grid", "states",
+__all__ = ["file_path", "count", "number", "complex_number", "flag", "choice", "choices", "instance", "finite", "vector", "grid", "float_array", "states",
            "matrix18", "is_number", "MAX_GAIN", "gain", "gains", "phase"]
 
 _REAL_TYPES = (int, float, np.integer, np.floating)
@@ -191,15 +191,23 @@ def grid(v, name: str) -> np.ndarray:
     return vector(v, name)
 
 
+def float_array(v, what: str, not_numbers: str | None = None) -> np.ndarray:
+    """``v`` as a float array (any shape, not checked for finiteness); TypeError "{what}, got
+    <type>" for None, a string or a bool, and ``not_numbers`` (default the same) for entries that
+    are not numbers."""
+    if v is None or isinstance(v, (str, bytes, bool, np.bool_)):
+        raise TypeError(f"{what}, got {type(v).__name__}")
+    try:
+        return np.asarray(v, dtype=float)
+    except (TypeError, ValueError):
+        raise TypeError(not_numbers or f"{what}, got {type(v).__name__}") from None
+
+
 def states(v, name: str, rows: bool = False, empty: bool = False) -> np.ndarray:
     """States of the model as a float array of finite numbers: one (18,) or N of them in rows (N, 18);
     only rows with ``rows``; no rows at all (0, 18) only with ``empty``."""
-    if v is None or isinstance(v, (str, bytes, bool, np.bool_)):
-        raise TypeError(f"{name} must be an array of states, (18,) or (N, 18), got {type(v).__name__}")
-    try:
-        a = np.asarray(v, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError(f"{name} must be an array of states, (18,) or (N, 18), of numbers") from None
+    what = f"{name} must be an array of states, (18,) or (N, 18)"
+    a = float_array(v, what, f"{what}, of numbers")
     if a.ndim not in ((2,) if rows else (1, 2)) or a.shape[-1] != 18:
         raise ValueError(f"{name} must have shape {'(N, 18)' if rows else '(18,) or (N, 18)'}, got {a.shape}")
     if a.ndim == 2 and len(a) == 0 and not empty:

@@ -25,7 +25,7 @@ import numpy as np
 
 from .. import _core
 from .._core import PAPER_D, VARIATIONAL_GRID_STEPS
-from ..core.checks import choice, choices, count, is_number, number, vector
+from ..core.checks import choice, choices, count, float_array, is_number, number, vector
 from ..floquet.analysis import analyze_monodromy
 from ..floquet.maps import stability_map
 from ..gait.measures import feet_loaded, mask_intervals
@@ -360,13 +360,7 @@ class Agreement:
 def agreement(predicted, survived, cycles: int) -> Agreement:
     """Agreement of predicted max multipliers with the runs' return to x_r (``survived``: bool
     arrays of one shape; NaN predictions, e.g. refused cells, are left out)."""
-    what = "predicted must be an array of max multipliers (NaN: none)"
-    if predicted is None or isinstance(predicted, (str, bytes, bool, np.bool_)):
-        raise TypeError(f"{what}, got {type(predicted).__name__}")
-    try:
-        p = np.asarray(predicted, dtype=float)
-    except (TypeError, ValueError):
-        raise TypeError(f"{what}, got {type(predicted).__name__}") from None
+    p = float_array(predicted, "predicted must be an array of max multipliers (NaN: none)")
     s = np.asarray(survived)
     if s.dtype != bool:
         raise TypeError(f"survived must be an array of bools, got {type(survived).__name__} of {s.dtype}")
