@@ -208,6 +208,19 @@ def root_locus(config: dict):
     return results.root_locus_dataset(loc, config["gains"]["D"])
 
 
+def continuation(config: dict, max_points: int | None = None):
+    """Periodic orbits along continuation.start - p * continuation.direction from x_r, with the
+    branches switched to at its flips and branch points (floquet.continuation)."""
+    from ..floquet.continuation import continuation as follow
+
+    ctx = context(config)
+    r = config["continuation"]
+    cont = follow(ctx.model, ctx.cycle, r["p_to"], r["p_from"], r["start"], r["direction"], config["gains"]["D"],
+                  step=r["step"], max_step=r["max_step"], max_points=max_points or r["max_points"],
+                  phi0=config["floquet"]["phi0"], switch=r["switch"])
+    return results.continuation_dataset(cont)
+
+
 def eigenvectors(config: dict, P, phases: int):
     """Figure 5: the dominant Floquet vectors against phi0."""
     import xarray as xr

@@ -37,6 +37,7 @@ from ..experiments.analogue import scan_p_analogue
 from ..experiments.below_edge import DEFAULT_GAINS, MIN_CYCLES, below_edge_run
 from ..experiments.returns import check_reference
 from ..experiments.study import trace
+from ..floquet.continuation import continuation
 from ..gait.registry import NAMED_GAITS
 from ..intermittent.controllers import CONTROLLERS, LAWS
 from ..plots.reference import MAX_GAITS
@@ -319,6 +320,19 @@ def _settings() -> tuple[Setting, ...]:
         Setting("root_locus.p_from", -STABLE_P, "N m/rad", "first p", real()),
         Setting("root_locus.p_to", STABLE_P, "N m/rad", "last p", real()),
         Setting("root_locus.points", 301, "1", "gain sets along the line", integer(2, 100000)),
+        Setting("continuation.start", list(DIAGONAL_START), "N m/rad", "gains at p = 0", numbers(3)),
+        Setting("continuation.direction", list(DIAGONAL), "1", "gains = start - p * direction", numbers(3)),
+        Setting("continuation.p_from", _keyword(continuation, "p_from"), "N m/rad", "first p (the branch starts on x_r)",
+                real()),
+        Setting("continuation.p_to", _keyword(continuation, "p_to"), "N m/rad", "last p", real()),
+        Setting("continuation.step", _keyword(continuation, "step"), "N m/rad", "first step in p (adapted)",
+                real(0.0, open_low=True)),
+        Setting("continuation.max_step", _keyword(continuation, "max_step"), "N m/rad", "largest step in p",
+                real(0.0, open_low=True)),
+        Setting("continuation.max_points", _keyword(continuation, "max_points"), "1", "most points per branch",
+                integer(2, 100000)),
+        Setting("continuation.switch", _keyword(continuation, "switch"), "",
+                "follow the branches leaving each flip and branch point of x_r's branch", boolean),
         Setting("intermittent.P", "analogue", "N m/rad",
                 "low stiffness the controllers act at; \"analogue\": the gait's analogue of the paper's 700",
                 p_value),
@@ -503,10 +517,11 @@ def _memory_check(c: dict, given: dict) -> None:
                              f"machine's memory ({bound / 1e9:.3g} GB); lower {keys}")
 
 
-def _root_locus_check(c: dict) -> None:
-    """gains = start - p * direction within [0, MAX_GAIN] over [p_from, p_to] (linear in p: the
-    ends decide), refused up front naming the keys and the p where a gain leaves the range."""
-    r = c["root_locus"]
+def _path_check(c: dict, sec: str) -> None:
+    """gains = start - p * direction of section ``sec`` (root_locus, continuation) within [0,
+    MAX_GAIN] over [p_from, p_to] (linear in p: the ends decide), refused up front naming the
+    keys and the p where a gain leaves the range."""
+    r = c[sec]
     for end in ("p_from", "p_to"):
         p = r[end]
         g = [s - p * d for s, d in zip(r["start"], r["direction"])]
@@ -517,10 +532,19 @@ def _root_locus_check(c: dict) -> None:
         s, d = r["start"][j], r["direction"][j]
         edge = 0.0 if g[j] < 0 else MAX_GAIN
         where = f"; it reaches {edge:g} at p = {(s - edge) / d:g}" if d else ""
-        raise InputError(f"root_locus: gains = root_locus.start - p * root_locus.direction must stay in [0, {MAX_GAIN:g}] "
-                         f"for p in [root_locus.p_from, root_locus.p_to] = [{r['p_from']:g}, {r['p_to']:g}]; at p = "
-                         f"{p:g} (root_locus.{end}) they are [{', '.join(f'{x:g}' for x in g)}]: joint {j} "
+        raise InputError(f"{sec}: gains = {sec}.start - p * {sec}.direction must stay in [0, {MAX_GAIN:g}] "
+                         f"for p in [{sec}.p_from, {sec}.p_to] = [{r['p_from']:g}, {r['p_to']:g}]; at p = "
+                         f"{p:g} ({sec}.{end}) they are [{', '.join(f'{x:g}' for x in g)}]: joint {j} "
                          f"({('ankle', 'knee', 'hip')[j]}) is {g[j]:g}{where}")
+
+
+def _continuation_check(c: dict) -> None:
+    r = c["continuation"]
+    if r["max_step"] < r["step"]:
+        raise InputError(f"continuation.max_step ({r['max_step']:g}) must be >= continuation.step ({r['step']:g})")
+    if r["p_to"] == r["p_from"]:
+        raise InputError(f"continuation.p_to must differ from continuation.p_from (both {r['p_from']:g})")
+    _path_check(c, "continuation")
 
 
 def _cross_checks(c: dict, given: dict) -> None:
@@ -532,7 +556,8 @@ def _cross_checks(c: dict, given: dict) -> None:
     if c["sweep"]["scheduler"] and c["sweep"]["dask"]:
         raise InputError("sweep.scheduler and sweep.dask: give one (a scheduler address, or \"local\")")
     _memory_check(c, given)
-    _root_locus_check(c)
+    _path_check(c, "root_locus")
+    _continuation_check(c)
     _design_check(c, given)
 
 

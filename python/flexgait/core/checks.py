@@ -13,7 +13,7 @@ import os
 import numpy as np
 
 __all__ = ["file_path", "count", "number", "complex_number", "flag", "choice", "choices", "instance", "finite", "vector", "grid", "float_array", "states",
-           "matrix18", "is_number", "MAX_GAIN", "gain", "gains", "phase"]
+           "matrix18", "is_number", "MAX_GAIN", "gain", "gains", "gain_path", "phase"]
 
 _REAL_TYPES = (int, float, np.integer, np.floating)
 
@@ -182,6 +182,22 @@ def vector(v, name: str, size: int | None = None) -> np.ndarray:
     if a.size == 0:
         raise ValueError(f"{name} must not be empty")
     return finite(a, name)
+
+
+def gain_path(start: np.ndarray, direction: np.ndarray, p, who: str, names=None) -> np.ndarray:
+    """gains = start - p * direction (N m/rad) for each p of ``p``, (n, 3), every one a gain set
+    within [0, MAX_GAIN]; ValueError naming ``who`` and the p (with its name from ``names``, a
+    sequence beside ``p``) where the path leaves the range."""
+    p = np.atleast_1d(np.asarray(p, dtype=float))
+    out = start[None, :] - p[:, None] * direction[None, :]
+    for i, (pi, g) in enumerate(zip(p, out)):
+        try:
+            gains(g, "P", (3,))
+        except ValueError as err:
+            name = f" ({names[i]})" if names is not None else ""
+            raise ValueError(f"{who}: gains = start - p * direction leave [0, {MAX_GAIN:g}] at p = {pi:g}{name}: "
+                             f"({', '.join(f'{x:g}' for x in g)}); {err}") from None
+    return out
 
 
 def grid(v, name: str) -> np.ndarray:

@@ -219,13 +219,7 @@ def root_locus(model, cycle, start=DIAGONAL_START, direction=DIAGONAL, p=None, D
     p = np.linspace(0.0, STABLE_P, 151) if p is None else vector(p, "p")
     start, direction = vector(start, "start", 3), vector(direction, "direction", 3)
     grid = grid or variational_grid(model, cycle, phi0, steps)
-    gains = start[None, :] - p[:, None] * direction[None, :]
-    for pi, g in zip(p, gains):  # every gain set on the line a gain set (flexgait.core.checks.gain)
-        try:
-            checks.gains(g, "P", (3,))
-        except ValueError as err:
-            raise ValueError(f"root_locus: gains = start - p * direction leave [0, {checks.MAX_GAIN:g}] at p = {pi:g}: "
-                             f"({', '.join(f'{x:g}' for x in g)}); {err}") from None
+    gains = checks.gain_path(start, direction, p, "root_locus")
     D = checks.gain(D, "D")
     rows, unit = [], None
     for g in gains:

@@ -1,6 +1,6 @@
 """The Floquet figures: the stability map's sections (figure 3), the root locus with its
 crossings marked (figure 4), the dominant Floquet vectors against phi0 (figure 5) and a run's
-error on the Floquet basis (figure 6)."""
+error on the Floquet basis (figure 6), and the bifurcation diagram of a continuation."""
 
 from __future__ import annotations
 
@@ -13,7 +13,7 @@ from ..core.names import STATES
 from .style import fmt_number, gains_text, pyplot, round_ticks, set_round_ticks
 
 __all__ = ["stability_map_sections", "locus_marks", "root_locus_plot", "eigenvector_phase_plot",
-           "coefficient_trace_plot"]
+           "coefficient_trace_plot", "bifurcation_diagram"]
 
 
 def _default_sections(n: int, k: int = 4) -> list[int]:
@@ -220,3 +220,60 @@ def coefficient_trace_plot(t, c, strobe, n_modes=3, title="figure 6: error on th
     return fig
 
 
+
+
+_BRANCH_MARK = {"flip": ("flip (−1)", "P"), "neimark_sacker": ("Neimark–Sacker", "s"),
+                "branch_point": ("branch point (+1)", "^"), "fold": ("fold (+1)", "X")}
+
+
+def bifurcation_diagram(cont, title="bifurcation diagram: periodic orbits along the gain path"):
+    """The branches of a Continuation (floquet.continuation) against the gain path: left, each
+    orbit's largest stroboscopic distance from x_r (x excluded); right, its largest multiplier
+    (log scale). Stable stretches solid, unstable dashed; one colour per branch, its period in
+    the legend; each crossing marked by kind, its words (and criticality) in the legend below."""
+    plt = pyplot()
+    fig, (ax, ax2) = plt.subplots(1, 2, figsize=(10, 5.6), layout="constrained")
+    colors = plt.rcParams["axes.prop_cycle"].by_key()["color"]
+    label = _path_axis(cont.branches[0])[1]
+    diagonal = label.startswith("P =")
+    lo, hi = np.inf, -np.inf
+    for i, b in enumerate(cont.branches):
+        xs = np.asarray(b.gains[:, 0] if diagonal else b.p, float)
+        lo, hi = min(lo, xs.min()), max(hi, xs.max())
+        c = "k" if i == 0 else colors[(i - 1) % len(colors)]
+        stable, mm = b.stable, b.max_multiplier
+        for yv, a in ((b.distance, ax), (mm, ax2)):
+            for flag, ls in ((True, "-"), (False, "--")):
+                y = np.where(stable == flag, yv, np.nan)
+                # a stretch joins its neighbours so a change of stability leaves no gap
+                edge = np.zeros(len(y), bool)
+                edge[:-1] |= (stable[:-1] == flag) != (stable[1:] == flag)
+                edge[1:] |= (stable[1:] == flag) != (stable[:-1] == flag)
+                y = np.where(edge, yv, y)
+                a.plot(xs, y, ls, color=c, lw=1.3 if flag else 1.0,
+                       label=(f"branch {i}: period {b.period}T ({b.origin})" if flag and a is ax else None))
+        for e in b.events:
+            name, marker = _BRANCH_MARK[e.kind]
+            xe = e.gains[0] if diagonal else e.p
+            j = int(np.argmin(np.abs(b.p - e.p)))
+            words = f"{name} at {fmt_number(xe)}" + (f", {e.criticality}" if e.criticality else "")
+            if e.rotation is not None:
+                words += f", rotation {e.rotation:.3f}"
+            ax.plot([xe], [b.distance[j]], marker, ms=9, mec=c, mfc=c if e.direction == "out" else "none", mew=1.4,
+                    label=f"branch {i}: {words}", zorder=5)
+            ax2.axvline(xe, color=c, lw=0.6, ls=":")
+    ax2.axhline(1.0, color="0.3", lw=0.6, ls="--")
+    ax2.set_yscale("log")
+    x0 = np.asarray(cont.branches[0].gains[:, 0] if diagonal else cont.branches[0].p, float)
+    for a in (ax, ax2):
+        a.set_xlabel(label)
+        if x0[0] > x0[-1]:
+            a.invert_xaxis()  # the path runs from left to right, as on figure 4
+        set_round_ticks(a, "x", lo, hi, 7)
+    ax.set_ylabel("max |x(t0 + jT) − x_r(t0)| (x excluded)")
+    ax2.set_ylabel("max |λ| (unit multiplier of x excluded)")
+    handles, labels = ax.get_legend_handles_labels()
+    fig.legend(handles, labels, loc="outside lower center", fontsize=7.5, ncols=1 if len(labels) <= 8 else 2,
+               frameon=False)
+    fig.suptitle(title + f" (solid: stable, dashed: unstable; D = {fmt_number(cont.D)})", fontsize=11)
+    return fig

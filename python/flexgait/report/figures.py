@@ -48,6 +48,8 @@ def figures_of(ds, name: str = "") -> dict:
         return {FIGURES[kind]: plots.stability_map_sections(results.stability_map_from(ds))}
     if kind == "root_locus":
         return {FIGURES[kind]: plots.root_locus_plot(results.root_locus_from(ds))}
+    if kind == "continuation":
+        return {"bifurcation_diagram": plots.bifurcation_diagram(results.continuation_from(ds))}
     if kind == "eigenvectors":
         return {FIGURES[kind]: plots.eigenvector_phase_plot(ds["phi0"].values, ds["vector"].values,
                                                             title=f"figure 5: dominant Floquet vectors against phi0, "

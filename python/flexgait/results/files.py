@@ -32,7 +32,7 @@ __all__ = ["load", "save", "provenance", "KINDS", "CHECKSUM_HEADER", "file_sha25
 
 # What a file holds: its "kind" attribute, and the figure flexgait report draws from it.
 KINDS = ("simulation", "floquet", "stability_map", "root_locus", "eigenvectors", "coefficients", "window_map", "gain_map",
-         "traces")
+         "traces", "continuation")
 
 
 
@@ -372,6 +372,73 @@ def _events_before_records(locus, records, source: str) -> list:
                                         symmetry_phase=0.5 if m["shift"].endswith("shift") else 0.0)
         out.append(e)
     return out
+
+
+def continuation_dataset(cont):
+    """A Continuation (flexgait.floquet.continuation): every branch's points along one "point"
+    dimension (``branch`` says whose), their gains, multipliers, stroboscopic states (NaN past a
+    branch's period), distance from x_r and amplitude; the branches (period, origin, parent,
+    why they ended) and their events (BranchEvent fields) as JSON records."""
+    import dataclasses
+
+    xr = _xr()
+    B = cont.branches
+    k = max(b.period for b in B)
+    states = np.full((sum(len(b.p) for b in B), k, 18), np.nan)
+    i = 0
+    for b in B:
+        states[i:i + len(b.p), :b.period] = b.states
+        i += len(b.p)
+    cat = lambda f: np.concatenate([np.asarray(f(b)) for b in B])  # noqa: E731
+    M = cat(lambda b: b.multipliers)
+    branches = [{"period": b.period, "origin": b.origin, "parent": b.parent, "stop": b.stop} for b in B]
+    events = [dict({f.name: _plain(getattr(e, f.name)) for f in dataclasses.fields(e)}, branch=j)
+              for j, b in enumerate(B) for e in b.events]
+    return xr.Dataset(
+        {"branch": (("point",), np.concatenate([np.full(len(b.p), j) for j, b in enumerate(B)])),
+         "gains": (("point", "joint"), cat(lambda b: b.gains), {"units": "N m/rad"}),
+         "multiplier_real": (("point", "mode"), M.real), "multiplier_imag": (("point", "mode"), M.imag),
+         "states": (("point", "strobe", "state"), states),
+         "distance": (("point",), cat(lambda b: b.distance), {"units": "1 (rad, m, rad/s, m/s)"}),
+         "amplitude": (("point",), cat(lambda b: b.amplitude), {"units": "1 (rad, m, rad/s, m/s)"})},
+        coords={"p": ("point", cat(lambda b: b.p), {"units": "N m/rad"}), "joint": np.array(["ankle", "knee", "hip"]),
+                "state": np.array(STATES, dtype=str)},
+        attrs={"kind": "continuation", "D": float(cont.D), "phi0": float(cont.phi0), "period": float(cont.period_T),
+               "start": json.dumps(_plain(cont.start)), "direction": json.dumps(_plain(cont.direction)),
+               "branches": json.dumps(branches), "events": json.dumps(events), "wall_time": float(cont.wall_time)})
+
+
+def continuation_from(ds):
+    """The Continuation of a continuation dataset. ValueError naming the file for records this
+    version cannot read."""
+    import dataclasses
+
+    from ..floquet.continuation import Branch, BranchEvent, Continuation
+
+    source = ds.encoding.get("source") or "the continuation dataset"
+    fields = {f.name for f in dataclasses.fields(BranchEvent)}
+    records, events = json_attr(ds, "branches", []), json_attr(ds, "events", [])
+    br = ds["branch"].values
+    M = ds["multiplier_real"].values + 1j * ds["multiplier_imag"].values
+    out = []
+    try:
+        for j, r in enumerate(records):
+            sel = br == j
+            k = int(r["period"])
+            evs = []
+            for e in events:
+                if e["branch"] != j:
+                    continue
+                e = {n: v for n, v in e.items() if n in fields}
+                e["gains"], e["state"] = tuple(e["gains"]), np.asarray(e["state"], float)
+                e["multiplier"] = complex(*e["multiplier"])
+                evs.append(BranchEvent(**e))
+            out.append(Branch(k, ds["p"].values[sel], ds["gains"].values[sel], ds["states"].values[sel][:, :k],
+                              M[sel], ds["distance"].values[sel], evs, r["origin"], r["parent"], r["stop"]))
+    except (KeyError, TypeError, ValueError) as err:
+        raise ValueError(f"{source}: its branches or events cannot be read ({type(err).__name__}: {err})") from None
+    return Continuation(out, tuple(json_attr(ds, "start")), tuple(json_attr(ds, "direction")), float(ds.attrs["D"]),
+                        float(ds.attrs["phi0"]), float(ds.attrs["period"]), float(ds.attrs["wall_time"]))
 
 
 def window_map_dataset(ws):

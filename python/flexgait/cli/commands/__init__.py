@@ -6,7 +6,7 @@ optionally ``add_arguments(parser)``, and ``run(args, config) -> exit code``."""
 
 from __future__ import annotations
 
-from . import (animate, below_edge, check_reference, design_gait, fit_gait, floquet, intermittent, report, reproduce,
+from . import (animate, below_edge, check_reference, continuation, design_gait, fit_gait, floquet, intermittent, report, reproduce,
                root_locus, simulate, stability_map)
 
 COMMANDS = {
@@ -15,6 +15,7 @@ COMMANDS = {
     "floquet": floquet,
     "stability-map": stability_map,
     "root-locus": root_locus,
+    "continuation": continuation,
     "intermittent": intermittent,
     "check-reference": check_reference,
     "below-edge": below_edge,
