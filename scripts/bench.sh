@@ -12,4 +12,4 @@ bash bench/run_benchmarks.sh build/bench "$@"
 
 # The Python-level benchmarks run on the installed package.
 python3 -m pip install -q --disable-pip-version-check --no-build-isolation .
-(cd /tmp && python3 "$OLDPWD/bench/bench_intermittent.py" && python3 "$OLDPWD/bench/bench_cli.py")
+(cd /tmp && python3 "$OLDPWD/bench/bench_intermittent.py" && python3 "$OLDPWD/bench/bench_cli.py" && python3 "$OLDPWD/bench/bench_continuation.py")
