@@ -466,6 +466,22 @@ def floquet_entries():
             "model": M, "cycle": CYC, "start": Arg("arr", np.full(3, 1500.0), (3,)),
             "direction": Arg("arr", np.ones(3), (3,)), "p": Arg("seq", [0.0, 10.0], refuse=([0.0, 3000.0],)), "D": HUGE_D,
             "phi0": PHI0, "steps": Arg("int", 10), "grid": Arg("obj", None)}),
+        "flexgait.floquet.Continuation": Exempt("a plain record of continuation's results"),
+        "flexgait.floquet.Continuation.lines": Entry(method(lambda f: floquet.Continuation(
+            [], (1500.0,) * 3, (1.0,) * 3, 10.0, 0.0, 1.0, 0.0), "lines"), {}),
+        "flexgait.floquet.Branch": Exempt("a plain record of one of continuation's branches"),
+        "flexgait.floquet.BranchEvent": Exempt("a plain record of one of continuation's events"),
+        "flexgait.floquet.BranchEvent.describe": Entry(method(lambda f: floquet.BranchEvent(
+            "neimark_sacker", 10.0, (1490.0,) * 3, 0.5 + 0.866j, "out", 1, np.zeros(18), rotation=0.1667,
+            criticality="subcritical"), "describe"), {}),
+        "flexgait.floquet.continuation": Entry(fn(floquet.continuation), {
+            "model": M, "cycle": CYC, "p_to": Arg("num", 10.0), "p_from": Arg("num", 0.0),
+            "start": Arg("arr", np.full(3, 1500.0), (3,)), "direction": Arg("arr", np.ones(3), (3,)), "D": HUGE_D,
+            "x0": Arg("obj", None), "period": Arg("int", 1), "step": Arg("num", 10.0), "max_step": Arg("num", 10.0),
+            "max_points": Arg("int", 2), "phi0": PHI0, "switch": Arg("bool", False)}, examples=2, legit_runtime=True),
+        "flexgait.floquet.periodic_orbit": Entry(fn(floquet.periodic_orbit), {
+            "model": M, "cycle": CYC, "P": Arg("num", 1500.0, refuse=(1e300,)), "D": HUGE_D, "x0": Arg("obj", None),
+            "period": Arg("int", 1), "phi0": PHI0}, examples=2, legit_runtime=True),
         "flexgait.floquet.CycleGrowth": Exempt("a plain record of growth_along_cycle's results"),
         "flexgait.floquet.growth_along_cycle": Entry(fn(floquet.growth_along_cycle), {
             "model": M, "cycle": CYC, "P": GAINS, "D": DGAINS, "pieces": Arg("int", 2), "mode": Arg("int", 0),
