@@ -416,8 +416,8 @@ def _switch(f: StroboscopicMap, out: list, parent: int, e: BranchEvent, c: Orbit
         dp = pt.p - e.p
         sides.append(np.sign(dp))
         if kk == 2 * k:
-            a = _finish(f, br).amplitude[0]
-            coefficient = float(dp / a**2) if a > 0 else None
+            amplitude = _finish(f, br).amplitude[0]
+            coefficient = float(dp / amplitude**2) if amplitude > 0 else None
     if not sides:
         return replace(e, criticality="the new branch's first point falls")
     u = _unstable_side(c, e)

@@ -117,14 +117,20 @@ def multipliers_by_modulus(A: np.ndarray) -> np.ndarray:
     return mu[np.argsort(-np.abs(mu), kind="stable")]
 
 
+def _bordered(A, Gp, row: np.ndarray | None) -> np.ndarray:
+    """[A - I, P_SCALE dG/dp] (17, 18), the Jacobian of G in scaled coordinates, with ``row``
+    below it (18, 18) when given: Newton's matrix on a branch and the tangent's."""
+    M = np.hstack([A - np.eye(17), (P_SCALE * Gp)[:, None]])
+    return M if row is None else np.vstack([M, row[None, :]])
+
+
 def branch_tangent(A, Gp, previous: np.ndarray | None) -> np.ndarray:
     """The branch's unit tangent (scaled coordinates): the null vector of [A - I, dG/dp], from
     the system bordered by the previous tangent when there is one (MatCont's way: it stays
     well-posed next to a branch point, where the null space turns two-dimensional)."""
-    M = np.hstack([A - np.eye(17), (P_SCALE * Gp)[:, None]])
     if previous is None:
-        return np.linalg.svd(M)[2][-1]
-    v = np.linalg.solve(np.vstack([M, previous[None, :]]), np.eye(18)[17])
+        return np.linalg.svd(_bordered(A, Gp, None))[2][-1]
+    v = np.linalg.solve(_bordered(A, Gp, previous), np.eye(18)[17])
     return v / np.linalg.norm(v)
 
 
@@ -148,25 +154,17 @@ class ShootingFailed(Exception):
 def correct(f: StroboscopicMap, base: OrbitPoint, y_pred: np.ndarray, k: int, normal: np.ndarray) -> tuple[np.ndarray, int]:
     """Newton (chord: base's Jacobian) on G(z, p) = 0 and normal . (y - y_pred) = 0, y in scaled
     coordinates; returns (y, iterations) or raises ShootingFailed."""
-    J = np.zeros((18, 18))
-    J[:17, :17] = base.A - np.eye(17)
-    J[:17, 17] = P_SCALE * base.Gp
-    J[17] = normal
+    J = _bordered(base.A, base.Gp, normal)
     y = y_pred.copy()
     coarse = True
     for it in range(1, NEWTON_ITERATIONS + 1):
-        G = f.residual(y[:17], y[17] * P_SCALE, k, coarse)
-        if G is None:
-            raise ShootingFailed("the shooting run falls")
+        G = _mismatch(f, y, k, coarse)
         if not np.all(np.isfinite(G)):
             raise ShootingFailed("the map is not finite")
         r = np.concatenate([G, [normal @ (y - y_pred)]])
         if coarse and np.linalg.norm(r) < COARSE_NEWTON:
             coarse = False
-            G = f.residual(y[:17], y[17] * P_SCALE, k)
-            if G is None:
-                raise ShootingFailed("the shooting run falls")
-            r = np.concatenate([G, [normal @ (y - y_pred)]])
+            r = np.concatenate([_mismatch(f, y, k), [normal @ (y - y_pred)]])
         if not coarse and np.linalg.norm(r) < NEWTON_TOLERANCE:
             return y, it
         dy = np.linalg.solve(J, -r)
@@ -209,6 +207,14 @@ def periodic_orbit(model, cycle: ReferenceCycle, P, D: float = PAPER_D, x0=None,
                      f"(last mismatch {np.linalg.norm(G):.3g}): x0 is not near a periodic orbit")
 
 
+def _mismatch(f: StroboscopicMap, y: np.ndarray, k: int, coarse: bool = False) -> np.ndarray:
+    """G at the scaled point y; ShootingFailed if its run falls."""
+    G = f.residual(y[:17], y[17] * P_SCALE, k, coarse)
+    if G is None:
+        raise ShootingFailed("the shooting run falls")
+    return G
+
+
 def scaled(pt: OrbitPoint) -> np.ndarray:
     return np.concatenate([pt.z, [pt.p / P_SCALE]])
 
@@ -222,17 +228,11 @@ def solve_constrained(f: StroboscopicMap, y_pred: np.ndarray, normal: np.ndarray
         if np.linalg.norm(y - y_pred) > reach:
             raise ShootingFailed(f"Newton left the crossing's neighbourhood (reached p = {y[17] * P_SCALE:.6g})")
         z, p = y[:17], y[17] * P_SCALE
-        G = f.residual(z, p, k)
-        if G is None:
-            raise ShootingFailed("the shooting run falls")
-        if np.linalg.norm(G) < NEWTON_TOLERANCE:
-            return orbit_point(f, z, p, k, normal)
+        G = _mismatch(f, y, k)
         pt = orbit_point(f, z, p, k, normal)
-        J = np.zeros((18, 18))
-        J[:17, :17] = pt.A - np.eye(17)
-        J[:17, 17] = P_SCALE * pt.Gp
-        J[17] = normal
-        y = y + np.linalg.solve(J, -np.concatenate([G, [normal @ (y - y_pred)]]))
+        if np.linalg.norm(G) < NEWTON_TOLERANCE:
+            return pt
+        y = y + np.linalg.solve(_bordered(pt.A, pt.Gp, normal), -np.concatenate([G, [normal @ (y - y_pred)]]))
         if not np.all(np.isfinite(y)):
             break
     raise ShootingFailed(f"Newton did not converge in {NEWTON_ITERATIONS} iterations")
