@@ -497,6 +497,16 @@ def floquet_entries():
     }
 
 
+def _structure_point(f):
+    """A structure point with every field set, as structure_point measures the default gait."""
+    return experiments.StructurePoint("normative", {"contact_damping": 5.0}, 10.0, 0.72, 1010.2, "flip", -1.0 + 0j,
+                                      -1.4 + 0j, 150.0, 4.2, (("speed 1.1-1.4 m/s", True),), "subcritical")
+
+
+def _structure_map(f):
+    return experiments.StructureMap(("normative",), (("contact_damping", (5.0,)),), (_structure_point(f),))
+
+
 def _locus_event(f):
     """A +1 crossing of a symmetric cycle, every field set (the fixture's short locus has none)."""
     return floquet.LocusEvent(100.0, (1400.0,) * 3, "pitchfork", "out", 1.0 + 0j, (0, 1), parity=-1.02 + 0j,
@@ -615,7 +625,36 @@ def study_entries():
     one = {"cycles": Arg("int", 1), "method": Arg("str", "cvode")}
     # a run that falls has no distance (NaN, IntermittentRun.dist) and a trace that walks no fall
     # time; a grid with no stable cell no reach (inf): documented values, not silent NaN
+    gaits = Arg("seq", ["designed"], names=("gaits", "gait"))
+    map_axes = Arg("obj", [("contact_damping", [5.0])], names=("axes",))
+    body = Arg("obj", None, names=("body", "parameters", "file"))
+    # a point that walks has no fall cycle (NaN, StructurePoint.fall_below / fall_unstable) and
+    # one unstable at 1500 no loss: documented values
+    walks = ("fall_below", "fall_unstable", "loss_p", "loss_multiplier")
     return {
+        "flexgait.experiments.StructurePoint": Exempt("a plain record of structure_point's measures"),
+        "flexgait.experiments.StructurePoint.checks": Entry(method(_structure_point, "checks"), {}),
+        "flexgait.experiments.StructurePoint.line": Entry(method(_structure_point, "line"), {}),
+        "flexgait.experiments.StructureMap": Exempt("a plain record of structure_map's points"),
+        "flexgait.experiments.StructureMap.found": Entry(method(_structure_map, "found"), {}),
+        "flexgait.experiments.StructureMap.lines": Entry(method(_structure_map, "lines"), {}),
+        "flexgait.experiments.structure_point": Entry(fn(experiments.structure_point), {
+            "gait": Arg("str", "designed", names=("gait",)), "parameters": Arg("obj", None, names=("parameters",)),
+            "D": HUGE_D, "criticality": Arg("bool", False), "body": body}, examples=2, legit_runtime=True,
+            nonfinite=walks),
+        "flexgait.experiments.structure_map": Entry(fn(experiments.structure_map), {
+            "gaits": gaits, "axes": map_axes, "D": HUGE_D, "criticality": Arg("bool", False), "body": body},
+            examples=2, legit_runtime=True, nonfinite=tuple(f"points.{k}" for k in walks)),
+        "flexgait.experiments.structure_configurations": Entry(fn(experiments.structure_configurations), {
+            "gaits": gaits, "axes": map_axes}),
+        "flexgait.experiments.point_record": Entry(fn(experiments.point_record), {
+            "p": Arg("obj", lambda f: _structure_point(f), names=("p", "StructurePoint"))}),
+        "flexgait.experiments.point_from_record": Entry(fn(experiments.point_from_record), {
+            "r": Arg("obj", lambda f: experiments.point_record(_structure_point(f)), names=("r", "record"))},
+            nonfinite=walks),
+        "flexgait.experiments.fall_cycle": Entry(fn(experiments.fall_cycle), {
+            "model": M, "cycle": CYC, "P": Arg("num", 150.0, refuse=(1e300,)), "D": HUGE_D}, examples=2,
+            legit_runtime=True),
         "flexgait.experiments.BelowEdgeRun": Exempt("a plain record of below_edge_run's run"),
         "flexgait.experiments.BelowEdgeRun.line": Entry(method(
             lambda f: _once(f, "below_edge", lambda f: experiments.below_edge_run(f.model, f.cyc, 200.0, cycles=1)),
@@ -682,10 +721,10 @@ def all_entries():
 
 def without(value, paths):
     """``value`` with the attributes or keys ``paths`` left out (Entry.nonfinite): a dataclass or a
-    dict as a dict, a list item by item."""
+    dict as a dict, a list or tuple item by item."""
     if not paths:
         return value
-    if isinstance(value, list):
+    if isinstance(value, (list, tuple)):
         return [without(v, paths) for v in value]
     if dataclasses.is_dataclass(value) and not isinstance(value, type):
         value = {f.name: getattr(value, f.name) for f in dataclasses.fields(value)}

@@ -221,6 +221,26 @@ def continuation(config: dict, max_points: int | None = None):
     return results.continuation_dataset(cont)
 
 
+def structure_map(config: dict, folder: str, progress: bool = True):
+    """The structure map (experiments.structure) as a resumable sweep: one cell per configuration."""
+    from ..experiments.structure import StructureMap, point_from_record, structure_configurations
+
+    r = config["structure"]
+    axes = [(r["x"], r["x_values"])] + ([(r["y"], r["y_values"])] if r["y"] else [])
+    configs = structure_configurations(r["gaits"], axes)
+    D, sp = config["gains"]["D"], spec(config)
+    key = {"kind": "structure", "spec": sp, "configurations": configs, "D": D, "criticality": r["criticality"]}
+    store = cell_store(config, folder, key)
+    cells = [(f"c{i:05d}", (sp, g, p, D, r["criticality"])) for i, (g, p) in enumerate(configs)]
+    done = sweeps.run_cells(sweeps.structure_cell, cells, store, executor(config, preload=False), progress,
+                            "structure cells")
+    import json
+
+    points = tuple(point_from_record(json.loads(str(done[cid]["record"]))) for cid, _ in cells)
+    smap = StructureMap(tuple(r["gaits"]), tuple((n, tuple(v)) for n, v in axes), points)
+    return results.structure_dataset(smap), store
+
+
 def eigenvectors(config: dict, P, phases: int):
     """Figure 5: the dominant Floquet vectors against phi0."""
     import xarray as xr

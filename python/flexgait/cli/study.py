@@ -38,6 +38,7 @@ from ..experiments.below_edge import DEFAULT_GAINS, MIN_CYCLES, below_edge_run
 from ..experiments.returns import check_reference
 from ..experiments.study import trace
 from ..floquet.continuation import continuation
+from ..experiments.structure import STRUCTURE_PARAMETERS as STRUCTURE
 from ..gait.registry import NAMED_GAITS
 from ..intermittent.controllers import CONTROLLERS, LAWS
 from ..plots.reference import MAX_GAITS
@@ -333,6 +334,14 @@ def _settings() -> tuple[Setting, ...]:
                 integer(2, 100000)),
         Setting("continuation.switch", _keyword(continuation, "switch"), "",
                 "follow the branches leaving each flip and branch point of x_r's branch", boolean),
+        Setting("structure.gaits", ["normative", "impact-landing"], "", "gaits of the map (names or files)", strings(8)),
+        Setting("structure.x", "contact_damping", "", "parameter of the first axis (docs/model.md)", choice(*STRUCTURE)),
+        Setting("structure.x_values", [3.0, 5.0, 8.0, 12.0], "structure.x's", "its values", numbers()),
+        Setting("structure.y", "friction_velocity", "", "parameter of the second axis; \"\": one", choice("", *STRUCTURE)),
+        Setting("structure.y_values", [0.006, 0.01, 0.02, 0.04], "structure.y's", "its values ([] for one axis)",
+                numbers(empty=True)),
+        Setting("structure.criticality", False, "", "each loss's criticality too (a continuation across it, ~1 min)",
+                boolean),
         Setting("intermittent.P", "analogue", "N m/rad",
                 "low stiffness the controllers act at; \"analogue\": the gait's analogue of the paper's 700",
                 p_value),
@@ -547,6 +556,23 @@ def _continuation_check(c: dict) -> None:
     _path_check(c, "continuation")
 
 
+def _structure_check(c: dict) -> None:
+    from ..core import make_model
+
+    r = c["structure"]
+    for bad, why in ((not r["gaits"], "structure.gaits must name at least one gait"),
+                     (r["x"] == r["y"], f"structure.x and structure.y must differ (both {r['x']!r})"),
+                     (bool(r["y"]) != bool(r["y_values"]), 'structure.y_values must be [] exactly when structure.y = ""')):
+        if bad:
+            raise InputError(why)
+    for axis in ("x", "y"):
+        for v in r[f"{axis}_values"]:
+            try:
+                make_model(None, **{r[axis]: v})
+            except ValueError as err:
+                raise InputError(f"structure.{axis}_values: {v:g} is refused by the core: {err}") from None
+
+
 def _cross_checks(c: dict, given: dict) -> None:
     for sec in ("stability_map", "gain_map"):
         if c[sec]["upper"] < c[sec]["lower"]:
@@ -558,6 +584,7 @@ def _cross_checks(c: dict, given: dict) -> None:
     _memory_check(c, given)
     _path_check(c, "root_locus")
     _continuation_check(c)
+    _structure_check(c)
     _design_check(c, given)
 
 

@@ -9,10 +9,13 @@ from __future__ import annotations
 from .analogue import AnalogueScan, scan_p_analogue
 from .below_edge import DEFAULT_GAINS, BelowEdgeRun, below_edge_run
 from .returns import GaitChecks, check_reference, return_from_papers_start
+from .structure import (StructureMap, StructurePoint, fall_cycle, point_from_record, point_record, structure_configurations,
+                        structure_map, structure_point)
 from .study import (Agreement, GainStudy, Trace, WindowStudy, agreement, double_support, energetics, gain_run,
                     gain_study, trace, unstable_cells, window_study)
 
 __all__ = ["AnalogueScan", "scan_p_analogue", "DEFAULT_GAINS", "BelowEdgeRun", "below_edge_run", "GaitChecks",
            "check_reference", "return_from_papers_start", "Agreement", "GainStudy", "Trace", "WindowStudy",
            "agreement", "double_support", "energetics", "gain_run", "gain_study", "trace", "unstable_cells",
-           "window_study"]
+           "window_study", "StructurePoint", "StructureMap", "structure_point", "structure_map",
+           "structure_configurations", "point_record", "point_from_record", "fall_cycle"]

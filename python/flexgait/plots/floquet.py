@@ -277,3 +277,58 @@ def bifurcation_diagram(cont, title="bifurcation diagram: periodic orbits along 
                frameon=False)
     fig.suptitle(title + f" (solid: stable, dashed: unstable; D = {fmt_number(cont.D)})", fontsize=11)
     return fig
+
+
+# The first loss's kind on a structure map: marker and words; "none" for x_r unstable at
+# STABLE_P, stable all the way down, or a configuration that could not be measured.
+_LOSS_MARK = {"neimark_sacker": ("o", "Neimark-Sacker"), "flip": ("s", "flip"), "transcritical": ("^", "transcritical"),
+              "pitchfork": ("v", "pitchfork"), None: ("x", "no loss below 1500 (unstable there, or none)")}
+
+
+def structure_map_plot(smap, title="where the first loss of stability on the diagonal comes from"):
+    """A StructureMap (experiments.structure_map): one panel per gait over its one or two
+    parameters; each configuration marked by its first loss's kind, coloured by the loss's P
+    (N m/rad), ringed where PD falls just below it, boxed in red where it has the paper's
+    structure. A log axis where the values span more than a factor of ten."""
+    plt = pyplot()
+    from .._core import parameter_info
+
+    units = {r["name"]: r["unit"] for r in parameter_info()}
+    names = [n for n, _ in smap.axes]
+    n = len(smap.gaits)
+    fig, axes = plt.subplots(1, n, figsize=(4.2 * n + 1.2, 4.4), layout="constrained", squeeze=False)
+    cmap, norm = plt.get_cmap("viridis"), plt.Normalize(0.0, 1500.0)
+    seen = set()
+    for ax, g in zip(axes[0], smap.gaits):
+        pts = [p for p in smap.points if p.gait == g]
+        for p in pts:
+            x = p.parameters[names[0]]
+            y = p.parameters[names[1]] if len(names) > 1 else 0.0
+            marker, words = _LOSS_MARK.get(p.loss_kind, _LOSS_MARK[None])
+            color = "0.5" if np.isnan(p.loss_p) else cmap(norm(p.loss_p))
+            ax.plot([x], [y], marker, ms=10, color=color, mec="k" if marker != "x" else color, mew=0.8,
+                    label=words if words not in seen else None)
+            seen.add(words)
+            if np.isfinite(p.fall_below):
+                ax.plot([x], [y], "o", ms=16, mfc="none", mec="tab:red", mew=1.0,
+                        label="PD falls just below the loss" if "fall" not in seen else None)
+                seen.add("fall")
+            if p.paper_structure:
+                ax.plot([x], [y], "s", ms=20, mfc="none", mec="red", mew=2.0, label="the paper's structure")
+        for axis, name, values in (("x", names[0], smap.axes[0][1]),) + \
+                ((("y", names[1], smap.axes[1][1]),) if len(names) > 1 else ()):
+            v = np.asarray(values, float)
+            if v.min() > 0 and v.max() / v.min() > 10:
+                getattr(ax, f"set_{axis}scale")("log")
+            getattr(ax, f"set_{axis}label")(f"{name} ({units[name]})")
+        if len(names) == 1:
+            ax.set_yticks([])
+        ax.set_title(g, fontsize=10)
+    fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=axes[0].tolist(), label="P of the first loss (N m/rad)")
+    handles, labels = axes[0][0].get_legend_handles_labels()
+    for ax in axes[0][1:]:
+        h, lab = ax.get_legend_handles_labels()
+        handles, labels = handles + h, labels + lab
+    fig.legend(handles, labels, loc="outside lower center", fontsize=8, ncols=3, frameon=False)
+    fig.suptitle(title, fontsize=11)
+    return fig

@@ -8,13 +8,16 @@ import numpy as np
 from .._core import PAPER_D, PAPER_PERIOD, ReferenceCycle
 from ..core.checks import instance, number
 
-__all__ = ["PAPER_D", "PAPER_PERIOD", "STABLE_P", "UNSTABLE_P", "PAPERS_START_TILT", "papers_start",
+__all__ = ["PAPER_D", "PAPER_PERIOD", "STABLE_P", "UNSTABLE_P", "PAPER_LOSS_P", "PAPERS_START_TILT", "papers_start",
            "PAPER_SETTINGS", "WINDOW_GRID", "GAIN_BOX", "STABILITY_MAP_POINTS", "DIAGONAL_START", "DIAGONAL"]
 
 # The paper's stiff, stable diagonal gain and the one at which its model falls (§4, figures 2 and 6;
 # claim 1), N m/rad on every joint with D = PAPER_D. 1500 is also §5's high-gain continuous PD.
 STABLE_P = 1500.0
 UNSTABLE_P = 700.0
+# Where the paper's x_r loses stability on the diagonal: a complex pair leaves the unit circle
+# near P = 890 (figure 4, §4.1).
+PAPER_LOSS_P = 890.0
 # Figure 3's box, [0, 1500]^3 N m/rad, on the paper's 16 points per axis (100 N m/rad apart).
 GAIN_BOX = (0.0, STABLE_P)
 STABILITY_MAP_POINTS = 16

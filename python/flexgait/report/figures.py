@@ -50,6 +50,8 @@ def figures_of(ds, name: str = "") -> dict:
         return {FIGURES[kind]: plots.root_locus_plot(results.root_locus_from(ds))}
     if kind == "continuation":
         return {"bifurcation_diagram": plots.bifurcation_diagram(results.continuation_from(ds))}
+    if kind == "structure":
+        return {"structure_map": plots.structure_map_plot(results.structure_from(ds))}
     if kind == "eigenvectors":
         return {FIGURES[kind]: plots.eigenvector_phase_plot(ds["phi0"].values, ds["vector"].values,
                                                             title=f"figure 5: dominant Floquet vectors against phi0, "

@@ -32,7 +32,7 @@ __all__ = ["load", "save", "provenance", "KINDS", "CHECKSUM_HEADER", "file_sha25
 
 # What a file holds: its "kind" attribute, and the figure flexgait report draws from it.
 KINDS = ("simulation", "floquet", "stability_map", "root_locus", "eigenvectors", "coefficients", "window_map", "gain_map",
-         "traces", "continuation")
+         "traces", "continuation", "structure")
 
 
 
@@ -439,6 +439,47 @@ def continuation_from(ds):
         raise ValueError(f"{source}: its branches or events cannot be read ({type(err).__name__}: {err})") from None
     return Continuation(out, tuple(json_attr(ds, "start")), tuple(json_attr(ds, "direction")), float(ds.attrs["D"]),
                         float(ds.attrs["phi0"]), float(ds.attrs["period"]), float(ds.attrs["wall_time"]))
+
+
+def structure_dataset(smap):
+    """A StructureMap (flexgait.experiments.structure_map): per configuration ("point") its gait,
+    the varied parameters, the loss's P and kind, x_r's dominant multiplier at 700, the falls and
+    the realism count as variables to look at; the whole of each point as a JSON record (what
+    structure_from reads back)."""
+    from ..experiments.structure import point_record
+
+    xr = _xr()
+    P = smap.points
+    col = lambda f: np.array([f(p) for p in P])  # noqa: E731
+    data = {"gait": (("point",), col(lambda p: p.gait).astype(str)),
+            "loss_p": (("point",), col(lambda p: p.loss_p), {"units": "N m/rad"}),
+            "loss_kind": (("point",), col(lambda p: p.loss_kind or "").astype(str)),
+            "max_stable": (("point",), col(lambda p: p.max_stable)),
+            "dominant_real": (("point",), col(lambda p: p.dominant.real)),
+            "dominant_imag": (("point",), col(lambda p: p.dominant.imag)),
+            "fall_below": (("point",), col(lambda p: p.fall_below), {"units": "cycles"}),
+            "fall_unstable": (("point",), col(lambda p: p.fall_unstable), {"units": "cycles"}),
+            "realism_met": (("point",), col(lambda p: p.realism_met)),
+            "paper_structure": (("point",), col(lambda p: p.paper_structure))}
+    units = {r["name"]: r["unit"] for r in _core.parameter_info()}
+    for name, _ in smap.axes:
+        data[name] = (("point",), col(lambda p: p.parameters[name]), {"units": units[name]})
+    return xr.Dataset(data, attrs={"kind": "structure", "gaits": json.dumps(list(smap.gaits)),
+                                   "axes": json.dumps([[n, list(v)] for n, v in smap.axes]),
+                                   "points": json.dumps([point_record(p) for p in P])})
+
+
+def structure_from(ds):
+    """The StructureMap of a structure dataset. ValueError naming the file for records this
+    version cannot read."""
+    from ..experiments.structure import StructureMap, point_from_record
+
+    source = ds.encoding.get("source") or "the structure dataset"
+    try:
+        return StructureMap(tuple(json_attr(ds, "gaits")), tuple((n, tuple(v)) for n, v in json_attr(ds, "axes")),
+                            tuple(point_from_record(r) for r in json_attr(ds, "points")))
+    except (KeyError, TypeError, ValueError) as err:
+        raise ValueError(f"{source}: its configurations cannot be read ({type(err).__name__}: {err})") from None
 
 
 def window_map_dataset(ws):

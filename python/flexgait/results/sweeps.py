@@ -33,7 +33,7 @@ from ..core.checks import choice, count
 
 __all__ = ["Executor", "CellStore", "run_cells", "SweepInterrupted", "SweepFailed", "context", "with_context",
            "install_context", "stability_map_cell",
-           "window_cell", "gain_cell"]
+           "window_cell", "gain_cell", "structure_cell"]
 
 
 class SweepInterrupted(KeyboardInterrupt):
@@ -479,3 +479,12 @@ def gain_cell(spec: dict, controller: str, gains, D: float, settings: dict, cycl
     ctx = context(spec)
     return gain_run(ctx.model, ctx.cycle, ctx.grid, controller, np.asarray(gains, float), D, settings, cycles, method,
                     pd_max)
+
+
+def structure_cell(spec: dict, gait: str, parameters: dict, D: float, criticality: bool) -> dict:
+    """One configuration of a structure map (experiments.structure.structure_point) on the
+    body of ``spec``, as its JSON record."""
+    from ..experiments.structure import point_record, structure_point
+
+    p = structure_point(gait, parameters, D, criticality, spec.get("parameters") or None)
+    return {"record": np.array(json.dumps(point_record(p)))}

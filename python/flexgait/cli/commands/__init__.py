@@ -7,7 +7,7 @@ optionally ``add_arguments(parser)``, and ``run(args, config) -> exit code``."""
 from __future__ import annotations
 
 from . import (animate, below_edge, check_reference, continuation, design_gait, fit_gait, floquet, intermittent, report, reproduce,
-               root_locus, simulate, stability_map)
+               root_locus, simulate, stability_map, structure_map)
 
 COMMANDS = {
     "reproduce": reproduce,
@@ -16,6 +16,7 @@ COMMANDS = {
     "stability-map": stability_map,
     "root-locus": root_locus,
     "continuation": continuation,
+    "structure-map": structure_map,
     "intermittent": intermittent,
     "check-reference": check_reference,
     "below-edge": below_edge,
