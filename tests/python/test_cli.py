@@ -390,7 +390,9 @@ def test_examples_studies_run_at_a_tiny_size(tmp_path):
                                 "--set", "output.figures=false"],
             "below_edge": ["--set", "below_edge.P=150", "--set", "below_edge.cycles=6"],
             "design_gait": ["--set", "design.iterations=10", "--set", "design.load_passes=1",
-                            "--set", "design_gait.P=[]"]}
+                            "--set", "design_gait.P=[]"],
+            "structure_map": ["--set", "structure.x_values=[8e8]", "--set", "structure.y_values=[0.01]",
+                              "--workers", "1"]}
     # what each writes: result files, or for the commands that print, a gait file or nothing
     wrote = {"check_reference": [], "below_edge": [], "design_gait": ["gait.json"]}
     for s in studies:
