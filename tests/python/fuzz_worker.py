@@ -457,6 +457,7 @@ def floquet_entries():
         "flexgait.floquet.RootLocus": Exempt("a plain record of root_locus's results"),
         "flexgait.floquet.RootLocus.max_multiplier": Entry(method(lambda f: f.locus, "max_multiplier"), {}),
         "flexgait.floquet.RootLocus.stable_band": Entry(method(lambda f: f.locus, "stable_band"), {}),
+        "flexgait.floquet.RootLocus.first_loss": Entry(method(lambda f: f.locus, "first_loss"), {}),
         "flexgait.floquet.RootLocus.find_events": Entry(method(lambda f: f.locus, "find_events"), {}),
         "flexgait.floquet.LocusEvent": Exempt("a plain record of one of root_locus's events"),
         "flexgait.floquet.LocusEvent.detail": Entry(method(_locus_event, "detail"), {}),

@@ -177,7 +177,7 @@ def _measure(model, reference, orbit, cycle, name, parameters, D, criticality) -
 
     locus = root_locus(model, cycle, DIAGONAL_START, DIAGONAL, D=D)
     max_stable = float(locus.max_multiplier()[0])
-    loss = next((e for e in locus.events if e.direction == "out"), None) if max_stable < 1.0 else None
+    loss = locus.first_loss() if max_stable < 1.0 else None
     at = floquet(model, cycle, UNSTABLE_P, D)
     mu = np.delete(np.asarray(at.multipliers), at.unit_index)
     dominant = complex(mu[np.argmax(np.abs(mu))])

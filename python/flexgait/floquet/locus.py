@@ -123,6 +123,11 @@ class RootLocus:
         m[:, self.unit_column] = 0.0
         return m.max(axis=1)
 
+    def first_loss(self):
+        """The first LocusEvent past p = 0 — going down from the start's gains, as the paper's
+        figure 4 reads from P = 1500 — that leaves the unit circle; None if none does."""
+        return next((e for e in self.events if e.p > 0 and e.direction == "out"), None)
+
     def stable_band(self) -> tuple[float, float] | None:
         """(low, high) of the first joint's gain (the diagonal's P) over the unbroken run of
         stable samples that holds the path's start (the sample nearest p = 0), or None when the

@@ -50,8 +50,7 @@ def claim_rows(res: dict) -> list[dict]:
     if loc is not None:
         lr = results.root_locus_from(loc)
         stable_band = lr.stable_band()
-        # going down from P = 1500 (p > 0): the first crossing out of the unit circle
-        loss = next((e for e in lr.events if e.p > 0 and e.direction == "out"), None)
+        loss = lr.first_loss()
     if fq is not None and "sim_P1500" in res and "sim_P700" in res:
         m15, x15 = _mult(fq, "P1500")
         m7, x7 = _mult(fq, "P700")
