@@ -426,7 +426,8 @@ def test_reproduce_at_a_tiny_size_then_report_from_files(tmp_path):
     """The main job's command end to end on tiny grids: every result file, figure, the
     animation, the report with rows 1-7; a rerun reuses the files; report redraws from them."""
     tiny = {"sim_cycles": 2, "map_points": 3, "locus_points": 11, "eig_phases": 3, "coef_cycles": 1, "trace_cycles": 2,
-            "phi_points": 2, "w_points": 1, "window_cycles": 2, "gain_points": 2, "gain_cycles": 2}
+            "phi_points": 2, "w_points": 1, "window_cycles": 2, "gain_points": 2, "gain_cycles": 2, "bif_span": 20,
+            "bif_points": 3}
     g = tmp_path / "body.json"  # table 1's gravity, as a file: its contents decide the reuse
     g.write_text('{"gravity": 9.8}')
     sets = [a for k, v in tiny.items() for a in ("--set", f"reproduce.{k}={v}")] + ["--set", f"body.parameters=\"{g}\""]
@@ -434,8 +435,8 @@ def test_reproduce_at_a_tiny_size_then_report_from_files(tmp_path):
     r = flexgait("reproduce", "--quick", "--out", out, "--workers", "1", "--quiet", *sets, timeout=600)
     assert r.returncode == 0, r.stderr
     names = {p.stem for p in (out / "results").glob("*.nc")}
-    assert names == {"sim_P1500", "sim_P700", "sim_analogue", "floquet", "root_locus", "stability_map", "eigenvectors",
-                     "coefficients", "traces", "window_map", "gain_map"}
+    assert names == {"sim_P1500", "sim_P700", "sim_analogue", "floquet", "root_locus", "continuation", "stability_map",
+                     "eigenvectors", "coefficients", "traces", "window_map", "gain_map"}
     assert (out / "figures" / "walk_P1500.gif").is_file() and (out / "figures" / "fig3_stability_map.png").is_file()
     text = (out / "report.md").read_text()
     for item in range(1, 8):
@@ -444,7 +445,7 @@ def test_reproduce_at_a_tiny_size_then_report_from_files(tmp_path):
     assert "data:image/png;base64," in (out / "report.html").read_text()
     assert str(out / "report.md") in r.stdout  # ends with the report's path
     again = flexgait("reproduce", "--quick", "--out", out, "--workers", "1", "--quiet", *sets)
-    assert again.returncode == 0 and again.stdout.count("reusing") == 11, again.stdout
+    assert again.returncode == 0 and again.stdout.count("reusing") == 12, again.stdout
     (out / "report.md").unlink()
     assert flexgait("report", out).returncode == 0 and (out / "report.md").read_text() == text.replace(
         text.split("\n")[2], (out / "report.md").read_text().split("\n")[2])  # same table; the header's wall time

@@ -16,7 +16,7 @@ from .claims_page import claim_titles
 if TYPE_CHECKING:
     from ..experiments.study import GainStudy, WindowStudy
 
-__all__ = ["CLAIM_TITLES", "claim_rows", "intermittent_claims", "simulation_outcome"]
+__all__ = ["CLAIM_TITLES", "claim_rows", "intermittent_claims", "simulation_outcome", "bifurcation_text"]
 
 # The claims' titles are the headings of the claims page (claims.md beside this module).
 CLAIM_TITLES = claim_titles()
@@ -84,6 +84,8 @@ def claim_rows(res: dict) -> list[dict]:
         ours = (f"unit multiplier within {unit_err:.1e} of 1; " +
                 (f"stability lost at P = {loss.gains[0]:.0f} by a {loss.kind} crossing" if loss else
                  "stability not lost on the path") + (f"; events: {ev}" if ev else ""))
+        if loss is not None and res.get("continuation") is not None:
+            ours += "; " + bifurcation_text(results.continuation_from(res["continuation"]))
         ns = loss is not None and loss.kind == "neimark_sacker"
         holds = "yes" if ns and coll and unit_err < 1e-3 else "partly" if unit_err < 1e-3 and loss else "no"
         why = "as the paper" if holds == "yes" else (
@@ -227,3 +229,20 @@ def intermittent_claims(traces: dict, ws: WindowStudy | None, gs: GainStudy | No
                          ours=ours, holds="yes" if wider_walk and wider_back else "partly" if wider_back or
                          wider_walk else "no", why="; ".join(why)))
     return rows
+
+
+def bifurcation_text(cont) -> str:
+    """What the bifurcation diagram (a Continuation across the first loss) says of it: the
+    loss's kind and criticality on x_r's branch and the folds of the branch it sends out."""
+    first = next((e for e in cont.branches[0].events if e.direction == "out"), None)
+    if first is None:
+        return "bifurcation diagram: no crossing on x_r's branch in its range"
+    text = f"bifurcation diagram: the {first.kind.replace('_', '-')} at P = {first.gains[0]:.1f} is " + (
+        first.criticality or ("of undecided criticality (its torus is not followed)" if first.kind == "neimark_sacker"
+                              else "of undecided criticality (no branch was switched to)"))
+    if first.child is not None:
+        child = cont.branches[first.child]
+        folds = [e for e in child.events if e.kind == "fold"]
+        text += (f"; its period-{child.period}T branch " +
+                 (f"folds at P = {folds[0].gains[0]:.1f}" if folds else "has no fold in the range"))
+    return text

@@ -44,10 +44,18 @@ def energetics_rows(res: dict) -> list[dict]:
 
 # --- the report -----------------------------------------------------------------------------------------
 
+# Figures that are not the paper's but belong beside one of its figures: the bifurcation diagram
+# continues figure 4's root locus off x_r.
+_BESIDE = {"bifurcation_diagram": 4}
+
+
 def _figure_order(path: str):
-    """Figures in the paper's order (fig2 ... fig11, then the rest by name)."""
-    m = re.match(r"fig(\d+)", os.path.basename(path))
-    return (int(m.group(1)) if m else 99, os.path.basename(path))
+    """Figures in the paper's order (fig2 ... fig11, each followed by those beside it, then the
+    rest by name)."""
+    name = os.path.basename(path)
+    m = re.match(r"fig(\d+)", name)
+    beside = next((n for stem, n in _BESIDE.items() if stem in name), None)
+    return (int(m.group(1)) if m else beside if beside is not None else 99, m is None, name)
 
 
 def _md_cell(s: str) -> str:

@@ -57,6 +57,17 @@ def _estimate(config: dict, p: dict, workers: int) -> float:
     return 1.3 * runs * per_cycle / max(1, workers) + 60.0
 
 
+def _across(config: dict, p_star: float, span: float) -> dict:
+    """The continuation settings of the bifurcation diagram: the root locus's line, from
+    p_star - span to p_star + span (ending where a gain would turn negative), switching."""
+    r = config["root_locus"]
+    d = np.asarray(r["direction"], float)
+    p_max = min((s / di for s, di in zip(r["start"], d) if di > 0), default=np.inf)
+    return _with(config, continuation={"start": r["start"], "direction": r["direction"], "p_from": p_star - span,
+                                       "p_to": min(p_star + span, p_max), "step": 5.0, "max_step": 10.0,
+                                       "switch": True})
+
+
 def run(args, config: dict) -> int:
     preset = "full" if args.full else "quick"
     p = dict(PRESETS[preset], **{k: v for k, v in config["reproduce"].items() if v is not None})
@@ -74,7 +85,8 @@ def run(args, config: dict) -> int:
     saved: dict = {}
     figures: list = []
     steps = ["figures 2 and 6b: runs at P = 1500, 700 and the analogue", "Floquet multipliers at 1500 and 700",
-             "figure 4: root locus", "figure 3: stability map", "figure 5: eigenvectors at P = 700",
+             "figure 4: root locus", "beside figure 4: the bifurcation diagram across its first loss",
+             "figure 3: stability map", "figure 5: eigenvectors at P = 700",
              "figure 6: coefficients at P = 1500", "figures 8-9: SMC and LCC from the paper's start",
              "figure 10: (phi_on, w) map", "figure 11: gain map", "animation", "report"]
     toml = study.to_toml(config)
@@ -128,30 +140,36 @@ def run(args, config: dict) -> int:
     step(2)
     result("root_locus", lambda: ex.root_locus(_with(config, root_locus={"points": p["locus_points"]})))
     step(3)
+    loss = results.root_locus_from(saved["root_locus"]).first_loss()
+    if loss is None:
+        print("  x_r does not lose stability on the root locus's path: no bifurcation diagram", flush=True)
+    else:
+        result("continuation", lambda: ex.continuation(_across(config, loss.p, p["bif_span"]), p["bif_points"]))
+    step(4)
     c3 = _with(config, stability_map={"points": p["map_points"], "lower": GAIN_BOX[0], "upper": GAIN_BOX[1]})
     result("stability_map", lambda: ex.stability_map(c3, cells("stability_map"), not quiet))
-    step(4)
-    result("eigenvectors", lambda: ex.eigenvectors(config, UNSTABLE_P, p["eig_phases"]))
     step(5)
+    result("eigenvectors", lambda: ex.eigenvectors(config, UNSTABLE_P, p["eig_phases"]))
+    step(6)
     result("coefficients", lambda: ex.coefficients(config, STABLE_P, p["coef_cycles"]))
     cint = _with(config, integrator={"method": "cvode"})
-    step(6)
-    result("traces", lambda: ex.traces(_with(cint, intermittent={"cycles": p["trace_cycles"]})))
     step(7)
+    result("traces", lambda: ex.traces(_with(cint, intermittent={"cycles": p["trace_cycles"]})))
+    step(8)
     c10 = _with(cint, intermittent={"cycles": p["window_cycles"]},
                 window_map={"phi_points": p["phi_points"], "w_points": p["w_points"]})
     result("window_map", lambda: ex.window_map(c10, cells("window_map"), not quiet))
-    step(8)
+    step(9)
     c11 = _with(cint, intermittent={"cycles": p["gain_cycles"]}, gain_map={"points": p["gain_points"]})
     result("gain_map", lambda: ex.gain_map(c11, cells("gain_map"), not quiet))
-    step(9)
+    step(10)
     anim = None
     try:
         anim = animate_result(saved["sim_P1500"], os.path.join(fig_dir, "walk_P1500.gif"), fps=20.0,
                                t_end=ANIMATION_SECONDS)
     except Exception as err:  # noqa: BLE001 - the report is still written without it
         print(f"  no animation: {err}", file=sys.stderr)
-    step(10)
+    step(11)
     header = {"version": saved["floquet"].attrs["flexgait_version"], "commit": saved["floquet"].attrs["git_commit"],
               "preset": preset, "wall": time.time() - t_start, "workers": workers,
               "created": saved["floquet"].attrs["created_utc"]}
