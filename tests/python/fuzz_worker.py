@@ -468,6 +468,7 @@ def floquet_entries():
             "direction": Arg("arr", np.ones(3), (3,)), "p": Arg("seq", [0.0, 10.0], refuse=([0.0, 3000.0],)), "D": HUGE_D,
             "phi0": PHI0, "steps": Arg("int", 10), "grid": Arg("obj", None)}),
         "flexgait.floquet.Continuation": Exempt("a plain record of continuation's results"),
+        "flexgait.floquet.ContinuationInterrupted": Exempt("an exception: Ctrl-C during continuation, with its partial result"),
         "flexgait.floquet.Continuation.lines": Entry(method(lambda f: floquet.Continuation(
             [], (1500.0,) * 3, (1.0,) * 3, 10.0, 0.0, 1.0, 0.0), "lines"), {}),
         "flexgait.floquet.Branch": Exempt("a plain record of one of continuation's branches"),

@@ -175,3 +175,49 @@ def test_the_dataset_round_trips_every_branch_and_event(model, designed_cycle, t
         np.testing.assert_array_equal(a.states, b.states)
         assert [(e.kind, e.p, e.criticality, e.child) for e in a.events] == \
                [(e.kind, e.p, e.criticality, e.child) for e in b.events]
+
+
+def test_ctrl_c_keeps_the_branch_found_so_far(model, designed_cycle, monkeypatch):
+    """A Ctrl-C (here raised in the 12th stroboscopic flow) ends the continuation with
+    ContinuationInterrupted, a KeyboardInterrupt carrying the branch up to where it was."""
+    from flexgait.floquet import shooting
+    from flexgait.floquet.continuation import ContinuationInterrupted
+
+    real, calls = shooting.StroboscopicMap.flow, []
+
+    def flow(self, *args, **kwargs):
+        calls.append(1)
+        if len(calls) == 12:
+            raise KeyboardInterrupt
+        return real(self, *args, **kwargs)
+
+    monkeypatch.setattr(shooting.StroboscopicMap, "flow", flow)
+    with pytest.raises(ContinuationInterrupted, match="continuation interrupted: [0-9]+ points on 1 branches kept") as info:
+        continuation(model, designed_cycle, p_to=200.0, step=10.0, max_step=10.0, switch=False)
+    assert isinstance(info.value, KeyboardInterrupt)
+    b = info.value.continuation.branches[0]
+    assert len(b.p) >= 2 and b.p[0] == 0.0 and np.all(np.diff(b.p) > 0)
+    assert b.stop == f"interrupted (Ctrl-C) at p = {b.p[-1]:.6g}"
+
+
+def test_ctrl_c_on_the_command_writes_what_was_found(tmp_path):
+    """SIGINT to ``flexgait continuation`` after 15 s: exit 130, the branches so far in
+    continuation.nc marked interrupted, and the message says where they are."""
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    out = tmp_path / "c"
+    proc = subprocess.Popen([sys.executable, "-m", "flexgait", "continuation", "--set", "continuation.switch=false",
+                             "--out", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True,
+                            preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_DFL))
+    time.sleep(15)
+    proc.send_signal(signal.SIGINT)
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 130, err
+    assert "continuation interrupted" in err and "continuation.nc (attribute interrupted = 1)" in err, err
+    ds = results.load(out / "continuation.nc")
+    assert int(ds.attrs["interrupted"]) == 1
+    b = results.continuation_from(ds).branches[0]
+    assert len(b.p) >= 2 and b.stop.startswith("interrupted (Ctrl-C) at p = ")

@@ -117,10 +117,11 @@ def main(argv=None) -> int:
     except sweeps.SweepInterrupted as err:
         print(f"flexgait {args.command}: {err}", file=sys.stderr)
         return 130
-    except KeyboardInterrupt:
+    except KeyboardInterrupt as err:
         keep = ("; the finished steps' result files are kept: run the same command again to resume"
                 if args.command == "reproduce" else "")
-        print(f"flexgait {args.command}: interrupted{keep}", file=sys.stderr)
+        said = f" ({err})" if str(err) else ""  # what an interrupted command kept, in its own words
+        print(f"flexgait {args.command}: interrupted{said}{keep}", file=sys.stderr)
         return 130
     except (sweeps.SweepFailed, OSError) as err:
         if debug:

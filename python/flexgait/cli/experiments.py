@@ -221,6 +221,16 @@ def continuation(config: dict, max_points: int | None = None):
     return results.continuation_dataset(cont)
 
 
+def partial_continuation(err) -> object | None:
+    """The dataset of what an interrupted continuation (floquet.ContinuationInterrupted) found,
+    marked ``interrupted``; None if it found nothing."""
+    if err.continuation is None:
+        return None
+    ds = results.continuation_dataset(err.continuation)
+    ds.attrs["interrupted"] = 1
+    return ds
+
+
 def structure_map(config: dict, folder: str, progress: bool = True):
     """The structure map (experiments.structure) as a resumable sweep: one cell per configuration."""
     from ..experiments.structure import StructureMap, point_from_record, structure_configurations

@@ -10,7 +10,8 @@ from __future__ import annotations
 
 from .._core import VARIATIONAL_GRID_STEPS, VariationalGrid, monodromy_affine, variational_grid
 from .analysis import FloquetAnalysis, analyze_monodromy, floquet, impedance_split, monodromy
-from .continuation import BRANCH_EVENT_KINDS, Branch, BranchEvent, Continuation, continuation, periodic_orbit
+from .continuation import (BRANCH_EVENT_KINDS, Branch, BranchEvent, Continuation, ContinuationInterrupted, continuation,
+                           periodic_orbit)
 from .growth import (TRANSIENT_GROWTH_MAX_CYCLES, CycleGrowth, coefficient_traces, eigenvector_phase_scan,
                      growth_along_cycle, transient_growth)
 from .locus import EVENT_KINDS, UNIT_KINDS, LocusEvent, RootLocus, root_locus
@@ -22,4 +23,4 @@ __all__ = ["floquet", "monodromy", "analyze_monodromy", "impedance_split", "Floq
            "root_locus", "LocusEvent", "EVENT_KINDS", "UNIT_KINDS", "LEG_SWAP", "leg_swap_matrix", "symmetry_shift",
            "asymmetry", "classify_unit_crossing", "CycleGrowth", "growth_along_cycle", "eigenvector_phase_scan",
            "coefficient_traces", "transient_growth", "TRANSIENT_GROWTH_MAX_CYCLES", "continuation", "periodic_orbit",
-           "Continuation", "Branch", "BranchEvent", "BRANCH_EVENT_KINDS"]
+           "Continuation", "ContinuationInterrupted", "Branch", "BranchEvent", "BRANCH_EVENT_KINDS"]

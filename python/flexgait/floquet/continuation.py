@@ -24,7 +24,8 @@ from ..protocol.paper import DIAGONAL, DIAGONAL_START
 from .shooting import (NEWTON_ITERATIONS, P_SCALE, OrbitPoint, ShootingFailed, StroboscopicMap, branch_tangent,
                        correct, orbit_point, periodic_orbit, scaled, solve_constrained)
 
-__all__ = ["BranchEvent", "Branch", "Continuation", "continuation", "periodic_orbit", "BRANCH_EVENT_KINDS"]
+__all__ = ["BranchEvent", "Branch", "Continuation", "ContinuationInterrupted", "continuation", "periodic_orbit",
+           "BRANCH_EVENT_KINDS"]
 
 # What happens on a branch: a real multiplier through -1 ("flip"), a complex pair through the
 # unit circle ("neimark_sacker"), a real multiplier through +1 where the branch goes on in p
@@ -410,9 +411,9 @@ def _switch(f: StroboscopicMap, out: list, parent: int, e: BranchEvent, c: Orbit
             _append(f, br, pt)
         except ShootingFailed:
             continue
-        _follow(f, br, p_lo, p_hi, step, max_step, max_points)
-        out.append(br)
+        out.append(br)  # before it is followed: a Ctrl-C keeps the points it has
         first_child = len(out) - 1 if first_child is None else first_child
+        _follow(f, br, p_lo, p_hi, step, max_step, max_points)
         dp = pt.p - e.p
         sides.append(np.sign(dp))
         if kk == 2 * k:
@@ -480,15 +481,36 @@ def continuation(model, cycle: ReferenceCycle, p_to: float = 1400.0, p_from: flo
         first.tangent = -first.tangent
     p_lo, p_hi = min(p_from, p_to), max(p_from, p_to)
     root = _Branch(k, "from x_r" if x0 is None else "from x0", None)
-    _append(f, root, first)
-    _follow(f, root, p_lo, p_hi, step, max_step, max_points)
-    out = [root]
-    events = []
-    for e, c, a, b in root.events:
-        if switch and e.kind in ("flip", "branch_point"):
-            e = _switch(f, out, 0, e, c, a, b, p_lo, p_hi, step, max_step, max_points)
-        events.append(e)
-    branches = [_finish(f, br) for br in out]
-    branches[0].events = events
-    return Continuation(branches, tuple(start), tuple(direction), D, phi0, cycle.period,
-                        time.perf_counter() - t_start)
+    out, events = [root], []
+
+    def result():
+        branches = [_finish(f, br) for br in out]
+        branches[0].events = events + [e for e, *_ in root.events[len(events):]]
+        return Continuation(branches, tuple(start), tuple(direction), D, phi0, cycle.period,
+                            time.perf_counter() - t_start)
+
+    try:
+        _append(f, root, first)
+        _follow(f, root, p_lo, p_hi, step, max_step, max_points)
+        for e, c, a, b in root.events:
+            if switch and e.kind in ("flip", "branch_point"):
+                e = _switch(f, out, 0, e, c, a, b, p_lo, p_hi, step, max_step, max_points)
+            events.append(e)
+    except KeyboardInterrupt:
+        for br in out:
+            if not br.stop:
+                br.stop = f"interrupted (Ctrl-C) at p = {br.points[-1].p:.6g}" if br.points else "interrupted (Ctrl-C)"
+        partial = result() if root.points else None
+        n = sum(len(b.points) for b in out)
+        raise ContinuationInterrupted(f"continuation interrupted: {n} points on {len(out)} branches kept", partial) from None
+    return result()
+
+
+class ContinuationInterrupted(KeyboardInterrupt):
+    """Ctrl-C during a continuation: ``continuation`` is what was found until then (each branch
+    that was being followed ends where it was, its ``stop`` saying so; a crossing whose branches
+    were not yet switched to has no criticality), None if not even the first point was."""
+
+    def __init__(self, message: str, continuation: Continuation | None):
+        super().__init__(message)
+        self.continuation = continuation
