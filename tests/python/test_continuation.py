@@ -221,3 +221,23 @@ def test_ctrl_c_on_the_command_writes_what_was_found(tmp_path):
     assert int(ds.attrs["interrupted"]) == 1
     b = results.continuation_from(ds).branches[0]
     assert len(b.p) >= 2 and b.stop.startswith("interrupted (Ctrl-C) at p = ")
+
+
+def test_a_gait_of_another_period(model, tmp_path):
+    """The designed gait played in T = 1.0 s instead of 1.135: the stroboscopic map's period is
+    the gait's, x_r is retraced, and its multipliers at P = 1500 are floquet's for that cycle."""
+    import json
+
+    from flexgait.floquet import floquet
+
+    doc = json.loads(open(gait.DESIGNED_GAIT).read())
+    doc["period"] = 1.0
+    path = tmp_path / "fast.json"
+    path.write_text(json.dumps(doc))
+    ref = gait.load_gait(path)
+    cycle = gait.reference_cycle(model, ref, gait.constraint_orbit(model, ref))
+    c = continuation(model, cycle, p_to=20.0, step=10.0, max_step=10.0, switch=False)
+    b = c.branches[0]
+    assert c.period_T == cycle.period == 1.0 and len(b.p) == 3 and b.distance.max() < 1e-7
+    fl = floquet(model, cycle, 1500.0)
+    assert _matched(b.multipliers[0], np.delete(fl.multipliers, fl.unit_index)) < 1e-5
