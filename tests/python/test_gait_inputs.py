@@ -88,6 +88,39 @@ def test_duplicate_phases_with_different_values_are_refused(tmp_path, capsys):
     assert len(gait.read_gait_csv(_csv(tmp_path, "same.csv", rows))[0]) == 21
 
 
+def test_a_period_taken_from_the_default_is_said(tmp_path, capsys):
+    """A percent file carries no period: fitted at the paper's 1.135 s with a warning naming the
+    file and --period; with --period, or from a time_s file's last row, no warning."""
+    path = _csv(tmp_path, "good.csv", _good_rows())
+    assert cli.main(["fit-gait", str(path), "-o", str(tmp_path / "g.json"), "--order", "4"]) == 0
+    err = capsys.readouterr().err
+    assert f"warning: {path} gives no period" in err and "T = 1.135 s" in err and "--period" in err
+    assert gait.load_gait(tmp_path / "g.json").period == 1.135
+    assert cli.main(["fit-gait", str(path), "-o", str(tmp_path / "h.json"), "--order", "4", "--period", "1.0"]) == 0
+    assert "warning" not in capsys.readouterr().err and gait.load_gait(tmp_path / "h.json").period == 1.0
+    rows = [[float(t), float(5 * np.sin(2 * np.pi * t)), float(30 + 25 * np.cos(2 * np.pi * t)),
+             float(20 * np.cos(2 * np.pi * t))] for t in np.linspace(0.0, 1.0, 21)]
+    timed = _csv(tmp_path, "timed.csv", rows, header="time_s,ankle_left_deg,knee_left_deg,hip_left_deg")
+    assert cli.main(["fit-gait", str(timed), "-o", str(tmp_path / "t.json"), "--order", "4"]) == 0
+    assert "warning" not in capsys.readouterr().err and gait.load_gait(tmp_path / "t.json").period == 1.0
+
+
+def test_a_contact_point_that_never_loads_is_warned():
+    """WalkingMeasures.warnings: the default gait loads all four points; a cycle whose left toe
+    never carries load is a walk on the heel alone, said with where to look."""
+    from flexgait import make_model
+    from flexgait.gait.measures import WalkingMeasures, measure_walking
+
+    model = make_model()
+    ref = gait.default_gait()
+    m = measure_walking(model, ref, gait.constraint_orbit(model, ref))
+    assert len(m.loaded_share) == 4 and min(m.loaded_share) > 0.1 and m.warnings() == []
+    heel_walk = WalkingMeasures(1.0, 1.0, 0.0, 0.1, 0.01, 0.0, (1.1, 0.8, 1.1), 1.2, loaded_share=(0.6, 0.0, 0.6, 0.4))
+    (w,) = heel_walk.warnings()
+    assert w.startswith("the toe left never carries load over the cycle (a walk on the heel alone)")
+    assert "ankle angles' sign and offset" in w
+
+
 def test_time_s_files_get_the_same_rules(tmp_path):
     t = np.linspace(0.0, 1.2, 25)
     # not closed: 1.2 s is not one cycle of sin(2 pi t / 1 s)

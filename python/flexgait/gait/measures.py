@@ -102,6 +102,20 @@ class WalkingMeasures:
     com_excursion: float = float("nan")  # HAT CoM vertical excursion, peak to peak (m)
     fore_aft_peaks: tuple = ()  # (braking, propulsion) peaks of the left foot's fore-aft GRF / BW
     fore_aft_crossings: int = -1  # its sign changes while the right foot is off the ground
+    # share of the cycle each contact point (CONTACT_POINTS' order) carries load
+    loaded_share: tuple = ()
+
+    def warnings(self) -> list[str]:
+        """What a walking gait should not do, in words: a contact point that never carries load
+        (a toe walk, or a heel walk: most often an ankle angle's offset or sign)."""
+        out = []
+        for name, share in zip(_core.CONTACT_POINTS, self.loaded_share):
+            if share == 0.0:
+                other = "toe" if name.startswith("heel") else "heel"
+                out.append(f"the {name.replace('_', ' ')} never carries load over the cycle (a walk on the {other} "
+                           "alone): check the ankle angles' sign and offset (docs/model.md, 'Coordinates and sign "
+                           "conventions')")
+        return out
 
     def lines(self) -> list[str]:
         p = self.grf_peaks
@@ -197,7 +211,7 @@ def measure_walking(model, reference, orbit, normative: str | None = None, sampl
     return WalkingMeasures(float(orbit.speed), float(orbit.stride), heel_phase, ds, clearance, slip,
                            (float(first), float(valley), float(second)), float(F.sum(axis=1).max() / bw), rms, mult,
                            (float(knee.min()), float(knee.max())), float(np.ptp(q[:, 2])),
-                           (float(-fx.min()), float(fx.max())), crossings)
+                           (float(-fx.min()), float(fx.max())), crossings, tuple(float(s) for s in loaded.mean(axis=0)))
 
 
 def realism_checks(m: WalkingMeasures) -> list[tuple[str, str, bool]]:

@@ -43,7 +43,8 @@ Fit a flexgait gait file (JSON, docs/gait.md) to joint-angle samples over one ga
 The samples (CSV, one row per sample, one cycle):
   - one time column: phase (0-1), percent_cycle (0-100) or time_s (s); with time_s and no
     --period the last row closes the cycle (its time is the period, its angles repeat the first);
-    otherwise the period is --period, else the paper's {PAPER_PERIOD:g} s;
+    otherwise the period is --period, else the paper's {PAPER_PERIOD:g} s (with a warning: a default
+    is not the walk's own);
   - joint columns <joint>_deg or <joint>_rad for {', '.join(gait.JOINTS[:3])} (the right
     joints optional: missing, the right limb is the left one half a cycle later);
   - --normative: the layout of the shipped normative curves (flexgait.gait.NORMATIVE_DATA:
@@ -158,12 +159,17 @@ def run(args, config) -> int:
     try:
         if args.normative:
             phase, angles = gait.read_normative_csv(args.samples)
-            period = period or PAPER_PERIOD
+            implied = period
         else:
             phase, angles = gait.read_gait_csv(args.samples, period)
-            period = gait.gait_csv_period(args.samples, period) or PAPER_PERIOD
+            implied = gait.gait_csv_period(args.samples, period)
     except (ValueError, TypeError, OSError) as err:
         raise InputError(str(err)) from None
+    if implied is None:  # a phase or percent file carries no period: the default is said, not assumed silently
+        print(f"flexgait fit-gait: warning: {args.samples} gives no period (no time_s column) and --period was not "
+              f"given: fitted at the paper's T = {PAPER_PERIOD:g} s; give --period T (s) for the walk's own",
+              file=sys.stderr)
+    period = implied or PAPER_PERIOD
     if mode == "fit":
         return _plain_fit(args, phase, angles, period, order)
     if importlib.util.find_spec("casadi") is None:  # the optimiser's solver, checked before any work

@@ -65,10 +65,11 @@ def walking_report(model, result: OptimizedGait, normative) -> list[str]:
 
     m = measure_walking(model, result.reference, result.orbit, normative)
     cycle = reference_cycle(model, result.reference, result.orbit)
+    warned = [f"warning: {w}" for w in m.warnings()]
     back = return_from_papers_start(model, cycle, STABLE_P)
     fl = {P: floquet.floquet(model, cycle, P) for P in (STABLE_P, UNSTABLE_P)}
     growth = floquet.transient_growth(fl[STABLE_P], GROWTH_CYCLES)
-    return m.lines() + realism_lines(m) + [
+    return warned + m.lines() + realism_lines(m) + [
         f"full model, P = {P:g}, D = {PAPER_D:g}: max |multiplier| (x translation excluded) "
         f"{f.max_multiplier:.3f}" for P, f in fl.items()] + [
         f"full model, P = {STABLE_P:g}, D = {PAPER_D:g}: largest growth ||S^n||_2 over n = 1..{GROWTH_CYCLES} "
@@ -85,6 +86,8 @@ def report_and_save(model, result: OptimizedGait, normative, output=None, indent
         return 1
     for line in walking_report(model, result, normative):
         print(indent + line)
+        if line.startswith("warning: "):  # said where a script looks for trouble too
+            print(f"flexgait: {line}", file=sys.stderr)
     if output:
         result.reference.save(output)
         print(f"{indent}wrote {output}")
