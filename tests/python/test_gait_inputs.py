@@ -88,6 +88,20 @@ def test_duplicate_phases_with_different_values_are_refused(tmp_path, capsys):
     assert len(gait.read_gait_csv(_csv(tmp_path, "same.csv", rows))[0]) == 21
 
 
+def test_own_samples_given_as_normative_curves_say_which_layout(tmp_path, capsys):
+    """A file in flexgait's own layout given with --normative: the error lists every missing
+    column, the file's own, and that its layout is read without --normative."""
+    path = _csv(tmp_path, "mine.csv", _good_rows())
+    with pytest.raises(ValueError) as err:
+        gait.read_normative_csv(path)
+    text = str(err.value)
+    assert "not in the normative curves' layout" in text and "'hip_flexion_mean_deg'" in text
+    assert "'pelvic_tilt_anterior_mean_deg'" in text and "'ankle_left_deg'" in text and "without --normative" in text
+    assert "'percent_cycle'" not in text.split("; it has")[0]  # the file has that one
+    assert cli.main(["fit-gait", str(path), "--normative", "-o", str(tmp_path / "n.json")]) == 2
+    assert "without --normative" in capsys.readouterr().err
+
+
 def test_a_period_taken_from_the_default_is_said(tmp_path, capsys):
     """A percent file carries no period: fitted at the paper's 1.135 s with a warning naming the
     file and --period; with --period, or from a time_s file's last row, no warning."""

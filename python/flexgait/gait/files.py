@@ -108,9 +108,14 @@ def _normative(path, stat: str):
     rows = _read_rows(path)
     need = ("percent_cycle", f"hip_flexion_{stat}_deg", f"knee_flexion_{stat}_deg", f"ankle_dorsiflexion_{stat}_deg",
             f"pelvic_tilt_anterior_{stat}_deg")
-    for c in need:
-        if c not in rows[0]:
-            raise ValueError(f"{path}: missing column '{c}'")
+    missing = [c for c in need if c not in rows[0]]
+    if missing:
+        # a user's own samples given where normative curves are read: say which layout is meant
+        raise ValueError(f"{path}: not in the normative curves' layout (that of flexgait.gait.NORMATIVE_DATA): missing "
+                         f"column{'s' if len(missing) > 1 else ''} " + ", ".join(f"'{c}'" for c in missing)
+                         + f"; it has {', '.join(repr(c) for c in rows[0])}. Joint-angle samples in flexgait's layout "
+                         "(phase, percent_cycle or time_s and <joint>_deg / <joint>_rad columns) are read without "
+                         "--normative (gait.read_gait_csv)")
     d = np.pi / 180.0
     get = {c: _angles(rows, c, path, d, sd=stat == "sd") for c in need[1:]}
     hip, tilt = get[f"hip_flexion_{stat}_deg"], get[f"pelvic_tilt_anterior_{stat}_deg"]
