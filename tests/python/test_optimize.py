@@ -865,3 +865,29 @@ def test_errors_name_the_flags_on_the_command_line():
     assert options.with_flags("touchdown_weight needs grf_template") == "--touchdown-weight needs --grf-template"
     assert options.with_flags("max_wall_time must be > 0") == "--max-time must be > 0"
     assert re.fullmatch(r"--\w[\w-]*", options.BY_NAME["multiplier_bounds"].flag)
+
+
+def test_fit_gait_takes_the_body_it_makes_the_gait_consistent_for(tmp_path, capsys, model):
+    """--parameters: the body file the optimiser uses, named in the gait's source; a file that
+    cannot be used, or the flag on the plain fit (which uses no body), is refused naming it."""
+    kb = gait.knee_bend_reference(model)
+    ph = np.linspace(0.0, 1.0, 60, endpoint=False)
+    q = np.degrees(kb.evaluate(ph * kb.period)[0])
+    src = tmp_path / "bends.csv"
+    src.write_text("\n".join(["phase," + ",".join(f"{j}_deg" for j in gait.JOINTS)]
+                             + [f"{p:.6f}," + ",".join(f"{v:.6f}" for v in row) for p, row in zip(ph, q)]) + "\n")
+    body = tmp_path / "body.toml"
+    body.write_text("gravity = 9.8\n")
+    out = tmp_path / "bends.json"
+    common = ["--order", "6", "--hat-order", "8", "--warm-start", "knee-bend", "--period", str(kb.period),
+              "--no-find-orbit", "-o", str(out)]
+    assert cli.main(["fit-gait", str(src), "--optimize", "--parameters", str(body), *common]) == 0
+    assert f"consistent on the body of {body}" in gait.load_gait(out).source
+    bad = tmp_path / "bad.toml"
+    bad.write_text("mass_hat = -1\n")
+    for args, words in ((["--optimize", "--parameters", str(bad), *common], "--parameters"),
+                        (["--optimize", "--parameters", str(tmp_path / "none.toml"), *common], "--parameters"),
+                        (["--parameters", str(body), "-o", str(tmp_path / "p.json")], "--parameters needs --optimize")):
+        capsys.readouterr()
+        assert cli.main(["fit-gait", str(src), *args]) == 2
+        assert words in capsys.readouterr().err

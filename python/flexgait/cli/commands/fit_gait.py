@@ -89,6 +89,10 @@ def add_arguments(p) -> None:
     p.add_argument("--optimize", action="store_true", help="the nearest dynamically consistent gait (one solve)")
     p.add_argument("--recipe", choices=sorted(optimize.RECIPES), help="run a recipe of stages (see above)")
     p.add_argument("--stages", type=int, metavar="N", help="--recipe: run its first N stages (default all)")
+    p.add_argument("--parameters", metavar="BODY",
+                   help="body and contact parameter file (JSON or TOML, docs/model.md) the gait is made consistent "
+                        "for, e.g. a subject's scaled body (default: table 1 of the paper); the study key "
+                        "body.parameters of the other commands")
     p.add_argument("--warm-start", metavar="GAIT",
                    help="the gait to start from: a file or a named gait (default: the designed gait)")
     defaults = optimize.ONE_STAGE
@@ -146,6 +150,8 @@ def run(args, config) -> int:
         raise InputError("--stages needs --recipe")
     if args.warm_start is not None and mode == "fit":
         raise InputError("--warm-start needs --optimize or --recipe")
+    if args.parameters is not None and mode == "fit":
+        raise InputError("--parameters needs --optimize or --recipe (the plain fit does not use the body)")
     check_file(args.samples, "SAMPLES.csv")
     check_writable_file(args.output, "-o/--output")
     if mode == "optimize":
@@ -176,7 +182,10 @@ def run(args, config) -> int:
         raise InputError(optimize.CASADI_MISSING)
     from ...core import make_model
 
-    model = make_model()
+    try:
+        model = make_model(args.parameters or None)
+    except (ValueError, TypeError, OSError) as err:
+        raise InputError(f"--parameters: {err}") from None
     try:
         warm = None if args.warm_start is None else gait.gait_from_argument(model, args.warm_start)
     except (ValueError, TypeError, OSError) as err:
@@ -184,6 +193,11 @@ def run(args, config) -> int:
     if mode == "optimize":
         return _one_stage(args, model, options, warm, phase, angles, period)
     return _recipe(args, model, stages, warm, phase, angles, period)
+
+
+def _on_body(args) -> str:
+    """The gait file's source names the body it is consistent for: with another body it is not."""
+    return f", consistent on the body of {args.parameters}" if args.parameters else ""
 
 
 def _plain_fit(args, phase, angles, period, order) -> int:
@@ -210,7 +224,7 @@ def _one_stage(args, model, options, warm, phase, angles, period) -> int:
     target = _checked(lambda: optimize.target_from_samples(phase, angles, period, target_order))
     result = optimize.optimize(model, target, options, warm_start=warm, name=args.name or args.samples,
                                source=f"flexgait fit-gait --optimize (joints order {options.order}, HAT order "
-                                      f"{options.hat_order}) from {args.samples}")
+                                      f"{options.hat_order}) from {args.samples}{_on_body(args)}")
     for line in result.lines():
         print(line)
     if result.max_hat_residual > _ACCEPT_HAT_RESIDUAL:
@@ -238,7 +252,7 @@ def _recipe(args, model, stages, warm, phase, angles, period) -> int:
         _checked(lambda k=k: optimize.target_from_samples(phase, angles, period, k))
     t0 = time.perf_counter()
     result = optimize.run_recipe(model, phase, angles, stages, period, warm_start=warm, name=args.name or args.recipe,
-                                 source=f"flexgait fit-gait --recipe {args.recipe} from {args.samples}")
+                                 source=f"flexgait fit-gait --recipe {args.recipe} from {args.samples}{_on_body(args)}")
     print(f"{time.perf_counter() - t0:.1f} s in all")
     for line in result.log + optimize.departure_lines(optimize.departure_table(result.reference, phase, angles)):
         print(line)
