@@ -130,3 +130,25 @@ def test_the_command_maps_resumes_and_draws(tmp_path, capsys):
                          ('structure.y=""', "structure.y_values must be []")):
         assert cli.main(["structure-map", "--set", setting, "--out", str(tmp_path / "x")]) == 2
         assert key in capsys.readouterr().err
+
+
+def test_a_changed_gait_file_is_never_a_stale_cell(tmp_path, capsys):
+    """The cell store's key holds the contents of structure.gaits' files: after a gait file
+    changes under the same name, the map's finished cells are computed again, not reused."""
+    from flexgait.cli import experiments as ex
+    from flexgait.cli import study
+
+    g = tmp_path / "g.json"
+    g.write_text(open(gait.DESIGNED_GAIT).read())
+    config = study.resolve(None, [f'structure.gaits=["{g}"]', "structure.x_values=[5.0]", 'structure.y=""',
+                                  "structure.y_values=[]", "sweep.workers=1"])
+    folder = str(tmp_path / "cells")
+    _, store = ex.structure_map(config, folder, False)
+    store.lock.release()  # kept, as an interrupted run leaves it
+    _, store = ex.structure_map(config, folder, False)  # the same inputs: reused, nothing said
+    store.lock.release()
+    assert "computed for other inputs" not in capsys.readouterr().err
+    g.write_text(g.read_text().replace('"name": "', '"name": "changed '))
+    _, store = ex.structure_map(config, folder, False)
+    store.remove()
+    assert "its cells were computed for other inputs" in capsys.readouterr().err

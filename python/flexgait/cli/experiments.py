@@ -238,8 +238,14 @@ def structure_map(config: dict, folder: str, progress: bool = True):
     r = config["structure"]
     axes = [(r["x"], r["x_values"])] + ([(r["y"], r["y_values"])] if r["y"] else [])
     configs = structure_configurations(r["gaits"], axes)
+    from ..gait.registry import GAIT_FILES, gait_name
+
     D, sp = config["gains"]["D"], spec(config)
-    key = {"kind": "structure", "spec": sp, "configurations": configs, "D": D, "criticality": r["criticality"]}
+    # the map's own gaits' contents decide its cells too: a changed file is never a stale cell
+    gaits = results.input_files({f"structure.gaits[{i}]": GAIT_FILES[gait_name(g)] if gait_name(g) else g
+                                 for i, g in enumerate(r["gaits"])})
+    key = {"kind": "structure", "spec": sp, "configurations": configs, "D": D, "criticality": r["criticality"],
+           "gait_files": gaits}
     store = cell_store(config, folder, key)
     cells = [(f"c{i:05d}", (sp, g, p, D, r["criticality"])) for i, (g, p) in enumerate(configs)]
     done = sweeps.run_cells(sweeps.structure_cell, cells, store, executor(config, preload=False), progress,
