@@ -340,7 +340,7 @@ def _settings() -> tuple[Setting, ...]:
         Setting("structure.y", "friction_velocity", "", "parameter of the second axis; \"\": one", choice("", *STRUCTURE)),
         Setting("structure.y_values", [0.006, 0.01, 0.02, 0.04], "structure.y's", "its values ([] for one axis)",
                 numbers(empty=True)),
-        Setting("structure.criticality", False, "", "each loss's criticality too (a continuation across it, ~1 min)",
+        Setting("structure.criticality", False, "", "each loss's criticality too (a continuation across it, ~30 s)",
                 boolean),
         Setting("intermittent.P", "analogue", "N m/rad",
                 "low stiffness the controllers act at; \"analogue\": the gait's analogue of the paper's 700",

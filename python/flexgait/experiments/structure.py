@@ -144,7 +144,7 @@ def structure_point(gait: str = "default", parameters: dict | None = None, D: fl
     """The structure of one configuration: the gait ``gait`` (a name of gait.NAMED_GAITS or a
     gait file) on the body of ``body`` (a parameter file, None for table 1's) with
     ``parameters`` ({name: value} of STRUCTURE_PARAMETERS) changed; D in N m s/rad. With
-    ``criticality``, the loss's criticality by a short continuation across it (about a minute).
+    ``criticality``, the loss's criticality by a short continuation across it (about 30 s).
     A configuration without a constraint orbit, or whose runs fail, is a StructurePoint with
     ``error`` saying why (a map goes on); bad arguments raise ValueError / TypeError naming them."""
     if parameters is not None and not isinstance(parameters, dict):
