@@ -315,6 +315,10 @@ def structure_map_plot(smap, title="where the first loss of stability on the dia
                 seen.add("fall")
             if p.paper_structure:
                 ax.plot([x], [y], "s", ms=20, mfc="none", mec="red", mew=2.0, label="the paper's structure")
+            if p.error is None:  # how near the paper's structure: its criteria met
+                crit = p.checks()
+                ax.annotate(f"{sum(m for _, m in crit)}/{len(crit)}", (x, y), textcoords="offset points",
+                            xytext=(0, 9), ha="center", fontsize=7)
         for axis, name, values in (("x", names[0], smap.axes[0][1]),) + \
                 ((("y", names[1], smap.axes[1][1]),) if len(names) > 1 else ()):
             v = np.asarray(values, float)
@@ -323,6 +327,7 @@ def structure_map_plot(smap, title="where the first loss of stability on the dia
             getattr(ax, f"set_{axis}label")(f"{name} ({units[name]})")
         if len(names) == 1:
             ax.set_yticks([])
+        ax.margins(0.12)  # room for the counts above the top row
         ax.set_title(g, fontsize=10)
     fig.colorbar(plt.cm.ScalarMappable(norm=norm, cmap=cmap), ax=axes[0].tolist(), label="P of the first loss (N m/rad)")
     handles, labels = axes[0][0].get_legend_handles_labels()
@@ -330,5 +335,5 @@ def structure_map_plot(smap, title="where the first loss of stability on the dia
         h, lab = ax.get_legend_handles_labels()
         handles, labels = handles + h, labels + lab
     fig.legend(handles, labels, loc="outside lower center", fontsize=8, ncols=3, frameon=False)
-    fig.suptitle(title, fontsize=11)
+    fig.suptitle(title + "\n(above each: how many criteria of the paper's structure it meets)", fontsize=10)
     return fig
