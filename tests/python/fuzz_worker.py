@@ -382,6 +382,7 @@ def gait_entries():
         "flexgait.gait.default_gait": Entry(fn(gait.default_gait), {}),
         "flexgait.gait.designed_gait": Entry(fn(gait.designed_gait), {}),
         "flexgait.gait.gait_name": Entry(fn(gait.gait_name), {"name": Arg("str", "default", names=("gait",))}),
+        "flexgait.gait.gait_file": Entry(fn(gait.gait_file), {"name": Arg("str", "default", names=("gait",))}),
         "flexgait.gait.impact_landing_gait": Entry(fn(gait.impact_landing_gait), {}),
         "flexgait.gait.gait_from_argument": Entry(fn(gait.gait_from_argument), {
             "model": M, "name": Arg("path", None, names=("file", "JSON", "period", "joints", "gait"))}),

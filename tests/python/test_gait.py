@@ -214,3 +214,14 @@ def test_figures(model, knee_bend, tmp_path):
     assert len(paths) == 4
     for p in paths:
         assert pathlib.Path(p).stat().st_size > 5000
+
+
+def test_gait_file_is_the_file_a_gait_argument_reads(tmp_path):
+    """One rule for what a --gait value reads (the inputs' records hash it): a shipped name its
+    package file, None and "default" the default's, a path itself, the knee-bend reference none."""
+    assert gait.gait_file(None) == gait.gait_file("default") == gait.DEFAULT_GAIT
+    assert gait.gait_file("designed") == gait.DESIGNED_GAIT
+    assert gait.gait_file(tmp_path / "g.json") == tmp_path / "g.json"
+    assert gait.gait_file("knee-bend") is None
+    with pytest.raises(TypeError, match="gait must be"):
+        gait.gait_file(5)

@@ -27,11 +27,9 @@ def input_files(config: dict, keys=None) -> dict:
     keys), a shipped gait by its file in the package: what result files record and sweep
     stores and reproduce's reuse compare, so a changed file's contents are never mistaken for
     the same input."""
-    from ..gait.registry import GAIT_FILES, gait_name
+    from ..gait.registry import GAIT_FILES, gait_file
 
-    name = config["gait"]["name"]
-    files = {"body.parameters": config["body"]["parameters"],
-             "gait.name": GAIT_FILES[gait_name(name)] if gait_name(name) else (None if name == "knee-bend" else name),
+    files = {"body.parameters": config["body"]["parameters"], "gait.name": gait_file(config["gait"]["name"]),
              "compare.normative": config["compare"]["normative"]}
     files.update({f"compare.gaits[{i}]": GAIT_FILES.get(g, g) for i, g in enumerate(config["compare"]["gaits"])})
     if keys is not None:
@@ -238,12 +236,11 @@ def structure_map(config: dict, folder: str, progress: bool = True):
     r = config["structure"]
     axes = [(r["x"], r["x_values"])] + ([(r["y"], r["y_values"])] if r["y"] else [])
     configs = structure_configurations(r["gaits"], axes)
-    from ..gait.registry import GAIT_FILES, gait_name
+    from ..gait.registry import gait_file
 
     D, sp = config["gains"]["D"], spec(config)
     # the map's own gaits' contents decide its cells too: a changed file is never a stale cell
-    gaits = results.input_files({f"structure.gaits[{i}]": GAIT_FILES[gait_name(g)] if gait_name(g) else g
-                                 for i, g in enumerate(r["gaits"])})
+    gaits = results.input_files({f"structure.gaits[{i}]": gait_file(g) for i, g in enumerate(r["gaits"])})
     key = {"kind": "structure", "spec": sp, "configurations": configs, "D": D, "criticality": r["criticality"],
            "gait_files": gaits}
     store = cell_store(config, folder, key)

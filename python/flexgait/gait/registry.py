@@ -10,7 +10,7 @@ from .._core import JointReference, knee_bend_reference
 
 __all__ = ["DEFAULT_GAIT", "DEFAULT_GAIT_NAME", "DESIGNED_GAIT", "GAIT_FILES", "IMPACT_LANDING_GAIT", "NORMATIVE_GAIT",
            "NAMED_GAITS", "NORMATIVE_DATA", "default_gait", "designed_gait", "impact_landing_gait", "gait_name",
-           "gait_from_argument", "load_gait"]
+           "gait_file", "gait_from_argument", "load_gait"]
 
 _PACKAGE = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 _GAITS = os.path.join(_PACKAGE, "gaits")
@@ -71,6 +71,16 @@ def gait_name(name: str | None) -> str | None:
     return key if key in GAIT_FILES else None
 
 
+def gait_file(name: str | os.PathLike | None) -> str | os.PathLike | None:
+    """The file a --gait value reads: a shipped gait's file in the package (None and "default":
+    DEFAULT_GAIT_NAME's), the path itself for a gait file, None for the knee-bend reference (no
+    file). What records of the inputs hash, so a changed file is never taken for the same input."""
+    key = gait_name(name)
+    if key is not None:
+        return GAIT_FILES[key]
+    return None if str(name) == "knee-bend" else name
+
+
 def gait_from_argument(model, name: str | os.PathLike | None) -> JointReference:
     """The gait a command was given: None or "default" for the default walking gait
     (DEFAULT_GAIT_NAME), "designed" for flexgait.design's gait, "impact-landing" for
@@ -79,11 +89,9 @@ def gait_from_argument(model, name: str | os.PathLike | None) -> JointReference:
     (knee_bend_reference), else the path of a gait file."""
     if name is not None and not isinstance(name, (str, os.PathLike)):
         raise TypeError(f"name must be None, one of {NAMED_GAITS} or the path of a gait file, got {type(name).__name__}")
-    if gait_name(name) is not None:
-        return load_gait(GAIT_FILES[gait_name(name)])
     if str(name) == "knee-bend":
         return knee_bend_reference(model)
-    return load_gait(name)
+    return load_gait(gait_file(name))
 
 
 def load_gait(path: str | os.PathLike) -> JointReference:

@@ -417,12 +417,10 @@ def context(spec: dict) -> StudyContext:
 def _spec_files(spec: dict) -> dict:
     """The contents (SHA-256) of the gait and parameter files of ``spec``: a file changed since
     the context was built gives another context, never the stale one."""
-    from ..gait.registry import GAIT_FILES, gait_name
+    from ..gait.registry import gait_file
     from .files import input_files
 
-    gait = spec.get("gait") or None
-    return input_files({"parameters": spec.get("parameters") or None,
-                        "gait": GAIT_FILES[gait_name(gait)] if gait_name(gait) else gait})
+    return input_files({"parameters": spec.get("parameters") or None, "gait": gait_file(spec.get("gait") or None)})
 
 
 def install_context(spec: dict, payload: bytes) -> None:
