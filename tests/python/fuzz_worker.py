@@ -472,6 +472,8 @@ def floquet_entries():
         "flexgait.floquet.ContinuationInterrupted": Exempt("an exception: Ctrl-C during continuation, with its partial result"),
         "flexgait.floquet.Continuation.lines": Entry(method(lambda f: floquet.Continuation(
             [], (1500.0,) * 3, (1.0,) * 3, 10.0, 0.0, 1.0, 0.0), "lines"), {}),
+        "flexgait.floquet.Continuation.first_loss": Entry(method(lambda f: floquet.Continuation(
+            [], (1500.0,) * 3, (1.0,) * 3, 10.0, 0.0, 1.0, 0.0), "first_loss"), {"kinds": Arg("obj", None, names=("kinds",))}),
         "flexgait.floquet.Branch": Exempt("a plain record of one of continuation's branches"),
         "flexgait.floquet.BranchEvent": Exempt("a plain record of one of continuation's events"),
         "flexgait.floquet.BranchEvent.describe": Entry(method(lambda f: floquet.BranchEvent(

@@ -57,6 +57,7 @@ def test_the_default_gaits_flip_is_subcritical_with_a_fold(model, default_cycle)
     flips = [e for e in c.branches[0].events if e.kind == "flip"]
     assert len(flips) == 1
     e = flips[0]
+    assert c.first_loss() is e and c.first_loss(("flip",)) is e and c.first_loss(("branch_point",)) is None
     loc = root_locus(model, default_cycle, p=np.linspace(480.0, 500.0, 201), steps=16000)
     (le,) = [x for x in loc.events if x.kind == "flip"]
     assert e.p == pytest.approx(le.p, abs=0.02) and e.direction == "out"

@@ -135,8 +135,8 @@ def _criticality(model, cycle, loss_p: float, kind: str, D: float) -> str | None
     cont = continuation(model, cycle, p_to=p_star + _CRITICALITY_SPAN, p_from=max(p_star - _CRITICALITY_SPAN, 0.0),
                         D=D, max_points=12, step=5.0, max_step=10.0)
     wanted = {"flip": ("flip",), "transcritical": ("branch_point",), "pitchfork": ("branch_point",)}.get(kind, ())
-    on_x_r = [e for e in cont.branches[0].events if e.kind in wanted and e.direction == "out"]
-    return on_x_r[0].criticality if on_x_r else None
+    e = cont.first_loss(wanted)
+    return e.criticality if e is not None else None
 
 
 def structure_point(gait: str = "default", parameters: dict | None = None, D: float = PAPER_D,

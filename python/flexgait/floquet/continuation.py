@@ -139,6 +139,14 @@ class Continuation:
     def events(self) -> list:
         return [(i, e) for i, b in enumerate(self.branches) for e in b.events]
 
+    def first_loss(self, kinds=None):
+        """The first BranchEvent on branches[0] that leaves the unit circle (of one of ``kinds``,
+        BRANCH_EVENT_KINDS, if given), None if none does: RootLocus.first_loss off x_r."""
+        if not self.branches:
+            return None
+        return next((e for e in self.branches[0].events if e.direction == "out" and (kinds is None or e.kind in kinds)),
+                    None)
+
     def lines(self) -> list[str]:
         out = []
         for i, b in enumerate(self.branches):

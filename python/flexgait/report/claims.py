@@ -234,7 +234,7 @@ def intermittent_claims(traces: dict, ws: WindowStudy | None, gs: GainStudy | No
 def bifurcation_text(cont) -> str:
     """What the bifurcation diagram (a Continuation across the first loss) says of it: the
     loss's kind and criticality on x_r's branch and the folds of the branch it sends out."""
-    first = next((e for e in cont.branches[0].events if e.direction == "out"), None)
+    first = cont.first_loss()
     if first is None:
         return "bifurcation diagram: no crossing on x_r's branch in its range"
     text = f"bifurcation diagram: the {first.kind.replace('_', '-')} at P = {first.gains[0]:.1f} is " + (
